@@ -181,6 +181,121 @@ fn pair_tolerance(a: &ConvexShape, b: &ConvexShape, d: Real) -> Real {
     }
 }
 
+/// `max_{x in shape at pose} n·x` for a capsule, a cylinder or a box, written here from
+/// their definitions (not the library's support maps).
+fn support_value(shape: &str, dims: (Real, Real, Vec3), pose: &Se3, n: &Vec3) -> Real {
+    let local = pose.rot.transpose() * n;
+    let (radius, half, box_half) = dims;
+    let centre = n.dot(&pose.trans);
+    centre
+        + match shape {
+            "capsule" => half * local.z.abs() + radius * local.norm(),
+            "cylinder" => half * local.z.abs() + radius * local.xy().norm(),
+            _ => box_half.dot(&local.abs()),
+        }
+}
+
+/// Capsule–box and cylinder–box (closed forms and alternating projections with GJK as
+/// the last resort) checked by a certificate independent of how they were computed: the
+/// closest points lie on their shapes, realise the distance, and the support planes
+/// normal to them are no further apart than the distance (so it is the exact distance
+/// within the pair's precision); overlaps agree with GJK on the same box written as a polytope.
+#[test]
+fn capsule_and_cylinder_box_distances_are_certified() {
+    let box_half = Vec3::new(0.1, 0.05, 0.15);
+    let cube = ConvexShape::cuboid([0.2, 0.1, 0.3]).unwrap();
+    let poly = shape_from_spec(
+        &ShapeSpec::Halfspaces {
+            a: vec![
+                [1.0, 0.0, 0.0],
+                [-1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, -1.0, 0.0],
+                [0.0, 0.0, 1.0],
+                [0.0, 0.0, -1.0],
+            ],
+            b: vec![0.1, 0.1, 0.05, 0.05, 0.15, 0.15],
+        },
+        "test",
+    )
+    .unwrap();
+    let shapes = [
+        (
+            "capsule",
+            (0.04, 0.1),
+            ConvexShape::capsule(0.04, 0.2).unwrap(),
+        ),
+        (
+            "cylinder",
+            (0.05, 0.125),
+            ConvexShape::cylinder(0.05, 0.25).unwrap(),
+        ),
+        (
+            "cylinder",
+            (0.12, 0.01),
+            ConvexShape::cylinder(0.12, 0.02).unwrap(),
+        ),
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let (mut separated, mut overlapping) = (0, 0);
+    for _ in 0..4000 {
+        for (kind, (radius, half), shape) in &shapes {
+            let pa = random_pose(&mut rng, 0.35);
+            let pb = random_pose(&mut rng, 0.35);
+            let r = distance(shape, &pa, &cube, &pb).unwrap();
+            let reference = distance(shape, &pa, &poly, &pb).unwrap();
+            assert_eq!(
+                r.penetrating, reference.penetrating,
+                "{kind}: {r:?} {reference:?}"
+            );
+            if r.penetrating {
+                overlapping += 1;
+                continue;
+            }
+            separated += 1;
+            let v = r.point_a - r.point_b;
+            assert!((v.norm() - r.distance).abs() <= 1e-14, "{kind}: {r:?}");
+            let n = v / v.norm();
+            let dims = (*radius, *half, Vec3::zeros());
+            let lower = -support_value(kind, dims, &pa, &-n)
+                - support_value("box", (0.0, 0.0, box_half), &pb, &n);
+            // Closed forms close the gap to round-off; a GJK fallback (a rim grazing a box
+            // edge) to the cylinder pairs' documented precision.
+            let tol = pair_tolerance(shape, &poly, r.distance);
+            assert!(
+                r.distance - lower <= tol,
+                "{kind} {radius} {half}: gap {} d {} ref {} {:?}",
+                r.distance - lower,
+                r.distance,
+                reference.distance,
+                reference
+            );
+            // Both points on (within round-off of) their shapes.
+            let on_box = pb.inv_act_point(&r.point_b);
+            assert!(
+                (on_box.abs() - box_half).max() <= 1e-12,
+                "{kind}: {on_box:?}"
+            );
+            let local = pa.inv_act_point(&r.point_a);
+            let off = if *kind == "capsule" {
+                let z = local.z.clamp(-half, *half);
+                (local - Vec3::new(0.0, 0.0, z)).norm() - radius
+            } else {
+                (local.xy().norm() - radius).max(local.z.abs() - half)
+            };
+            assert!(off <= 1e-12, "{kind}: {off}");
+            assert!(
+                (r.distance - reference.distance).abs() <= tol,
+                "{kind}: {r:?} {reference:?}"
+            );
+        }
+    }
+    assert!(
+        separated > 5000 && overlapping > 500,
+        "{separated} {overlapping}"
+    );
+}
+
 #[test]
 fn symmetric_and_warm_equals_cold() {
     let shapes = all_kinds();
@@ -306,8 +421,10 @@ fn halfspace_polytope_equals_the_box() {
             let q = random_pose(&mut rng, 0.5);
             let a = distance(&poly, &p, &other, &q).unwrap();
             let b = distance(&cube, &p, &other, &q).unwrap();
+            // The box takes the closed forms, the polytope GJK: they agree to the pair's
+            // precision (GJK_TOLERANCE, or SMOOTH_GJK_PRECISION with a cylinder).
             assert!(
-                (a.distance - b.distance).abs() < 1e-12,
+                (a.distance - b.distance).abs() <= pair_tolerance(&cube, &other, b.distance),
                 "{} vs {}",
                 a.distance,
                 b.distance

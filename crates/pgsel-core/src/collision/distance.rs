@@ -16,6 +16,8 @@ use super::distance_ball_capsule::point_segment;
 use super::distance_ball_cuboid::point_cuboid;
 use super::distance_ball_cylinder::point_cylinder;
 use super::distance_capsule_capsule::segment_segment;
+use super::distance_cylinder_cuboid::{cylinder_cuboid, Hint};
+use super::distance_segment_cuboid::segment_cuboid;
 use super::distance_support_map_cuboid::core_cuboid_face;
 use super::distance_support_map_support_map::gjk_distance;
 
@@ -265,10 +267,12 @@ impl CoreDistance {
 }
 
 /// Cached state for a pair of shapes queried again and again (the GJK direction of the
-/// last query). A fresh one makes the query a plain, cold one.
+/// last query, and for a cylinder and a box the route that decided it). A fresh one makes
+/// the query a plain, cold one.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct WarmStart {
     pub(crate) dir: Vec3,
+    pub(crate) hint: Hint,
 }
 
 impl WarmStart {
@@ -295,17 +299,24 @@ fn core_distance(a: &Core, pa: &Se3, b: &Core, pb: &Se3, warm: &mut WarmStart) -
         (Core::Cylinder { radius, half }, Core::Point) => {
             point_cylinder(&pb.trans, pa, *radius, *half).swapped()
         }
-        // Hulls are left to GJK: three support scans of a large hull cost more than they
-        // save.
-        (
-            Core::Segment { .. } | Core::Cylinder { .. } | Core::Cuboid { .. },
-            Core::Cuboid { half },
-        ) => core_cuboid_face(a, pa, pb, half).unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm)),
-        (Core::Cuboid { half }, Core::Segment { .. } | Core::Cylinder { .. }) => {
-            match core_cuboid_face(b, pb, pa, half) {
+        (Core::Segment { half }, Core::Cuboid { half: hb }) => segment_cuboid(pa, *half, pb, hb),
+        (Core::Cuboid { half: ha }, Core::Segment { half }) => {
+            segment_cuboid(pb, *half, pa, ha).swapped()
+        }
+        (Core::Cylinder { radius, half }, Core::Cuboid { half: hb }) => {
+            cylinder_cuboid(pa, *radius, *half, pb, hb, &mut warm.hint)
+                .unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm))
+        }
+        (Core::Cuboid { half: ha }, Core::Cylinder { radius, half }) => {
+            match cylinder_cuboid(pb, *radius, *half, pa, ha, &mut warm.hint) {
                 Some(c) => c.swapped(),
                 None => gjk_distance(a, pa, b, pb, warm),
             }
+        }
+        // Hulls are left to GJK: three support scans of a large hull cost more than they
+        // save.
+        (Core::Cuboid { .. }, Core::Cuboid { half }) => {
+            core_cuboid_face(a, pa, pb, half).unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm))
         }
         _ => gjk_distance(a, pa, b, pb, warm),
     }

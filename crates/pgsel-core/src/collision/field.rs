@@ -15,7 +15,7 @@ use super::{
     CollisionScratch, CollisionWorld, ObjectShape, SampleField, SelfCollisionFilter,
     CONTACT_TOLERANCE,
 };
-use crate::math::{Real, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -65,6 +65,26 @@ fn empty_field() -> SampleField {
     }
 }
 
+/// Margin (m) taken off the carried lower bounds: stored exact distances may sit up to
+/// [`super::SMOOTH_GJK_PRECISION`] above the true ones (GJK on a cylinder).
+const CARRY_MARGIN: Real = 1e-10;
+
+/// The largest displacement of any point of body `j` since the placement stored in
+/// `scratch` (`inf` without one): `|Δc| + ρ ‖ΔR‖_F`, `c` its bounding centre and `ρ` the
+/// bounding radius of its core (the dilation radius turns with the body unchanged).
+#[inline]
+fn displacement(scratch: &CollisionScratch, j: usize, c: &Vec3, rot: &Mat3, rho: Real) -> Real {
+    if !scratch.placed[j] {
+        return Real::INFINITY;
+    }
+    let turn = if rho > 0.0 {
+        rho * (rot - scratch.prev_rot[j]).norm()
+    } else {
+        0.0
+    };
+    (c - scratch.prev_center[j]).norm() + turn + CARRY_MARGIN
+}
+
 pub(crate) fn sample(
     w: &CollisionWorld,
     _model: &Model,
@@ -80,7 +100,6 @@ pub(crate) fn sample(
     if nh == 0 {
         return field;
     }
-    let lower = &mut scratch.lower[..nh];
     for j in 0..w.num_moving {
         let body = &w.bodies[j];
         let Some(mb) = body.body else { continue };
@@ -94,45 +113,63 @@ pub(crate) fn sample(
             omi.mul(&body.offset)
         };
         let r = body.shape.bound_radius;
+        let moved = displacement(scratch, j, &c, &omi.rot, r - body.shape.radius);
+        scratch.placed[j] = true;
+        scratch.prev_center[j] = c;
+        scratch.prev_rot[j] = omi.rot;
         let skip = &w.skip[j * nh..(j + 1) * nh];
+        let carried = &mut scratch.carried[j * nh..(j + 1) * nh];
+        let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
+        // `bound[h]`: a lower bound on the pair's distance now, either carried from the
+        // last sample (its bound or exact distance, less how far the body moved) or,
+        // without one, the geometric bound; `exact_bound[h]` when it is the distance.
         let mut first = usize::MAX;
-        let mut first_lb = Real::INFINITY;
+        let mut first_bound = Real::INFINITY;
         for h in 0..nh {
-            lower[h] = if skip[h] {
+            let b = if skip[h] {
                 Real::INFINITY
+            } else if moved.is_finite() {
+                carried[h] - moved
             } else {
                 lower_bound(&c, r, &body.shape, &pose, &w.obstacles[h])
             };
-            if lower[h] < first_lb || (first == usize::MAX && !skip[h]) {
-                first_lb = lower[h];
+            carried[h] = b;
+            if b < first_bound || (first == usize::MAX && !skip[h]) {
+                first_bound = b;
                 first = h;
             }
         }
         if first == usize::MAX {
             continue; // every obstacle allowed: the body adds 1/(inf + δ) = 0
         }
-        let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
-        // Sphere against box: the lower bound is the exact distance (the same operations
-        // as the pair query's closed form), so it is not computed twice.
-        let mut exact = |h: usize, lower_h: Real| -> Real {
+        let mut exact = |h: usize| -> Real {
             let o = &w.obstacles[h];
-            if point && matches!(o.shape.core, Core::Cuboid { .. }) {
-                if lower_h <= CONTACT_TOLERANCE {
-                    0.0
-                } else {
-                    lower_h
+            if point {
+                if let Core::Cuboid { half } = &o.shape.core {
+                    // Sphere against box: the same operations as the pair query's closed form.
+                    let d = point_cuboid(&c, &o.pose, half).dist - r - o.shape.radius;
+                    return if d <= CONTACT_TOLERANCE { 0.0 } else { d };
                 }
-            } else {
-                distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, &mut warm[h]).distance
             }
+            distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, &mut warm[h]).distance
         };
-        let mut best = exact(first, lower[first]);
+        let mut best = exact(first);
+        carried[first] = best;
         let mut best_h = first;
         for h in 0..nh {
-            if h == first || skip[h] || lower[h] > best {
+            if h == first || skip[h] || carried[h] > best {
                 continue;
             }
-            let d = exact(h, lower[h]);
+            if moved.is_finite() && !point {
+                // The carried bound is too weak: try the geometric one before the query.
+                let b = lower_bound(&c, r, &body.shape, &pose, &w.obstacles[h]);
+                carried[h] = carried[h].max(b);
+                if carried[h] > best {
+                    continue;
+                }
+            }
+            let d = exact(h);
+            carried[h] = d;
             if d < best || (d == best && h < best_h) {
                 best = d;
                 best_h = h;

@@ -25,6 +25,8 @@ mod distance_ball_capsule;
 mod distance_ball_cuboid;
 mod distance_ball_cylinder;
 mod distance_capsule_capsule;
+pub mod distance_cylinder_cuboid;
+mod distance_segment_cuboid;
 mod distance_support_map_cuboid;
 mod distance_support_map_support_map;
 mod field;
@@ -42,7 +44,7 @@ pub use distance::{
 pub use mesh::{load_mesh_hull, load_mesh_vertices, MAX_MESH_VERTICES};
 pub use obstacles::shape_from_spec;
 
-use crate::math::Real;
+use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -142,15 +144,22 @@ pub struct CollisionWorld {
 #[derive(Debug, Clone)]
 pub struct CollisionScratch {
     warm: Vec<WarmStart>,
-    lower: Vec<Real>,
+    /// Per (moving body, obstacle): a lower bound on the pair's distance at the body's
+    /// last placement (its exact distance where it was computed).
+    carried: Vec<Real>,
+    /// Per moving body: whether the next three hold its last placement.
+    placed: Vec<bool>,
+    prev_center: Vec<Vec3>,
+    prev_rot: Vec<Mat3>,
     poses: Vec<Se3>,
 }
 
 impl CollisionScratch {
-    /// Forget the warm starts (the next query is a cold one; results do not change
-    /// beyond [`GJK_TOLERANCE`]).
+    /// Forget the warm starts and the carried bounds (the next query is a cold one;
+    /// results do not change beyond [`GJK_TOLERANCE`]).
     pub fn reset(&mut self) {
         self.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
+        self.placed.iter_mut().for_each(|p| *p = false);
     }
 }
 
@@ -309,7 +318,10 @@ impl CollisionWorld {
     pub fn scratch(&self) -> CollisionScratch {
         CollisionScratch {
             warm: vec![WarmStart::cold(); self.num_moving * self.obstacles.len()],
-            lower: vec![0.0; self.obstacles.len()],
+            carried: vec![Real::NEG_INFINITY; self.num_moving * self.obstacles.len()],
+            placed: vec![false; self.num_moving],
+            prev_center: vec![Vec3::zeros(); self.num_moving],
+            prev_rot: vec![Mat3::zeros(); self.num_moving],
             poses: vec![Se3::identity(); self.bodies.len()],
         }
     }

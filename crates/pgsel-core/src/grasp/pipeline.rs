@@ -390,8 +390,8 @@ fn evaluate_inner(
     let mut object_hit = None;
     let mut self_hit = None;
     // Cold warm starts for every grasp: the result must not depend on which grasp this
-    // thread scored before (one small allocation per grasp, none per sample).
-    w.coll = p.world.scratch();
+    // thread scored before.
+    w.coll.reset();
     for k in 0..n {
         if forward_kinematics(model, &mut w.data, &w.q[k]).is_err() {
             continue;

@@ -1,0 +1,52 @@
+//! The collision field of the bundled Panda against three boxes (the issue-4 benchmark
+//! scene) N times along a smooth 200-sample path, warm-started, for instruction counts
+//! under `valgrind --tool=callgrind`: `benches/instructions.sh` runs it with N and 0
+//! samples and prints the difference / N.
+#![allow(clippy::unwrap_used)]
+use pgsel_core::algorithm::forward_kinematics;
+use pgsel_core::collision::{CollisionOptions, CollisionWorld, ObstacleSpec, ShapeSpec};
+use pgsel_core::math::{Real, Vec3};
+use pgsel_core::spatial::Se3;
+use pgsel_core::{Data, Model};
+
+fn main() {
+    let Some(count) = std::env::args()
+        .nth(1)
+        .and_then(|c| c.parse::<usize>().ok())
+    else {
+        eprintln!("usage: field_calls COUNT");
+        std::process::exit(2);
+    };
+    let b = |id: &str, size: [Real; 3], p: [Real; 3]| ObstacleSpec {
+        id: id.into(),
+        shape: ShapeSpec::Box { size },
+        pose: Se3::from_translation(Vec3::from(p)),
+    };
+    let boxes = [
+        b("table", [1.2, 1.2, 0.04], [0.45, 0.0, -0.02]),
+        b("wall", [0.04, 1.0, 1.0], [0.75, 0.0, 0.5]),
+        b("shelf", [0.3, 0.2, 0.02], [0.45, 0.35, 0.55]),
+    ];
+    let model = Model::panda();
+    let world = CollisionWorld::new(&model, &boxes, &CollisionOptions::default()).unwrap();
+    let a = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let z = [1.2, 0.3, -0.5, -1.2, 0.4, 2.2, -0.3];
+    let datas: Vec<Data> = (0..200)
+        .map(|k| {
+            let s = k as Real / 199.0;
+            let q: Vec<Real> = a.iter().zip(&z).map(|(x, y)| x + s * (y - x)).collect();
+            let mut d = Data::new(&model);
+            forward_kinematics(&model, &mut d, &q).unwrap();
+            d
+        })
+        .collect();
+    let mut scratch = world.scratch();
+    let mut total = 0.0;
+    for k in 0..count {
+        // Back and forth along the path: consecutive samples stay close.
+        let i = k % 398;
+        let i = if i < 200 { i } else { 398 - i };
+        total += world.sample(&model, &datas[i], &mut scratch, 0.01).cost;
+    }
+    println!("{total}");
+}
