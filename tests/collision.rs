@@ -941,6 +941,61 @@ fn self_collision_non_adjacent_only_and_seed_filter() {
     assert!(hit.1 >= world.num_bodies());
 }
 
+/// The broad phase (rigid groups in spheres) and the axis test for cylinder pairs give
+/// the plain loop's answer: the bundled Panda at random configurations, about a third of
+/// them self-colliding, and with the seed filter of the first.
+#[test]
+fn self_collision_equals_the_plain_query() {
+    let model = Model::panda();
+    let world = CollisionWorld::new(&model, &[], &CollisionOptions::default()).unwrap();
+    let mut scratch = world.scratch();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut data = Data::new(&model);
+    let random_q = |rng: &mut ChaCha8Rng| -> Vec<Real> {
+        model
+            .joints
+            .iter()
+            .map(|j| rng.random_range(j.lower..=j.upper))
+            .collect()
+    };
+    forward_kinematics(&model, &mut data, &random_q(&mut rng)).unwrap();
+    let filters = [
+        pgsel_core::collision::SelfCollisionFilter::default(),
+        world.self_collision_filter(&model, &data),
+    ];
+    let mut hits = 0;
+    for k in 0..3000 {
+        let q = random_q(&mut rng);
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let filter = &filters[k % 2];
+        let fast = world.self_collision(&model, &data, &mut scratch, filter);
+        let plain = world.self_collision_reference(&model, &data, filter);
+        assert_eq!(fast, plain, "q = {q:?}");
+        hits += usize::from(fast.is_some());
+    }
+    println!("{hits} of 3000 self-colliding");
+    assert!(hits > 300 && hits < 2700, "{hits}");
+    // Smooth paths, where the bounds carried between samples skip most pairs.
+    let mut hits = 0;
+    for _ in 0..40 {
+        let (a, b) = (random_q(&mut rng), random_q(&mut rng));
+        forward_kinematics(&model, &mut data, &a).unwrap();
+        let seed = world.self_collision_filter(&model, &data);
+        scratch.reset();
+        for k in 0..=100 {
+            let s = k as Real / 100.0;
+            let q: Vec<Real> = a.iter().zip(&b).map(|(x, y)| x + s * (y - x)).collect();
+            forward_kinematics(&model, &mut data, &q).unwrap();
+            let fast = world.self_collision(&model, &data, &mut scratch, &seed);
+            let plain = world.self_collision_reference(&model, &data, &seed);
+            assert_eq!(fast, plain, "q = {q:?}");
+            hits += usize::from(fast.is_some());
+        }
+    }
+    println!("{hits} of 4040 path samples self-colliding");
+    assert!(hits > 400 && hits < 3600, "{hits}");
+}
+
 #[test]
 fn object_overlap_exempts_the_hand() {
     let model = arm();

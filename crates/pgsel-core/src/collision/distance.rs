@@ -283,7 +283,14 @@ impl WarmStart {
 }
 
 #[inline]
-fn core_distance(a: &Core, pa: &Se3, b: &Core, pb: &Se3, warm: &mut WarmStart) -> CoreDistance {
+fn core_distance(
+    a: &Core,
+    pa: &Se3,
+    b: &Core,
+    pb: &Se3,
+    warm: &mut WarmStart,
+    stop_above: Real,
+) -> CoreDistance {
     match (a, b) {
         (Core::Point, Core::Point) => point_point(&pa.trans, &pb.trans),
         (Core::Point, Core::Segment { half }) => point_segment(&pa.trans, pb, *half),
@@ -305,20 +312,20 @@ fn core_distance(a: &Core, pa: &Se3, b: &Core, pb: &Se3, warm: &mut WarmStart) -
         }
         (Core::Cylinder { radius, half }, Core::Cuboid { half: hb }) => {
             cylinder_cuboid(pa, *radius, *half, pb, hb, &mut warm.hint)
-                .unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm))
+                .unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm, stop_above))
         }
         (Core::Cuboid { half: ha }, Core::Cylinder { radius, half }) => {
             match cylinder_cuboid(pb, *radius, *half, pa, ha, &mut warm.hint) {
                 Some(c) => c.swapped(),
-                None => gjk_distance(a, pa, b, pb, warm),
+                None => gjk_distance(a, pa, b, pb, warm, stop_above),
             }
         }
         // Hulls are left to GJK: three support scans of a large hull cost more than they
         // save.
         (Core::Cuboid { .. }, Core::Cuboid { half }) => {
-            core_cuboid_face(a, pa, pb, half).unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm))
+            core_cuboid_face(a, pa, pb, half).unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm, stop_above))
         }
-        _ => gjk_distance(a, pa, b, pb, warm),
+        _ => gjk_distance(a, pa, b, pb, warm, stop_above),
     }
 }
 
@@ -375,8 +382,23 @@ pub(crate) fn distance_unchecked(
     pose_b: &Se3,
     warm: &mut WarmStart,
 ) -> PairDistance {
-    let c = core_distance(&a.core, pose_a, &b.core, pose_b, warm);
+    separation_unchecked(a, pose_a, b, pose_b, warm, Real::INFINITY)
+}
+
+/// [`distance_unchecked`], except that GJK may stop as soon as it proves the distance
+/// above `stop_above`: the distance returned is then a lower bound above `stop_above`
+/// (not the distance), with indicative points. Overlap tests need no more.
+#[inline]
+pub(crate) fn separation_unchecked(
+    a: &ConvexShape,
+    pose_a: &Se3,
+    b: &ConvexShape,
+    pose_b: &Se3,
+    warm: &mut WarmStart,
+    stop_above: Real,
+) -> PairDistance {
     let margin = a.radius + b.radius;
+    let c = core_distance(&a.core, pose_a, &b.core, pose_b, warm, stop_above + margin);
     let d = c.dist - margin;
     let (point_a, point_b) = if c.dist > 0.0 {
         let n = (c.pb - c.pa) / c.dist;

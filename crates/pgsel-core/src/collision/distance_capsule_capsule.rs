@@ -8,6 +8,19 @@ use crate::spatial::Se3;
 /// Distance between the segments `(0, 0, ±ha)` of frame `a` and `(0, 0, ±hb)` of `b`.
 #[inline]
 pub(crate) fn segment_segment(a: &Se3, ha: Real, b: &Se3, hb: Real) -> CoreDistance {
+    segment_segment_with_parameters(a, ha, b, hb).0
+}
+
+/// [`segment_segment`] with the parameters `(s, t)` in `[0, 1]` of the closest points
+/// along each segment (from its `-z` end). When both are strictly inside `(0, 1)` the
+/// joining line is perpendicular to both segments.
+#[inline]
+pub(crate) fn segment_segment_with_parameters(
+    a: &Se3,
+    ha: Real,
+    b: &Se3,
+    hb: Real,
+) -> (CoreDistance, Real, Real) {
     let ua = a.rot.column(2).into_owned();
     let ub = b.rot.column(2).into_owned();
     let p1 = a.trans - ua * ha;
@@ -17,11 +30,12 @@ pub(crate) fn segment_segment(a: &Se3, ha: Real, b: &Se3, hb: Real) -> CoreDista
     let (s, t) = closest_parameters(&p1, &d1, &p2, &d2);
     let c1 = p1 + d1 * s;
     let c2 = p2 + d2 * t;
-    CoreDistance {
+    let c = CoreDistance {
         dist: (c2 - c1).norm(),
         pa: c1,
         pb: c2,
-    }
+    };
+    (c, s, t)
 }
 
 /// Parameters `(s, t)` in `[0, 1]²` of the closest points of `p1 + s d1` and `p2 + t d2`.

@@ -72,12 +72,15 @@ fn intersecting(p: (Vec3, Vec3)) -> CoreDistance {
 }
 
 /// GJK distance between core `a` at `pa` and core `b` at `pb` (0 when they intersect).
+/// Once the support-plane lower bound exceeds `stop_above` (m), that lower bound is
+/// returned instead (pass `inf` for the distance).
 pub(crate) fn gjk_distance(
     a: &Core,
     pa: &Se3,
     b: &Core,
     pb: &Se3,
     warm: &mut WarmStart,
+    stop_above: Real,
 ) -> CoreDistance {
     let mut simplex = VoronoiSimplex::new();
     // The CSO point supporting `-c` (c = the last closest CSO point) is the closest one
@@ -106,6 +109,15 @@ pub(crate) fn gjk_distance(
         }
         let c = cso(a, pa, b, pb, &dir);
         let min_bound = -dir.dot(&c.point.coords);
+        if min_bound > stop_above * SCALE {
+            let (pa, pb) = result(&simplex, false);
+            warm.dir = pb - pa;
+            return CoreDistance {
+                dist: min_bound / SCALE,
+                pa,
+                pb,
+            };
+        }
         if max_bound - min_bound <= SCALE * GJK_TOLERANCE + 1e-12 * max_bound {
             return separated(result(&simplex, false), warm);
         }

@@ -8,8 +8,9 @@
 //! GJK search direction from the previous sample. Ties go to the lower obstacle index,
 //! as in the plain loop.
 
-use super::distance::{distance_unchecked, ConvexShape, Core, WarmStart};
+use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
 use super::distance_ball_cuboid::point_cuboid;
+use super::distance_capsule_capsule::segment_segment_with_parameters;
 use super::obstacles::Obstacle;
 use super::{
     CollisionScratch, CollisionWorld, ObjectShape, SampleField, SelfCollisionFilter,
@@ -236,15 +237,62 @@ fn all_poses(w: &CollisionWorld, model: &Model, data: &Data, poses: &mut [Se3]) 
     true
 }
 
+/// True for pairs whose distance has a closed form (or the cylinder–box route): worth
+/// computing for a tighter bound even when their bounding spheres are apart.
+#[inline]
+fn closed_form_pair(a: &Core, b: &Core) -> bool {
+    !matches!(
+        (a, b),
+        (Core::Hull { .. }, _)
+            | (_, Core::Hull { .. })
+            | (Core::Cuboid { .. }, Core::Cuboid { .. })
+            | (Core::Segment { .. } | Core::Cylinder { .. }, Core::Cylinder { .. })
+            | (Core::Cylinder { .. }, Core::Segment { .. })
+    )
+}
+
+/// Whether `a` at `pa` and `b` at `pb` (bounding spheres `spheres` apart) touch or
+/// overlap, and a lower bound on their distance. Cylinder pairs go by their axes:
+/// each cylinder lies inside the capsule on its axis, so capsules apart mean cylinders
+/// apart; with the axes' closest points inside both segments, the joining line is
+/// perpendicular to both and its points within the radii lie on both lateral surfaces,
+/// so the cylinders are exactly as far apart as the capsules.
+#[inline]
+fn narrow(
+    a: &ConvexShape,
+    pa: &Se3,
+    b: &ConvexShape,
+    pb: &Se3,
+    spheres: Real,
+    warm: &mut WarmStart,
+) -> (bool, Real) {
+    if let (Core::Cylinder { radius: ra, half: ha }, Core::Cylinder { radius: rb, half: hb }) =
+        (&a.core, &b.core)
+    {
+        let (c, s, t) = segment_segment_with_parameters(pa, *ha, pb, *hb);
+        let capsules = c.dist - ra - rb - a.radius - b.radius;
+        if capsules > CONTACT_TOLERANCE {
+            return (false, capsules.max(spheres));
+        }
+        let inside = |u: Real| u > 0.0 && u < 1.0;
+        if inside(s) && inside(t) {
+            return (true, capsules);
+        }
+    } else if spheres > CONTACT_TOLERANCE && !closed_form_pair(&a.core, &b.core) {
+        return (false, spheres);
+    }
+    // An overlap test: GJK may stop once the pair is proven apart.
+    let d = separation_unchecked(a, pa, b, pb, warm, CONTACT_TOLERANCE);
+    (d.penetrating, (d.distance - CARRY_MARGIN).max(spheres))
+}
+
 /// True when `a` at `pa` and `b` at `pb` touch or overlap (bounding spheres first).
 #[inline]
 fn overlapping(a: &ConvexShape, pa: &Se3, b: &ConvexShape, pb: &Se3) -> bool {
     let ca = pa.act_point(&a.bound_center);
     let cb = pb.act_point(&b.bound_center);
-    if (cb - ca).norm() - a.bound_radius - b.bound_radius > super::CONTACT_TOLERANCE {
-        return false;
-    }
-    distance_unchecked(a, pa, b, pb, &mut WarmStart::cold()).penetrating
+    let spheres = (cb - ca).norm() - a.bound_radius - b.bound_radius;
+    spheres <= CONTACT_TOLERANCE && narrow(a, pa, b, pb, spheres, &mut WarmStart::cold()).0
 }
 
 pub(crate) fn self_collision_filter(
@@ -264,6 +312,40 @@ pub(crate) fn self_collision_filter(
     SelfCollisionFilter { allowed }
 }
 
+/// The world centre of body `j`'s bounding sphere for this query, computed once.
+#[inline]
+fn center_of(w: &CollisionWorld, model: &Model, data: &Data, s: &mut CollisionScratch, j: usize) -> Vec3 {
+    if !s.centered[j] {
+        let b = &w.bodies[j];
+        let frame = b.body.map_or(&model.base, |i| &data.omi[i]);
+        s.centers[j] = frame.act_point(&b.center);
+        s.centered[j] = true;
+    }
+    s.centers[j]
+}
+
+/// The world placement of body `j` for this query, computed once.
+#[inline]
+fn pose_of(w: &CollisionWorld, model: &Model, data: &Data, s: &mut CollisionScratch, j: usize) -> Se3 {
+    if !s.posed[j] {
+        s.poses[j] = if j < w.num_moving {
+            w.bodies[j].pose(model, &data.omi)
+        } else {
+            w.fixed_poses[j - w.num_moving]
+        };
+        s.posed[j] = true;
+    }
+    s.poses[j]
+}
+
+/// The pairs of rigid groups whose bounding spheres are apart are skipped whole; in the
+/// others, body pairs are tested in order and the smallest overlapping one is kept.
+///
+/// Temporal coherence: each group's cumulative centre travel and turn are kept, which
+/// bound how far any point of each of its bodies has moved (`travel`). Every group pair
+/// and body pair stores the lower bound on its distance it last had plus the travel of
+/// its two members then. Less their travel now, that is still a lower bound; while it is
+/// above the contact tolerance the pair is skipped at the cost of a few operations.
 pub(crate) fn self_collision(
     w: &CollisionWorld,
     model: &Model,
@@ -271,16 +353,154 @@ pub(crate) fn self_collision(
     scratch: &mut CollisionScratch,
     filter: &SelfCollisionFilter,
 ) -> Option<(usize, usize)> {
-    let poses = &mut scratch.poses;
-    if !all_poses(w, model, data, poses) {
+    if !data.omi.iter().all(Se3::is_finite) {
         return None;
     }
-    w.self_pairs.iter().enumerate().find_map(|(i, &(a, b))| {
-        if filter.allowed.get(i).copied().unwrap_or(false) {
-            return None;
+    let s = &mut scratch.self_state;
+    let fresh = !s.placed;
+    for (g, group) in w.groups.iter().enumerate() {
+        let frame = group.body.map_or(&model.base, |b| &data.omi[b]);
+        let c = frame.act_point(&group.center);
+        if fresh {
+            s.moved[g] = [0.0; 2];
+            s.step[g] = [0.0; 2];
+        } else {
+            // ‖R − R'‖₂ = 2 sin(θ/2) ≤ θ is the Frobenius norm over √2 for rotations.
+            let turn = (frame.rot - s.rots[g]).norm() * std::f64::consts::FRAC_1_SQRT_2;
+            s.step[g] = [(c - s.centers[g]).norm() + CARRY_MARGIN, turn * (1.0 + 1e-12)];
+            s.moved[g][0] += s.step[g][0];
+            s.moved[g][1] += s.step[g][1];
         }
-        overlapping(&w.bodies[a].shape, &poses[a], &w.bodies[b].shape, &poses[b]).then_some((a, b))
-    })
+        s.centers[g] = c;
+        s.rots[g] = frame.rot;
+    }
+    if fresh {
+        s.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
+        s.group_bound.iter_mut().for_each(|b| *b = Real::NEG_INFINITY);
+        s.pair_bound.iter_mut().for_each(|b| *b = Real::NEG_INFINITY);
+        s.placed = true;
+    }
+    scratch.posed.iter_mut().for_each(|p| *p = false);
+    scratch.centered.iter_mut().for_each(|p| *p = false);
+    // A point at distance ℓ from its group's centre has travelled at most
+    // `moved[0] + ℓ · moved[1]` (cumulative centre travel and turn).
+    let travel = |m: &[Real; 2], lever: Real| m[0] + lever * m[1];
+    let mut first: Option<(usize, usize)> = None;
+    for (gp, (ga, gb, range)) in w.group_pairs.iter().enumerate() {
+        let s = &mut scratch.self_state;
+        let (ma, mb) = (s.moved[*ga], s.moved[*gb]);
+        let (sa, sb) = (s.step[*ga], s.step[*gb]);
+        let (ra, rb) = (w.groups[*ga].radius, w.groups[*gb].radius);
+        let groups_travel = travel(&ma, ra) + travel(&mb, rb);
+        if s.group_bound[gp] - groups_travel > CONTACT_TOLERANCE {
+            continue;
+        }
+        let gap = (s.centers[*gb] - s.centers[*ga]).norm() - ra - rb;
+        s.group_bound[gp] = gap + groups_travel;
+        if gap > CONTACT_TOLERANCE {
+            continue;
+        }
+        for (a, other, run) in &w.self_runs[range.clone()] {
+            if first.is_some_and(|f| f.0 <= *a) {
+                break; // sorted within the group pair
+            }
+            // The run's first body against the other group's sphere.
+            let ca = center_of(w, model, data, scratch, *a);
+            let s = &scratch.self_state;
+            let gap = (s.centers[*other] - ca).norm()
+                - w.bodies[*a].shape.bound_radius
+                - w.groups[*other].radius;
+            if gap > CONTACT_TOLERANCE {
+                continue;
+            }
+            run_pairs(w, model, data, scratch, filter, run.clone(), &mut first, (ma, mb), (sa, sb), *ga);
+        }
+    }
+    first
+}
+
+/// The body pairs `range` of one run, in order: the first overlapping one into `first`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn run_pairs(
+    w: &CollisionWorld,
+    model: &Model,
+    data: &Data,
+    scratch: &mut CollisionScratch,
+    filter: &SelfCollisionFilter,
+    range: std::ops::Range<usize>,
+    first: &mut Option<(usize, usize)>,
+    (ma, mb): ([Real; 2], [Real; 2]),
+    (sa, sb): ([Real; 2], [Real; 2]),
+    ga: usize,
+) {
+    let travel = |m: &[Real; 2], lever: Real| m[0] + lever * m[1];
+    {
+        for i in range {
+            let pair = w.self_pairs[i];
+            if first.is_some_and(|f| pair >= f) {
+                break; // sorted within the range
+            }
+            let (x, y) = pair;
+            // Bodies are ordered within a pair; their groups may not be.
+            let (lx, ly) = (w.levers[x], w.levers[y]);
+            let (gx, gy) = if w.group_of[x] == ga { (ma, mb) } else { (mb, ma) };
+            let pair_travel = travel(&gx, lx) + travel(&gy, ly);
+            if filter.allowed.get(i).copied().unwrap_or(false)
+                || scratch.self_state.pair_bound[i] - pair_travel > CONTACT_TOLERANCE
+            {
+                continue;
+            }
+            let (bx, by) = (&w.bodies[x].shape, &w.bodies[y].shape);
+            let cx = center_of(w, model, data, scratch, x);
+            let cy = center_of(w, model, data, scratch, y);
+            let spheres = (cy - cx).norm() - bx.bound_radius - by.bound_radius;
+            // Bodies this much apart stay apart for several more samples at this speed:
+            // their bounding spheres bound them well enough.
+            let (px_step, py_step) = if w.group_of[x] == ga { (sa, sb) } else { (sb, sa) };
+            let speed = travel(&px_step, lx) + travel(&py_step, ly);
+            if spheres > CONTACT_TOLERANCE + 8.0 * speed {
+                scratch.self_state.pair_bound[i] = spheres + pair_travel;
+                continue;
+            }
+            let px = pose_of(w, model, data, scratch, x);
+            let py = pose_of(w, model, data, scratch, y);
+            let warm = &mut scratch.self_state.warm[i];
+            let (hit, lower) = narrow(bx, &px, by, &py, spheres, warm);
+            scratch.self_state.pair_bound[i] = lower + pair_travel;
+            if hit {
+                *first = Some(pair);
+            }
+        }
+    }
+}
+
+pub(crate) fn self_collision_reference(
+    w: &CollisionWorld,
+    model: &Model,
+    data: &Data,
+    filter: &SelfCollisionFilter,
+) -> Option<(usize, usize)> {
+    let mut poses = vec![Se3::identity(); w.bodies.len()];
+    if !all_poses(w, model, data, &mut poses) {
+        return None;
+    }
+    w.self_pairs
+        .iter()
+        .enumerate()
+        .filter(|&(i, &(a, b))| {
+            !filter.allowed.get(i).copied().unwrap_or(false)
+                && distance_unchecked(
+                    &w.bodies[a].shape,
+                    &poses[a],
+                    &w.bodies[b].shape,
+                    &poses[b],
+                    &mut WarmStart::cold(),
+                )
+                .penetrating
+        })
+        .map(|(_, &p)| p)
+        .min()
 }
 
 pub(crate) fn object_overlap(
@@ -294,13 +514,24 @@ pub(crate) fn object_overlap(
     if !data.omi.iter().all(Se3::is_finite) || !pose.is_finite() {
         return None;
     }
+    let object_center = pose.act_point(&shape.shape.bound_center);
     (0..w.num_moving).find(|&j| {
-        !w.hand[j]
-            && overlapping(
-                &w.bodies[j].shape,
-                &w.bodies[j].pose(model, &data.omi),
+        let body = &w.bodies[j];
+        if w.hand[j] {
+            return false;
+        }
+        let Some(mb) = body.body else { return false };
+        let c = data.omi[mb].act_point(&body.center);
+        let spheres = (object_center - c).norm() - body.shape.bound_radius - shape.shape.bound_radius;
+        spheres <= CONTACT_TOLERANCE
+            && narrow(
+                &body.shape,
+                &body.pose(model, &data.omi),
                 &shape.shape,
                 pose,
+                spheres,
+                &mut WarmStart::cold(),
             )
+            .0
     })
 }

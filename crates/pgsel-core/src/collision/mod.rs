@@ -29,7 +29,7 @@ pub mod distance_cylinder_cuboid;
 mod distance_segment_cuboid;
 mod distance_support_map_cuboid;
 mod distance_support_map_support_map;
-mod field;
+pub mod field;
 mod mesh;
 mod obstacles;
 
@@ -135,8 +135,29 @@ pub struct CollisionWorld {
     /// World placements of the base-fixed bodies.
     fixed_poses: Vec<Se3>,
     /// Self-collision candidate pairs `(a, b)`, `a < b`: bodies of model bodies that are
-    /// not the same nor parent and child, minus `allowed_self_contacts`.
+    /// not the same nor parent and child, minus `allowed_self_contacts`; ordered by
+    /// their pair of rigid groups.
     self_pairs: Vec<(usize, usize)>,
+    /// Rigid groups (the bodies of one model body, or of the base) in bounding spheres.
+    groups: Vec<Group>,
+    /// Per body: its group, and the farthest any point of its core is from the group's
+    /// centre (the lever arm of the group's turn).
+    group_of: Vec<usize>,
+    levers: Vec<Real>,
+    /// Per pair of groups with candidate pairs: the groups and the range of `self_runs`
+    /// between them.
+    group_pairs: Vec<(usize, usize, std::ops::Range<usize>)>,
+    /// Runs of `self_pairs` with the same first body: that body, the other group, the
+    /// range.
+    self_runs: Vec<(usize, usize, std::ops::Range<usize>)>,
+}
+
+/// The bodies of one model body (`None`: the base) inside a sphere of that frame.
+#[derive(Debug, Clone)]
+struct Group {
+    body: Option<usize>,
+    center: Vec3,
+    radius: Real,
 }
 
 /// Per-thread scratch: GJK warm starts per (body, obstacle) pair and pose buffers. Make
@@ -152,14 +173,41 @@ pub struct CollisionScratch {
     prev_center: Vec<Vec3>,
     prev_rot: Vec<Mat3>,
     poses: Vec<Se3>,
+    /// Per body: whether `poses` holds its placement for the current query.
+    posed: Vec<bool>,
+    /// Per body: its bounding-sphere centre, valid where `centered`.
+    centers: Vec<Vec3>,
+    centered: Vec<bool>,
+    self_state: SelfState,
+}
+
+/// The self-collision check's state carried between queries (see `field::self_collision`).
+#[derive(Debug, Clone)]
+struct SelfState {
+    /// Whether the rest holds a previous query.
+    placed: bool,
+    /// Per rigid group: its last world centre and rotation; its cumulative centre travel
+    /// and turn (rad), and those of the last query alone.
+    centers: Vec<Vec3>,
+    rots: Vec<Mat3>,
+    moved: Vec<[Real; 2]>,
+    step: Vec<[Real; 2]>,
+    /// Per group pair and per candidate body pair: a lower bound on the distance plus
+    /// the two groups' travel when it was computed.
+    group_bound: Vec<Real>,
+    pair_bound: Vec<Real>,
+    /// Per candidate body pair: its warm start.
+    warm: Vec<WarmStart>,
 }
 
 impl CollisionScratch {
-    /// Forget the warm starts and the carried bounds (the next query is a cold one;
-    /// results do not change beyond [`GJK_TOLERANCE`]).
+    /// Forget the warm starts and the carried bounds of the field and of the
+    /// self-collision check (the next query is a cold one; results do not change beyond
+    /// [`GJK_TOLERANCE`]).
     pub fn reset(&mut self) {
         self.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
         self.placed.iter_mut().for_each(|p| *p = false);
+        self.self_state.placed = false;
     }
 }
 
@@ -187,6 +235,38 @@ impl SampleField {
             contact: None,
         }
     }
+}
+
+/// The rigid groups of `bodies` (in order of first appearance) and each body's group.
+fn rigid_groups(bodies: &[bodies::Body]) -> (Vec<Group>, Vec<usize>) {
+    let mut groups: Vec<Group> = Vec::new();
+    let mut group_of = Vec::with_capacity(bodies.len());
+    let mut members: Vec<Vec<usize>> = Vec::new();
+    for (j, b) in bodies.iter().enumerate() {
+        let g = match groups.iter().position(|g| g.body == b.body) {
+            Some(g) => g,
+            None => {
+                groups.push(Group {
+                    body: b.body,
+                    center: Vec3::zeros(),
+                    radius: 0.0,
+                });
+                members.push(Vec::new());
+                groups.len() - 1
+            }
+        };
+        members[g].push(j);
+        group_of.push(g);
+    }
+    for (g, m) in groups.iter_mut().zip(&members) {
+        let n = m.len() as Real;
+        g.center = m.iter().fold(Vec3::zeros(), |a, &j| a + bodies[j].center) / n;
+        g.radius = m
+            .iter()
+            .map(|&j| (bodies[j].center - g.center).norm() + bodies[j].shape.bound_radius)
+            .fold(0.0, Real::max);
+    }
+    (groups, group_of)
 }
 
 fn unknown(what: String, message: String) -> crate::Error {
@@ -284,6 +364,33 @@ impl CollisionWorld {
                 self_pairs.push((a, b));
             }
         }
+        let (groups, group_of) = rigid_groups(&bodies);
+        let levers = bodies
+            .iter()
+            .zip(&group_of)
+            .map(|(b, &g)| {
+                (b.center - groups[g].center).norm() + b.shape.bound_radius - b.shape.radius
+            })
+            .collect();
+        let key = |&(a, b): &(usize, usize)| (group_of[a].min(group_of[b]), group_of[a].max(group_of[b]));
+        self_pairs.sort_by_key(|p| (key(p), *p));
+        // Runs of pairs sharing their first body, within runs of pairs sharing groups.
+        let mut self_runs: Vec<(usize, usize, std::ops::Range<usize>)> = Vec::new();
+        let mut group_pairs: Vec<(usize, usize, std::ops::Range<usize>)> = Vec::new();
+        for (i, p) in self_pairs.iter().enumerate() {
+            let (ga, gb) = key(p);
+            let other = if group_of[p.0] == ga { gb } else { ga };
+            let new_group_pair = !matches!(group_pairs.last(), Some((a, b, _)) if (*a, *b) == (ga, gb));
+            match self_runs.last_mut() {
+                Some((a, _, r)) if !new_group_pair && *a == p.0 => r.end = i + 1,
+                _ => self_runs.push((p.0, other, i..i + 1)),
+            }
+            let run = self_runs.len() - 1;
+            match group_pairs.last_mut() {
+                Some((_, _, r)) if !new_group_pair => r.end = run + 1,
+                _ => group_pairs.push((ga, gb, run..run + 1)),
+            }
+        }
 
         let tcp_body = model.frames[model.tcp_frame].body;
         let tcp_link = model.links.iter().position(|l| l.frame == model.tcp_frame);
@@ -311,6 +418,11 @@ impl CollisionWorld {
             hand,
             fixed_poses,
             self_pairs,
+            levers,
+            groups,
+            group_of,
+            group_pairs,
+            self_runs,
         })
     }
 
@@ -323,6 +435,19 @@ impl CollisionWorld {
             prev_center: vec![Vec3::zeros(); self.num_moving],
             prev_rot: vec![Mat3::zeros(); self.num_moving],
             poses: vec![Se3::identity(); self.bodies.len()],
+            posed: vec![false; self.bodies.len()],
+            centers: vec![Vec3::zeros(); self.bodies.len()],
+            centered: vec![false; self.bodies.len()],
+            self_state: SelfState {
+                placed: false,
+                centers: vec![Vec3::zeros(); self.groups.len()],
+                rots: vec![Mat3::zeros(); self.groups.len()],
+                moved: vec![[0.0; 2]; self.groups.len()],
+                step: vec![[0.0; 2]; self.groups.len()],
+                group_bound: vec![Real::NEG_INFINITY; self.group_pairs.len()],
+                pair_bound: vec![Real::NEG_INFINITY; self.self_pairs.len()],
+                warm: vec![WarmStart::cold(); self.self_pairs.len()],
+            },
         }
     }
 
@@ -453,9 +578,10 @@ impl CollisionWorld {
         field::self_collision_filter(self, model, data_at_seed)
     }
 
-    /// First overlapping pair `(a, b)`, `a < b`, of bodies (moving or fixed) of model
-    /// bodies that are not the same nor parent and child, not allowed by `filter` nor
-    /// by `allowed_self_contacts`. Non-finite placements give `None`.
+    /// The first (lexicographically smallest) overlapping pair `(a, b)`, `a < b`, of
+    /// bodies (moving or fixed) of model bodies that are not the same nor parent and
+    /// child, not allowed by `filter` nor by `allowed_self_contacts`. Non-finite
+    /// placements give `None`.
     pub fn self_collision(
         &self,
         model: &Model,
@@ -464,6 +590,17 @@ impl CollisionWorld {
         filter: &SelfCollisionFilter,
     ) -> Option<(usize, usize)> {
         field::self_collision(self, model, data, scratch, filter)
+    }
+
+    /// [`CollisionWorld::self_collision`] computed the plain way, as a reference: every
+    /// candidate pair, cold GJK, no bounding volumes nor closed forms.
+    pub fn self_collision_reference(
+        &self,
+        model: &Model,
+        data: &Data,
+        filter: &SelfCollisionFilter,
+    ) -> Option<(usize, usize)> {
+        field::self_collision_reference(self, model, data, filter)
     }
 
     /// First arm body (hand exempt) overlapping the held object `shape` at world pose
