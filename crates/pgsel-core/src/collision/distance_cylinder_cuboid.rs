@@ -28,6 +28,8 @@ use crate::spatial::Se3;
 const PROJECTION_STEPS: usize = 3;
 /// Root-finding steps along a box edge (superlinear: a dozen reach round-off).
 const EDGE_STEPS: usize = 40;
+/// Warm secant steps along a box edge before the bracketed search.
+const SECANT_STEPS: usize = 6;
 /// Along an edge, the pair is checked for its certificate once the gap vector's
 /// component along the edge is below this (m; the check costs about one step).
 const SLOPE_CHECK: Real = 1e-7;
@@ -213,8 +215,8 @@ fn free_axis(half_box: &Vec3, y: &Vec3) -> Option<usize> {
 /// is convex and so is `h²`, with the exact derivative `2 (e − P(e))_k` (`P` the
 /// projection onto the cylinder), whose root is bracketed and found by the Illinois
 /// variant of regula falsi,
-/// stopping as soon as the pair is certified. `warm`: bracket it around a secant
-/// prediction from `y` (the last sample's root) rather than between the edge's ends.
+/// stopping as soon as the pair is certified. `warm`: first try secant steps from `y`
+/// (the last sample's root), which end in two or three when the pair moved little.
 fn along_edge<F>(
     cyl: &LocalCylinder,
     half_box: &Vec3,
@@ -238,10 +240,8 @@ where
         certify(&x, &e).map(|c| (c, e))
     };
     let h = half_box[k];
-    let (mut lo, mut f_lo, mut hi, mut f_hi);
     if warm {
-        // From the last root: a secant step predicts the new one, then a bracket is
-        // grown around the prediction until the slope changes sign.
+        // From the last root: secant steps (superlinear), each candidate certified.
         let s0 = y[k];
         let (f0, x0, e0) = at(s0);
         if f0.abs() <= SLOPE_CHECK {
@@ -251,51 +251,33 @@ where
         }
         let eps = 1e-7 * h.max(1e-3);
         let s1 = if s0 + eps <= h { s0 + eps } else { s0 - eps };
-        let (f1, _, _) = at(s1);
-        let secant = if f1 != f0 {
-            s0 - f0 * (s1 - s0) / (f1 - f0)
-        } else {
-            s0
-        };
-        let guess = if secant.is_finite() {
-            secant.clamp(-h, h)
-        } else {
-            s0
-        };
-        let mut step = (guess - s0).abs() * 0.05 + eps;
-        let (mut a, mut b) = ((guess - step).max(-h), (guess + step).min(h));
-        let (mut fa, mut fb) = (at(a).0, at(b).0);
-        loop {
-            if fa == 0.0 || (fa > 0.0 && a == -h) {
-                return end(a);
-            }
-            if fb == 0.0 || (fb < 0.0 && b == h) {
-                return end(b);
-            }
-            if fa < 0.0 && fb > 0.0 {
+        let (mut a, mut b) = ((s0, f0), (s1, at(s1).0));
+        for _ in 0..SECANT_STEPS {
+            if b.1 == a.1 {
                 break;
             }
-            step *= 8.0;
-            if fa > 0.0 {
-                (b, fb) = (a, fa);
-                a = (a - step).max(-h);
-                fa = at(a).0;
-            } else {
-                (a, fa) = (b, fb);
-                b = (b + step).min(h);
-                fb = at(b).0;
+            let s = (b.0 - b.1 * (b.0 - a.0) / (b.1 - a.1)).clamp(-h, h);
+            if !s.is_finite() {
+                break;
             }
+            let (f, x, e) = at(s);
+            let at_end = (s == -h && f >= 0.0) || (s == h && f <= 0.0);
+            if f.abs() <= SLOPE_CHECK || at_end {
+                if let Some(c) = certify(&x, &e) {
+                    return Some((c, e));
+                }
+            }
+            (a, b) = (b, (s, f));
         }
-        (lo, f_lo, hi, f_hi) = (a, fa, b, fb);
-    } else {
-        (lo, f_lo) = (-h, at(-h).0);
-        if f_lo >= 0.0 {
-            return end(lo);
-        }
-        (hi, f_hi) = (h, at(h).0);
-        if f_hi <= 0.0 {
-            return end(hi);
-        }
+    }
+    // Bracketed between the edge's ends.
+    let (mut lo, mut f_lo) = (-h, at(-h).0);
+    if f_lo >= 0.0 {
+        return end(lo);
+    }
+    let (mut hi, mut f_hi) = (h, at(h).0);
+    if f_hi <= 0.0 {
+        return end(hi);
     }
     let mut side = 0;
     for _ in 0..EDGE_STEPS {
