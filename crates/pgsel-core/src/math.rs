@@ -95,18 +95,29 @@ pub fn all_finite<'a, I: IntoIterator<Item = &'a Real>>(it: I) -> bool {
 /// through its general argument reduction, which costs about twice as much here, where
 /// every joint of every sample pays for it.
 #[inline]
-#[allow(clippy::excessive_precision)] // the constants as fdlibm publishes them
 pub fn sincos(x: Real) -> (Real, Real) {
-    if x.is_nan() || x.abs() >= 1.0e5 {
-        return libm::sincos(x);
+    // One comparison that NaN fails too.
+    if x.abs() < 1.0e5 {
+        sincos_reduced(x)
+    } else {
+        libm::sincos(x)
     }
+}
+
+/// [`sincos`] for `|x| < 1e5`.
+#[inline(always)]
+#[allow(clippy::excessive_precision)] // the constants as fdlibm publishes them
+fn sincos_reduced(x: Real) -> (Real, Real) {
     const FRAC_2_PI: Real = std::f64::consts::FRAC_2_PI;
     // pi/2 = P1 + P2 + P3: P1, P2 have 33 significant bits, so k * P1, k * P2 are exact.
     const P1: Real = 1.570_796_326_734_125_614_17e+00;
     const P2: Real = 6.077_100_506_303_965_976_6e-11;
     const P3: Real = 2.022_266_248_795_950_631_54e-21;
     const ROUND: Real = 6_755_399_441_055_744.0; // 1.5 * 2^52: round to nearest
-    let kf = (x * FRAC_2_PI + ROUND) - ROUND;
+                                                 // t's low mantissa bits hold k = round(x 2/π) in two's complement, so the quadrant
+                                                 // is read off its bits (no saturating float-to-int conversion).
+    let t = x * FRAC_2_PI + ROUND;
+    let kf = t - ROUND;
     let r = ((x - kf * P1) - kf * P2) - kf * P3;
     let z = r * r;
     // fdlibm __kernel_sin / __kernel_cos coefficients.
@@ -122,24 +133,31 @@ pub fn sincos(x: Real) -> (Real, Real) {
     const C4: Real = -2.755_731_435_139_066_330_35e-07;
     const C5: Real = 2.087_572_321_298_174_827_90e-09;
     const C6: Real = -1.135_964_755_778_819_482_65e-11;
-    let sp = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-    let sin_r = r + r * z * (S1 + z * sp);
-    let cp = C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))));
+    let tail = horner_pair(
+        z,
+        [(S6, C6), (S5, C5), (S4, C4), (S3, C3), (S2, C2), (S1, C1)],
+        [r * z, z * z],
+    );
+    let sin_r = r + tail[0];
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    let cos_r = w + (((1.0 - w) - hz) + z * z * cp);
-    // The quadrant, branch-free (random joint angles would mispredict a match): odd
-    // quadrants swap sine and cosine; sine is negative in quadrants 2, 3 and cosine in
-    // 1, 2, applied by flipping the sign bit.
-    let quadrant = kf as i64 as u64;
-    let swap = (quadrant & 1).wrapping_neg();
-    let (sb, cb) = (sin_r.to_bits(), cos_r.to_bits());
-    let sin_bits = (sb & !swap) | (cb & swap);
-    let cos_bits = (cb & !swap) | (sb & swap);
-    (
-        Real::from_bits(sin_bits ^ ((quadrant & 2) << 62)),
-        Real::from_bits(cos_bits ^ ((quadrant.wrapping_add(1) & 2) << 62)),
-    )
+    let cos_r = w + (((1.0 - w) - hz) + tail[1]);
+    // The quadrant k mod 4, branch-free (random joint angles would mispredict a match):
+    // sin x and cos x are entries k and k + 1 of (sin r, cos r, -sin r, -cos r).
+    let k = (t.to_bits() & 3) as usize;
+    let v = [sin_r, cos_r, -sin_r, -cos_r];
+    (v[k], v[(k + 1) & 3])
+}
+
+/// Two polynomials in the same `z` by Horner's rule, highest coefficient first, each
+/// result times its `scale`: `[scale[0] p_0(z), scale[1] p_1(z)]`.
+#[inline(always)]
+fn horner_pair<const N: usize>(z: Real, coeffs: [(Real, Real); N], scale: [Real; 2]) -> [Real; 2] {
+    let mut p = [coeffs[0].0, coeffs[0].1];
+    for &(a, b) in &coeffs[1..] {
+        p = [p[0] * z + a, p[1] * z + b];
+    }
+    [scale[0] * p[0], scale[1] * p[1]]
 }
 
 #[cfg(test)]
