@@ -1,8 +1,10 @@
 use crate::error::Result;
-use crate::math::{DMat, Real};
-use crate::model::{Data, Model};
+use crate::math::{cross, DMat, Real, Vec3};
+use crate::model::{Data, FastJoint, Model};
+use crate::spatial::{Force, OriginInertia};
 
-use super::kinematics::fk_axes_unchecked;
+use super::kinematics::{fk_axes_unchecked, AxisRot};
+use super::perm::{with_z_perm, SignedPerm};
 use super::{check_len, check_payload, world_inertias, Payload};
 
 /// Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (both triangles),
@@ -22,12 +24,24 @@ pub fn crba<'d>(
     Ok(&data.m)
 }
 
+/// CRBA into `data.m` (inputs checked by the caller). Chains whose joints are all
+/// revolute about `±z` with signed-permutation placements (after snapping, most arms)
+/// take [`crba_z_chain`]; any other joint sends the whole call to [`crba_world`].
 pub(crate) fn crba_unchecked(
     model: &Model,
     data: &mut Data,
     q: &[Real],
     payload: Option<&Payload>,
 ) {
+    if !crba_z_chain(model, data, q, payload) {
+        crba_world(model, data, q, payload);
+    }
+}
+
+/// The general CRBA, in the world frame: forward kinematics with the joint axes, every
+/// body inertia rotated to the world, composite inertias as a plain sum down the chain
+/// and `M_ij = S_j · (Ic_i S_i)`.
+pub(crate) fn crba_world(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) {
     fk_axes_unchecked(model, data, q);
     world_inertias(model, data, payload);
     let n = model.nq();
@@ -45,6 +59,164 @@ pub(crate) fn crba_unchecked(
             m[j * n + i] = mij;
         }
     }
+}
+
+/// A spatial inertia about a frame's origin with its rotational part stored as the six
+/// entries of a symmetric matrix.
+#[derive(Clone, Copy, Debug)]
+struct SymInertia {
+    mass: Real,
+    /// First moment `m c`.
+    h: Vec3,
+    /// Rotational inertia about the origin: `[xx, yy, zz, xy, xz, yz]`.
+    i: [Real; 6],
+}
+
+impl SymInertia {
+    #[inline(always)]
+    fn of(o: &OriginInertia) -> Self {
+        let m = &o.i_o;
+        Self {
+            mass: o.mass,
+            h: o.h,
+            i: [
+                m[(0, 0)],
+                m[(1, 1)],
+                m[(2, 2)],
+                m[(0, 1)],
+                m[(0, 2)],
+                m[(1, 2)],
+            ],
+        }
+    }
+
+    #[inline(always)]
+    fn add(&self, o: &SymInertia) -> Self {
+        Self {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            i: std::array::from_fn(|k| self.i[k] + o.i[k]),
+        }
+    }
+
+    /// `Ic S` for `S` the unit angular motion about `+z`: the momentum `(-h_y, h_x, 0)`
+    /// and the third column of the rotational inertia.
+    #[inline(always)]
+    fn apply_z(&self) -> Force {
+        Force {
+            lin: Vec3::new(-self.h.y, self.h.x, 0.0),
+            ang: Vec3::new(self.i[4], self.i[5], self.i[2]),
+        }
+    }
+
+    /// The body expressed in the parent frame of joint `(p, t)` turned by `r`: rotated
+    /// about `z` (double-angle form), permuted by `p`, then moved to the parent origin
+    /// with the parallel-axis rule written in `h` (no division by the mass).
+    #[inline(always)]
+    fn in_parent<P: SignedPerm>(&self, p: P, r: AxisRot, t: &Vec3) -> Self {
+        let [xx, yy, zz, xy, xz, yz] = self.i;
+        let (c, s) = (r.c, r.s);
+        let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+        let avg = 0.5 * (xx + yy);
+        let dif = 0.5 * (xx - yy);
+        let e = c2 * dif - s2 * xy;
+        let rotated = [
+            [avg + e, s2 * dif + c2 * xy, c * xz - s * yz],
+            [s2 * dif + c2 * xy, avg - e, s * xz + c * yz],
+            [c * xz - s * yz, s * xz + c * yz, zz],
+        ];
+        // P I Pᵀ: entry (row a, row b) is sign a · sign b · I[a][b].
+        let mut q = [[0.0; 3]; 3];
+        for a in 0..3 {
+            for b in 0..3 {
+                q[p.row(a)][p.row(b)] = p.sign(a) * p.sign(b) * rotated[a][b];
+            }
+        }
+        let h = p.mul_vec(&rot_z(r, &self.h));
+        // I + 2 (t·g) 1 - (g tᵀ + t gᵀ) with g = h + m t / 2.
+        let g = h + t * (0.5 * self.mass);
+        let d = 2.0 * t.dot(&g);
+        Self {
+            mass: self.mass,
+            h: h + t * self.mass,
+            i: [
+                q[0][0] + d - 2.0 * g.x * t.x,
+                q[1][1] + d - 2.0 * g.y * t.y,
+                q[2][2] + d - 2.0 * g.z * t.z,
+                q[0][1] - (g.x * t.y + g.y * t.x),
+                q[0][2] - (g.x * t.z + g.z * t.x),
+                q[1][2] - (g.y * t.z + g.z * t.y),
+            ],
+        }
+    }
+}
+
+/// `Rz v` for the rotation `r` about `z`.
+#[inline(always)]
+fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
+    Vec3::new(r.c * v.x - r.s * v.y, r.s * v.x + r.c * v.y, v.z)
+}
+
+/// A force of the child body of joint `(p, t)` turned by `r`, in its parent's frame.
+#[inline(always)]
+fn force_to_parent<P: SignedPerm>(p: P, r: AxisRot, t: &Vec3, f: &Force) -> Force {
+    let lin = p.mul_vec(&rot_z(r, &f.lin));
+    Force {
+        lin,
+        ang: p.mul_vec(&rot_z(r, &f.ang)) + cross(t, &lin),
+    }
+}
+
+/// Featherstone's CRBA in body frames for chains of revolute joints about `±z` with
+/// signed-permutation placements: every joint's motion axis is its body's `z`, so
+/// `Ic S` is one column of the composite inertia and `S · F` one entry of the force,
+/// and each step to the parent body is a rotation about `z`, a permutation (free when
+/// known at compile time) and a shift. The composite inertia and all the forces
+/// `F_i = Ic_i S_i` of the bodies beyond are carried down the chain together, one joint
+/// at a time. Returns false, leaving `data.m` partly written, when a joint is of
+/// another kind.
+fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) -> bool {
+    let n = model.nq();
+    let joints = &model.joints;
+    if n == 0 || joints[0].fast == FastJoint::General {
+        return n == 0;
+    }
+    let body = |k: usize| {
+        let mut b = SymInertia::of(&model.inertias_origin[k]);
+        if let Some(p) = payload.filter(|p| p.body == Some(k)) {
+            b = b.add(&SymInertia::of(&p.inertia_origin));
+        }
+        b
+    };
+    let m = data.m.as_mut_slice();
+    let f = &mut data.f[..n];
+    let mut ic = body(n - 1);
+    for k in (0..n).rev() {
+        let jk = &joints[k];
+        // Body k's own column: F_k = Ic_k S_k, M_kk = S_k · F_k.
+        f[k] = ic.apply_z() * jk.axis_sign;
+        m[k * n + k] = ic.i[2];
+        if k == 0 {
+            break;
+        }
+        let r = AxisRot::new(jk, q[k]);
+        let t = &jk.placement.trans;
+        let sign_parent = joints[k - 1].axis_sign;
+        let ok = with_z_perm!(jk, p => {
+            for (i, fi) in f.iter_mut().enumerate().skip(k) {
+                *fi = force_to_parent(p, r, t, fi);
+                let mij = fi.ang.z * sign_parent;
+                m[i * n + k - 1] = mij;
+                m[(k - 1) * n + i] = mij;
+            }
+            ic = body(k - 1).add(&ic.in_parent(p, r, t));
+            true
+        }, _ => false);
+        if !ok || joints[k - 1].fast == FastJoint::General {
+            return false;
+        }
+    }
+    true
 }
 
 /// In-place Cholesky `m = L Lᵀ` into the lower triangle of `l`; false when `m` is not
@@ -81,5 +253,46 @@ pub(crate) fn forward_substitute(l: &DMat, b: &mut [Real]) {
             s -= l[(i, k)] * b[k];
         }
         b[i] = s / l[(i, i)];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Mat3;
+    use crate::spatial::Se3;
+
+    /// The body-frame fast path against the general world-frame CRBA, with and without
+    /// a payload, on random configurations of the Panda.
+    #[test]
+    fn z_chain_matches_the_world_frame_crba() {
+        let model = Model::panda();
+        assert!(model.joints.iter().all(|j| j.fast != FastJoint::General));
+        let payload = Payload::new(
+            &model,
+            model.tcp_frame,
+            0.8,
+            &Se3::from_xyz_rpy([0.01, -0.02, 0.05], [0.1, 0.2, 0.3]),
+            &Mat3::from_diagonal(&Vec3::new(2e-3, 3e-3, 1e-3)),
+        )
+        .expect("payload");
+        let mut data = Data::new(&model);
+        let mut x: Real = 0.3;
+        for case in 0..200 {
+            let q: Vec<Real> = model
+                .joints
+                .iter()
+                .map(|j| {
+                    x = (x * 7.31 + 0.17).fract();
+                    j.lower + x * (j.upper - j.lower)
+                })
+                .collect();
+            let pl = (case % 2 == 1).then_some(&payload);
+            assert!(crba_z_chain(&model, &mut data, &q, pl));
+            let fast = data.m.clone();
+            crba_world(&model, &mut data, &q, pl);
+            let err = (&fast - &data.m).abs().max();
+            assert!(err <= 1e-13 * data.m.abs().max(), "case {case}: {err:e}");
+        }
     }
 }

@@ -3,7 +3,7 @@ use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, Model};
 
 use super::crba::{cholesky, crba_unchecked, forward_substitute};
-use super::kinematics::frame_placement;
+use super::kinematics::{fk_axes_unchecked, frame_placement};
 use super::{check_len, check_payload, Payload};
 
 /// Effective mass at a point fixed in `frame` (`point` in its coordinates) along the
@@ -132,6 +132,8 @@ fn prepare(
         name: format!("#{frame}"),
     })?;
     crba_unchecked(model, data, q, payload);
+    // The CRBA works in body frames; the point Jacobian needs the world placements.
+    fk_axes_unchecked(model, data, q);
     if !cholesky(&data.m, &mut data.chol) {
         return Err(Error::NotPositiveDefinite {
             what: "mass matrix",

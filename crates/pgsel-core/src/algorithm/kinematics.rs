@@ -4,6 +4,7 @@ use crate::model::{AxisKind, Data, Joint, JointKind, Model};
 use crate::spatial::{Motion, Se3};
 
 use super::check_len;
+use super::perm::{with_z_perm, SignedPerm};
 
 /// The rotation of a joint about its own axis, `R_axis(q)`, as the sine and cosine of
 /// the signed angle (axis-aligned kinds) and applied without forming a matrix.
@@ -58,15 +59,42 @@ pub fn joint_transform(j: &Joint, q: Real) -> Se3 {
 /// `parent * joint_transform(j, q)` without forming the joint transform.
 #[inline(always)]
 pub(crate) fn child_placement(parent: &Se3, j: &Joint, q: Real) -> Se3 {
-    let p = &j.placement;
-    let a = j.placement_rot.right_mul(&p.rot, &parent.rot);
-    // DH-style origins are mostly zeros: skip their columns.
+    with_z_perm!(j, p => child_placement_z(parent, j, p, AxisRot::new(j, q)), _ => {
+        child_placement_general(parent, j, q)
+    })
+}
+
+/// The translation part of [`child_placement`]: `parent.trans + parent.rot * t` with
+/// the zero entries of the joint origin `t` skipped (DH-style origins are mostly zeros).
+#[inline(always)]
+fn child_origin(parent: &Se3, j: &Joint) -> Vec3 {
     let mut trans = parent.trans;
     for k in 0..3 {
         if j.placement_trans_nonzero[k] {
-            trans += parent.rot.column(k) * p.trans[k];
+            trans += parent.rot.column(k) * j.placement.trans[k];
         }
     }
+    trans
+}
+
+/// [`child_placement`] for a revolute joint about `±z` with the signed-permutation
+/// placement rotation `p`: `R P Rz` is two columns of `R` mixed by the rotation and one
+/// copied.
+#[inline(always)]
+fn child_placement_z<P: SignedPerm>(parent: &Se3, j: &Joint, p: P, r: AxisRot) -> Se3 {
+    let m = &parent.rot;
+    let a = p.right_mul_col(m, 0);
+    let b = p.right_mul_col(m, 1);
+    Se3 {
+        rot: Mat3::from_columns(&[a * r.c + b * r.s, b * r.c - a * r.s, p.right_mul_col(m, 2)]),
+        trans: child_origin(parent, j),
+    }
+}
+
+fn child_placement_general(parent: &Se3, j: &Joint, q: Real) -> Se3 {
+    let p = &j.placement;
+    let a = j.placement_rot.right_mul(&p.rot, &parent.rot);
+    let trans = child_origin(parent, j);
     if let JointKind::Prismatic = j.kind {
         return Se3 {
             rot: a,

@@ -8,6 +8,7 @@ mod crba;
 mod effective_mass;
 mod kinematics;
 mod payload;
+pub(crate) mod perm;
 mod rnea;
 
 pub use crba::crba;

@@ -9,7 +9,8 @@ use std::path::{Component, Path, PathBuf};
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Real, Vec3};
 use crate::model::{
-    AxisKind, Frame, Geometry, Joint, JointKind, Link, LockedJoint, Model, RotKind, Shape,
+    AxisKind, FastJoint, Frame, Geometry, Joint, JointKind, Link, LockedJoint, Model, RotKind,
+    Shape,
 };
 use crate::spatial::{Inertia, Se3};
 
@@ -726,7 +727,7 @@ fn build(text: &str, origin: &str, dir: Option<PathBuf>, options: &ModelOptions)
             let (axis_kind, axis_sign) = classify_axis(&axes[ji]);
             let (rot, placement_rot) = RotKind::classify(&before.rot);
             let before = Se3::new(rot, before.trans);
-            joints.push(Joint {
+            let mut joint = Joint {
                 name: j.name.clone(),
                 kind,
                 axis: axes[ji],
@@ -744,7 +745,10 @@ fn build(text: &str, origin: &str, dir: Option<PathBuf>, options: &ModelOptions)
                 velocity_limit: lim.velocity,
                 effort_limit: lim.effort,
                 child_link: l,
-            });
+                fast: FastJoint::General,
+            };
+            joint.fast = FastJoint::of(&joint);
+            joints.push(joint);
             body_of[l] = Some(joints.len() - 1);
             place_in_body[l] = Se3::identity();
         } else {

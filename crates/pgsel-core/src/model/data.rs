@@ -12,8 +12,9 @@ pub struct Data {
     /// World placement of each frame, `oMf` (filled by [`crate::algorithm::update_frame_placements`]).
     pub omf: Vec<Se3>,
     /// World spatial axis of each joint, taken at the world origin (Pinocchio's `J` in
-    /// the `WORLD` convention), filled by [`crate::algorithm::compute_joint_jacobians`]
-    /// and by the dynamics.
+    /// the `WORLD` convention), filled by [`crate::algorithm::compute_joint_jacobians`],
+    /// [`crate::algorithm::gravity`] and [`crate::algorithm::effective_mass`] (the CRBA
+    /// and RNEA work in body frames and leave it alone).
     pub s: Vec<Motion>,
     /// 6×n world joint Jacobian: the columns of `s` (`[linear; angular]` at the world
     /// origin).

@@ -139,6 +139,17 @@ impl std::ops::Add for Force {
     }
 }
 
+impl std::ops::Mul<f64> for Force {
+    type Output = Force;
+    #[inline]
+    fn mul(self, s: f64) -> Force {
+        Force {
+            lin: self.lin * s,
+            ang: self.ang * s,
+        }
+    }
+}
+
 impl std::ops::AddAssign for Force {
     #[inline]
     fn add_assign(&mut self, o: Force) {
