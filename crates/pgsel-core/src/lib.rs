@@ -14,6 +14,7 @@ pub mod ik;
 pub mod io;
 pub mod math;
 pub mod model;
+mod simd;
 pub mod spatial;
 
 pub use error::{Error, Result};

@@ -98,66 +98,91 @@ pub fn all_finite<'a, I: IntoIterator<Item = &'a Real>>(it: I) -> bool {
 pub fn sincos(x: Real) -> (Real, Real) {
     // One comparison that NaN fails too.
     if x.abs() < 1.0e5 {
-        sincos_reduced(x)
+        let (t, s, c) = sincos_kernel(x);
+        quadrant(t, s, c)
     } else {
         libm::sincos(x)
     }
 }
 
-/// [`sincos`] for `|x| < 1e5`.
+/// [`sincos`] of two angles at once, the pair sharing SSE2 registers on x86_64:
+/// bit-identical to two calls.
+#[inline(always)]
+pub(crate) fn sincos2(a: Real, b: Real) -> [(Real, Real); 2] {
+    if a.abs() < 1.0e5 && b.abs() < 1.0e5 {
+        let (t, s, c) = sincos_kernel(crate::simd::F64x2::new(a, b));
+        [
+            quadrant(t.lo(), s.lo(), c.lo()),
+            quadrant(t.hi(), s.hi(), c.hi()),
+        ]
+    } else {
+        [sincos(a), sincos(b)]
+    }
+}
+
+/// The kernel of [`sincos`] for `|x| < 1e5`, lane-wise: `(t, sin r, cos r)` with `r` the
+/// reduced argument and `t` holding the quadrant (see [`quadrant`]).
 #[inline(always)]
 #[allow(clippy::excessive_precision)] // the constants as fdlibm publishes them
-fn sincos_reduced(x: Real) -> (Real, Real) {
-    const FRAC_2_PI: Real = std::f64::consts::FRAC_2_PI;
+fn sincos_kernel<L: crate::simd::Lanes>(x: L) -> (L, L, L) {
+    let k = L::splat;
     // pi/2 = P1 + P2 + P3: P1, P2 have 33 significant bits, so k * P1, k * P2 are exact.
     const P1: Real = 1.570_796_326_734_125_614_17e+00;
     const P2: Real = 6.077_100_506_303_965_976_6e-11;
     const P3: Real = 2.022_266_248_795_950_631_54e-21;
     const ROUND: Real = 6_755_399_441_055_744.0; // 1.5 * 2^52: round to nearest
-                                                 // t's low mantissa bits hold k = round(x 2/π) in two's complement, so the quadrant
-                                                 // is read off its bits (no saturating float-to-int conversion).
-    let t = x * FRAC_2_PI + ROUND;
-    let kf = t - ROUND;
-    let r = ((x - kf * P1) - kf * P2) - kf * P3;
+    let t = x * k(std::f64::consts::FRAC_2_PI) + k(ROUND);
+    let kf = t - k(ROUND);
+    let r = ((x - kf * k(P1)) - kf * k(P2)) - kf * k(P3);
     let z = r * r;
-    // fdlibm __kernel_sin / __kernel_cos coefficients.
-    const S1: Real = -1.666_666_666_666_663_243_48e-01;
-    const S2: Real = 8.333_333_333_322_489_461_24e-03;
-    const S3: Real = -1.984_126_982_985_794_931_34e-04;
-    const S4: Real = 2.755_731_370_707_006_767_89e-06;
-    const S5: Real = -2.505_076_025_340_686_341_95e-08;
-    const S6: Real = 1.589_690_995_211_550_102_21e-10;
-    const C1: Real = 4.166_666_666_666_660_190_37e-02;
-    const C2: Real = -1.388_888_888_887_410_957_49e-03;
-    const C3: Real = 2.480_158_728_947_672_941_78e-05;
-    const C4: Real = -2.755_731_435_139_066_330_35e-07;
-    const C5: Real = 2.087_572_321_298_174_827_90e-09;
-    const C6: Real = -1.135_964_755_778_819_482_65e-11;
-    let tail = horner_pair(
-        z,
-        [(S6, C6), (S5, C5), (S4, C4), (S3, C3), (S2, C2), (S1, C1)],
-        [r * z, z * z],
-    );
-    let sin_r = r + tail[0];
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    let cos_r = w + (((1.0 - w) - hz) + tail[1]);
-    // The quadrant k mod 4, branch-free (random joint angles would mispredict a match):
-    // sin x and cos x are entries k and k + 1 of (sin r, cos r, -sin r, -cos r).
+    // fdlibm __kernel_sin / __kernel_cos coefficients, highest first.
+    const SC: [(Real, Real); 6] = [
+        (
+            1.589_690_995_211_550_102_21e-10,
+            -1.135_964_755_778_819_482_65e-11,
+        ),
+        (
+            -2.505_076_025_340_686_341_95e-08,
+            2.087_572_321_298_174_827_90e-09,
+        ),
+        (
+            2.755_731_370_707_006_767_89e-06,
+            -2.755_731_435_139_066_330_35e-07,
+        ),
+        (
+            -1.984_126_982_985_794_931_34e-04,
+            2.480_158_728_947_672_941_78e-05,
+        ),
+        (
+            8.333_333_333_322_489_461_24e-03,
+            -1.388_888_888_887_410_957_49e-03,
+        ),
+        (
+            -1.666_666_666_666_663_243_48e-01,
+            4.166_666_666_666_660_190_37e-02,
+        ),
+    ];
+    let (mut ps, mut pc) = (k(SC[0].0), k(SC[0].1));
+    for &(s, c) in &SC[1..] {
+        ps = ps * z + k(s);
+        pc = pc * z + k(c);
+    }
+    let sin_r = r + (r * z) * ps;
+    let hz = k(0.5) * z;
+    let w = k(1.0) - hz;
+    let cos_r = w + (((k(1.0) - w) - hz) + (z * z) * pc);
+    (t, sin_r, cos_r)
+}
+
+/// `(sin x, cos x)` from the kernel's `(t, sin r, cos r)`. `t = x 2/π + 1.5·2^52` holds
+/// `k = round(x 2/π)` in the low bits of its mantissa (two's complement), and `sin x`,
+/// `cos x` are entries `k` and `k + 1` (mod 4) of `(sin r, cos r, -sin r, -cos r)`:
+/// branch-free, as random joint angles would mispredict a match.
+#[inline(always)]
+fn quadrant(t: Real, sin_r: Real, cos_r: Real) -> (Real, Real) {
     let k = (t.to_bits() & 3) as usize;
     let v = [sin_r, cos_r, -sin_r, -cos_r];
     (v[k], v[(k + 1) & 3])
-}
-
-/// Two polynomials in the same `z` by Horner's rule, highest coefficient first, each
-/// result times its `scale`: `[scale[0] p_0(z), scale[1] p_1(z)]`.
-#[inline(always)]
-fn horner_pair<const N: usize>(z: Real, coeffs: [(Real, Real); N], scale: [Real; 2]) -> [Real; 2] {
-    let mut p = [coeffs[0].0, coeffs[0].1];
-    for &(a, b) in &coeffs[1..] {
-        p = [p[0] * z + a, p[1] * z + b];
-    }
-    [scale[0] * p[0], scale[1] * p[1]]
 }
 
 #[cfg(test)]
@@ -184,6 +209,11 @@ mod tests {
             }
         }
         assert!(worst <= 2.3e-16, "worst {worst:e}");
+        for (a, b) in [(0.3, -2.9), (1e-9, 7.5), (-1e6, 0.2), (Real::NAN, 1.0)] {
+            let [p, q] = sincos2(a, b);
+            let bits = |(s, c): (Real, Real)| (s.to_bits(), c.to_bits());
+            assert_eq!((bits(p), bits(q)), (bits(sincos(a)), bits(sincos(b))));
+        }
         for x in [Real::NAN, Real::INFINITY, 1e300] {
             let (s, c) = sincos(x);
             let (s0, c0) = libm::sincos(x);

@@ -1,11 +1,12 @@
 use crate::error::Result;
-use crate::math::{cross, DMat, Real, Vec3};
-use crate::model::{Data, FastJoint, Model};
+use crate::math::{DMat, Real, Vec3};
+use crate::model::{Data, FastJoint, Joint, Model};
 use crate::spatial::{Force, OriginInertia};
 
-use super::kinematics::{fk_axes_unchecked, AxisRot};
+use super::kinematics::{axis_rots, fk_axes_unchecked, AxisRot};
 use super::perm::{with_z_perm, SignedPerm};
 use super::{check_len, check_payload, world_inertias, Payload};
+use crate::simd::F64x2;
 
 /// Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (both triangles),
 /// payload included, in `data.m`.
@@ -109,11 +110,12 @@ impl SymInertia {
         }
     }
 
-    /// The body expressed in the parent frame of joint `(p, t)` turned by `r`: rotated
+    /// The body expressed in the parent frame of joint `j` (placement rotation `p`)
+    /// turned by `r`: rotated
     /// about `z` (double-angle form), permuted by `p`, then moved to the parent origin
     /// with the parallel-axis rule written in `h` (no division by the mass).
     #[inline(always)]
-    fn in_parent<P: SignedPerm>(&self, p: P, r: AxisRot, t: &Vec3) -> Self {
+    fn in_parent<P: SignedPerm>(&self, p: P, r: AxisRot, j: &Joint) -> Self {
         let [xx, yy, zz, xy, xz, yz] = self.i;
         let (c, s) = (r.c, r.s);
         let (c2, s2) = (c * c - s * s, 2.0 * c * s);
@@ -132,21 +134,30 @@ impl SymInertia {
                 q[p.row(a)][p.row(b)] = p.sign(a) * p.sign(b) * rotated[a][b];
             }
         }
-        let h = p.mul_vec(&rot_z(r, &self.h));
-        // I + 2 (t·g) 1 - (g tᵀ + t gᵀ) with g = h + m t / 2.
-        let g = h + t * (0.5 * self.mass);
-        let d = 2.0 * t.dot(&g);
+        let mut h = p.mul_vec(&rot_z(r, &self.h));
+        let mut i = [q[0][0], q[1][1], q[2][2], q[0][1], q[0][2], q[1][2]];
+        // Moved to the parent origin one non-zero entry of the joint origin `t` at a
+        // time (translations compose), each a parallel-axis shift along one axis `a`
+        // by `τ`, written in `h` (no division by the mass): the diagonal entries but
+        // `a`'s grow by `2 τ h_a + m τ²`, the off-diagonal ones of row `a` lose
+        // `τ h_b`, and `h_a` grows by `m τ`.
+        const OTHERS: [(usize, usize, usize, usize); 3] =
+            [(1, 2, 3, 4), (0, 2, 3, 5), (0, 1, 4, 5)];
+        for (a, &(b, c, ab, ac)) in OTHERS.iter().enumerate() {
+            if j.placement_trans_nonzero[a] {
+                let tau = j.placement.trans[a];
+                let d = tau * (2.0 * h[a] + self.mass * tau);
+                i[b] += d;
+                i[c] += d;
+                i[ab] -= tau * h[b];
+                i[ac] -= tau * h[c];
+                h[a] += self.mass * tau;
+            }
+        }
         Self {
             mass: self.mass,
-            h: h + t * self.mass,
-            i: [
-                q[0][0] + d - 2.0 * g.x * t.x,
-                q[1][1] + d - 2.0 * g.y * t.y,
-                q[2][2] + d - 2.0 * g.z * t.z,
-                q[0][1] - (g.x * t.y + g.y * t.x),
-                q[0][2] - (g.x * t.z + g.z * t.x),
-                q[1][2] - (g.y * t.z + g.z * t.y),
-            ],
+            h,
+            i,
         }
     }
 }
@@ -157,23 +168,47 @@ fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
     Vec3::new(r.c * v.x - r.s * v.y, r.s * v.x + r.c * v.y, v.z)
 }
 
-/// A force of the child body of joint `(p, t)` turned by `r`, in its parent's frame.
+/// The forces `F = (f, n)` of two chains side by side, `[f_x, f_y, f_z, n_x, n_y, n_z]`,
+/// each entry holding the two chains in its lanes.
+pub(crate) type ForcePair = [F64x2; 6];
+
+/// A [`ForcePair`] of the child body of joint `j` (placement rotation `p`, turned by
+/// `(c, s)`), in its parent's frame: `f ← P Rz f`, `n ← P Rz n + t × f`, the zero
+/// entries of the joint origin `t` skipped (DH-style origins have one or two).
 #[inline(always)]
-fn force_to_parent<P: SignedPerm>(p: P, r: AxisRot, t: &Vec3, f: &Force) -> Force {
-    let lin = p.mul_vec(&rot_z(r, &f.lin));
-    Force {
-        lin,
-        ang: p.mul_vec(&rot_z(r, &f.ang)) + cross(t, &lin),
+fn forces_to_parent<P: SignedPerm>(
+    p: P,
+    (c, s): (F64x2, F64x2),
+    j: &Joint,
+    v: &ForcePair,
+) -> ForcePair {
+    let f = p.permute([v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]]);
+    let mut n = p.permute([v[3] * c - v[4] * s, v[3] * s + v[4] * c, v[5]]);
+    let t = &j.placement.trans;
+    let nz = &j.placement_trans_nonzero;
+    if nz[0] {
+        n[1] = n[1] - f[2] * t.x;
+        n[2] = n[2] + f[1] * t.x;
     }
+    if nz[1] {
+        n[0] = n[0] + f[2] * t.y;
+        n[2] = n[2] - f[0] * t.y;
+    }
+    if nz[2] {
+        n[0] = n[0] - f[1] * t.z;
+        n[1] = n[1] + f[0] * t.z;
+    }
+    [f[0], f[1], f[2], n[0], n[1], n[2]]
 }
 
 /// Featherstone's CRBA in body frames for chains of revolute joints about `±z` with
 /// signed-permutation placements: every joint's motion axis is its body's `z`, so
-/// `Ic S` is one column of the composite inertia and `S · F` one entry of the force,
-/// and each step to the parent body is a rotation about `z`, a permutation (free when
-/// known at compile time) and a shift. The composite inertia and all the forces
-/// `F_i = Ic_i S_i` of the bodies beyond are carried down the chain together, one joint
-/// at a time. Returns false, leaving `data.m` partly written, when a joint is of
+/// `F_i = Ic_i S_i` is one column of the composite inertia and `S_k · F` one entry of
+/// the force, and each step to the parent body is a rotation about `z`, a permutation
+/// (free when known at compile time) and a shift. Walking from the tip, each joint `k`
+/// moves the composite inertia and the forces of all the bodies beyond to its parent
+/// together, two chains per SSE2 register (chain `i` in pair `(n-1-i)/2`, lane
+/// `(n-1-i)%2`). Returns false, leaving `data.m` partly written, when a joint is of
 /// another kind.
 fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) -> bool {
     let n = model.nq();
@@ -188,31 +223,51 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
         }
         b
     };
+    axis_rots(joints, q, &mut data.axis_rot);
+    let rot = &data.axis_rot[..n];
+    let pairs = &mut data.force_pairs[..n.div_ceil(2)];
     let m = data.m.as_mut_slice();
-    let f = &mut data.f[..n];
     let mut ic = body(n - 1);
     for k in (0..n).rev() {
         let jk = &joints[k];
-        // Body k's own column: F_k = Ic_k S_k, M_kk = S_k · F_k.
-        f[k] = ic.apply_z() * jk.axis_sign;
+        // Chain k starts: F_k = Ic_k S_k in body k, M_kk = S_k · F_k.
+        let f = ic.apply_z() * jk.axis_sign;
+        let fk = [f.lin.x, f.lin.y, f.lin.z, f.ang.x, f.ang.y, f.ang.z];
+        let (pk, lane) = ((n - 1 - k) / 2, (n - 1 - k) % 2);
+        let pair = &mut pairs[pk];
+        if lane == 0 {
+            *pair = fk.map(|x| F64x2::new(x, 0.0));
+        } else {
+            for (e, &x) in pair.iter_mut().zip(&fk) {
+                *e = F64x2::new(e.lo(), x);
+            }
+        }
         m[k * n + k] = ic.i[2];
         if k == 0 {
             break;
         }
-        let r = AxisRot::new(jk, q[k]);
-        let t = &jk.placement.trans;
-        let sign_parent = joints[k - 1].axis_sign;
+        let r = rot[k];
+        let cs = (F64x2::splat(r.c), F64x2::splat(r.s));
+        let sign = joints[k - 1].axis_sign;
         let ok = with_z_perm!(jk, p => {
-            for (i, fi) in f.iter_mut().enumerate().skip(k) {
-                *fi = force_to_parent(p, r, t, fi);
-                let mij = fi.ang.z * sign_parent;
-                m[i * n + k - 1] = mij;
-                m[(k - 1) * n + i] = mij;
+            for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
+                *v = forces_to_parent(p, cs, jk, v);
+                // M_{k-1, i} = S_{k-1} · F_i for the chains of this pair (the second
+                // lane of the last pair is not a chain yet when k is its first).
+                let i = n - 1 - 2 * pi;
+                let mki = v[5].lo() * sign;
+                m[i * n + k - 1] = mki;
+                m[(k - 1) * n + i] = mki;
+                if i > k {
+                    let mki = v[5].hi() * sign;
+                    m[(i - 1) * n + k - 1] = mki;
+                    m[(k - 1) * n + i - 1] = mki;
+                }
             }
-            ic = body(k - 1).add(&ic.in_parent(p, r, t));
+            ic = body(k - 1).add(&ic.in_parent(p, r, jk));
             true
         }, _ => false);
-        if !ok || joints[k - 1].fast == FastJoint::General {
+        if !ok {
             return false;
         }
     }
@@ -263,11 +318,16 @@ mod tests {
     use crate::spatial::Se3;
 
     /// The body-frame fast path against the general world-frame CRBA, with and without
-    /// a payload, on random configurations of the Panda.
-    #[test]
-    fn z_chain_matches_the_world_frame_crba() {
-        let model = Model::panda();
+    /// a payload, on random configurations of the Panda, with its placements
+    /// specialised at compile time and (`runtime`) as run-time permutations.
+    fn z_chain_matches_the_world_frame_crba(runtime: bool) {
+        let mut model = Model::panda();
         assert!(model.joints.iter().all(|j| j.fast != FastJoint::General));
+        if runtime {
+            for j in &mut model.joints {
+                j.fast = FastJoint::RzPermutation;
+            }
+        }
         let payload = Payload::new(
             &model,
             model.tcp_frame,
@@ -294,5 +354,15 @@ mod tests {
             let err = (&fast - &data.m).abs().max();
             assert!(err <= 1e-13 * data.m.abs().max(), "case {case}: {err:e}");
         }
+    }
+
+    #[test]
+    fn z_chain_matches_the_world_frame_crba_fixed_permutations() {
+        z_chain_matches_the_world_frame_crba(false);
+    }
+
+    #[test]
+    fn z_chain_matches_the_world_frame_crba_runtime_permutations() {
+        z_chain_matches_the_world_frame_crba(true);
     }
 }

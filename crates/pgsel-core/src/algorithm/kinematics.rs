@@ -40,6 +40,28 @@ impl AxisRot {
     }
 }
 
+/// Every joint's [`AxisRot`] at `q` into `out`, two joints at a time.
+#[inline(always)]
+pub(crate) fn axis_rots(joints: &[Joint], q: &[Real], out: &mut [AxisRot]) {
+    let mut pairs = joints.chunks_exact(2).zip(q.chunks_exact(2));
+    let mut outs = out.chunks_exact_mut(2);
+    for ((j, q), o) in (&mut pairs).zip(&mut outs) {
+        let sc = crate::math::sincos2(j[0].axis_sign * q[0], j[1].axis_sign * q[1]);
+        o[0] = AxisRot {
+            s: sc[0].0,
+            c: sc[0].1,
+        };
+        o[1] = AxisRot {
+            s: sc[1].0,
+            c: sc[1].1,
+        };
+    }
+    let n = joints.len().min(q.len()).min(out.len());
+    if n % 2 == 1 {
+        out[n - 1] = AxisRot::new(&joints[n - 1], q[n - 1]);
+    }
+}
+
 /// `parent_M_child(q)`: the joint's fixed placement followed by its motion.
 #[inline]
 pub fn joint_transform(j: &Joint, q: Real) -> Se3 {
@@ -54,14 +76,6 @@ pub fn joint_transform(j: &Joint, q: Real) -> Se3 {
         rot: AxisRot::new(j, q).right_mul(j, &p.rot),
         trans: p.trans,
     }
-}
-
-/// `parent * joint_transform(j, q)` without forming the joint transform.
-#[inline(always)]
-pub(crate) fn child_placement(parent: &Se3, j: &Joint, q: Real) -> Se3 {
-    with_z_perm!(j, p => child_placement_z(parent, j, p, AxisRot::new(j, q)), _ => {
-        child_placement_general(parent, j, q)
-    })
 }
 
 /// The translation part of [`child_placement`]: `parent.trans + parent.rot * t` with
@@ -91,7 +105,7 @@ fn child_placement_z<P: SignedPerm>(parent: &Se3, j: &Joint, p: P, r: AxisRot) -
     }
 }
 
-fn child_placement_general(parent: &Se3, j: &Joint, q: Real) -> Se3 {
+fn child_placement_general(parent: &Se3, j: &Joint, q: Real, r: AxisRot) -> Se3 {
     let p = &j.placement;
     let a = j.placement_rot.right_mul(&p.rot, &parent.rot);
     let trans = child_origin(parent, j);
@@ -102,7 +116,7 @@ fn child_placement_general(parent: &Se3, j: &Joint, q: Real) -> Se3 {
         };
     }
     Se3 {
-        rot: AxisRot::new(j, q).right_mul(j, &a),
+        rot: r.right_mul(j, &a),
         trans,
     }
 }
@@ -127,21 +141,27 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[Real]) -> Result<
     Ok(())
 }
 
+/// `data.omi`: each body's placement `parent * joint_transform(j, q)` composed without
+/// forming the joint transform, written in place (the parent read back from `omi`).
 #[inline]
 pub(crate) fn fk_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
-    let mut parent = model.base;
-    for ((j, o), &qi) in model.joints.iter().zip(data.omi.iter_mut()).zip(q) {
-        *o = child_placement(&parent, j, qi);
-        parent = *o;
+    axis_rots(&model.joints, q, &mut data.axis_rot);
+    let omi = &mut data.omi[..model.nq()];
+    for (i, ((j, &qi), &r)) in model.joints.iter().zip(q).zip(&data.axis_rot).enumerate() {
+        let (done, rest) = omi.split_at_mut(i);
+        let parent = done.last().unwrap_or(&model.base);
+        let o = &mut rest[0];
+        with_z_perm!(j, p => *o = child_placement_z(parent, j, p, r), _ => {
+            *o = child_placement_general(parent, j, qi, r)
+        });
     }
 }
 
 /// Forward kinematics plus the world spatial axis of every joint (at the world origin).
 #[inline]
 pub(crate) fn fk_axes_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
-    let mut parent = model.base;
-    for (i, j) in model.joints.iter().enumerate() {
-        let o = child_placement(&parent, j, q[i]);
+    fk_unchecked(model, data, q);
+    for ((j, o), s) in model.joints.iter().zip(&data.omi).zip(&mut data.s) {
         // The world axis is a column of the rotation for axis-aligned joints.
         let a = match j.axis_kind {
             AxisKind::X => o.rot.column(0) * j.axis_sign,
@@ -149,13 +169,11 @@ pub(crate) fn fk_axes_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
             AxisKind::Z => o.rot.column(2) * j.axis_sign,
             AxisKind::General => o.rot * j.axis,
         };
-        data.s[i] = if j.is_revolute() {
+        *s = if j.is_revolute() {
             Motion::new(o.trans.cross(&a), a)
         } else {
             Motion::new(a, Vec3::zeros())
         };
-        data.omi[i] = o;
-        parent = o;
     }
 }
 
@@ -240,4 +258,54 @@ pub fn point_jacobian(
 /// As [`point_jacobian`].
 pub fn frame_jacobian(model: &Model, data: &Data, frame: usize, out: &mut Jacobian) -> Result<()> {
     point_jacobian(model, data, frame, &Vec3::zeros(), out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::FastJoint;
+
+    /// The specialised placements (compile-time and run-time permutations) against the
+    /// general path, on the Panda.
+    #[test]
+    fn fast_paths_match_the_general_forward_kinematics() {
+        let model = Model::panda();
+        let with = |fast: Option<FastJoint>| {
+            let mut m = model.clone();
+            if let Some(f) = fast {
+                for j in &mut m.joints {
+                    j.fast = f;
+                }
+            }
+            m
+        };
+        let models = [
+            with(None),
+            with(Some(FastJoint::RzPermutation)),
+            with(Some(FastJoint::General)),
+        ];
+        let mut data = Data::new(&model);
+        let mut x: Real = 0.7;
+        for _ in 0..100 {
+            let q: Vec<Real> = (0..model.nq())
+                .map(|_| {
+                    x = (x * 7.31 + 0.29).fract();
+                    6.0 * x - 3.0
+                })
+                .collect();
+            let omi: Vec<Vec<Se3>> = models
+                .iter()
+                .map(|m| {
+                    forward_kinematics(m, &mut data, &q).expect("fk");
+                    data.omi.clone()
+                })
+                .collect();
+            for o in &omi[..2] {
+                for (a, b) in o.iter().zip(&omi[2]) {
+                    let err = (a.rot - b.rot).abs().max() + (a.trans - b.trans).abs().max();
+                    assert!(err < 1e-14, "{err:e}");
+                }
+            }
+        }
+    }
 }

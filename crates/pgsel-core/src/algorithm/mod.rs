@@ -12,7 +12,9 @@ pub(crate) mod perm;
 mod rnea;
 
 pub use crba::crba;
+pub(crate) use crba::ForcePair;
 pub use effective_mass::{effective_mass, translational_inertia_inverse};
+pub(crate) use kinematics::AxisRot;
 pub use kinematics::{
     compute_joint_jacobians, forward_kinematics, frame_jacobian, frame_placement, joint_transform,
     point_jacobian, update_frame_placements,

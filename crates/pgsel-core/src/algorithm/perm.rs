@@ -17,9 +17,15 @@ pub(crate) trait SignedPerm: Copy {
     /// `P v`.
     #[inline(always)]
     fn mul_vec(self, v: &Vec3) -> Vec3 {
-        let mut o = Vec3::zeros();
+        Vec3::from(self.permute([v.x, v.y, v.z]))
+    }
+
+    /// `P v` for a vector of anything that scales: plain numbers or lanes of them.
+    #[inline(always)]
+    fn permute<T: Copy + std::ops::Mul<Real, Output = T>>(self, v: [T; 3]) -> [T; 3] {
+        let mut o = v;
         for k in 0..3 {
-            o[self.row(k)] = self.sign(k) * v[k];
+            o[self.row(k)] = v[k] * self.sign(k);
         }
         o
     }

@@ -31,6 +31,10 @@ pub struct Data {
     pub m: DMat,
     /// Cholesky factor scratch.
     pub(crate) chol: DMat,
+    /// Each joint's rotation about its axis (CRBA scratch).
+    pub(crate) axis_rot: Vec<crate::algorithm::AxisRot>,
+    /// Forces of the CRBA's chains, two per entry (CRBA scratch).
+    pub(crate) force_pairs: Vec<crate::algorithm::ForcePair>,
     /// n-vector scratch.
     pub(crate) tmp_n: DVec,
     /// 3×n / 6×n scratch for point Jacobians.
@@ -54,6 +58,8 @@ impl Data {
             m: DMat::zeros(n, n),
             chol: DMat::zeros(n, n),
             tmp_n: DVec::zeros(n),
+            force_pairs: vec![[crate::simd::F64x2::splat(0.0); 6]; n.div_ceil(2)],
+            axis_rot: vec![crate::algorithm::AxisRot { s: 0.0, c: 1.0 }; n],
             jtmp: Jacobian::zeros(n),
         }
     }
