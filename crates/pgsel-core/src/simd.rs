@@ -140,7 +140,11 @@ impl std::ops::Mul<f64> for F64x2 {
 /// Arithmetic shared by `f64` and [`F64x2`], so that one generic kernel serves one value
 /// or a pair.
 pub(crate) trait Lanes:
-    Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self>
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Mul<f64, Output = Self>
 {
     /// Every lane `x`.
     fn splat(x: f64) -> Self;

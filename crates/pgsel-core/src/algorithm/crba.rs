@@ -4,7 +4,7 @@ use crate::model::{Data, FastJoint, Joint, Model};
 use crate::spatial::{Force, OriginInertia};
 
 use super::kinematics::{axis_rots, fk_axes_unchecked, AxisRot};
-use super::perm::{with_z_perm, SignedPerm};
+use super::perm::{force_to_parent, with_z_perm, SignedPerm};
 use super::{check_len, check_payload, world_inertias, Payload};
 use crate::simd::F64x2;
 
@@ -172,35 +172,6 @@ fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
 /// each entry holding the two chains in its lanes.
 pub(crate) type ForcePair = [F64x2; 6];
 
-/// A [`ForcePair`] of the child body of joint `j` (placement rotation `p`, turned by
-/// `(c, s)`), in its parent's frame: `f ← P Rz f`, `n ← P Rz n + t × f`, the zero
-/// entries of the joint origin `t` skipped (DH-style origins have one or two).
-#[inline(always)]
-fn forces_to_parent<P: SignedPerm>(
-    p: P,
-    (c, s): (F64x2, F64x2),
-    j: &Joint,
-    v: &ForcePair,
-) -> ForcePair {
-    let f = p.permute([v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]]);
-    let mut n = p.permute([v[3] * c - v[4] * s, v[3] * s + v[4] * c, v[5]]);
-    let t = &j.placement.trans;
-    let nz = &j.placement_trans_nonzero;
-    if nz[0] {
-        n[1] = n[1] - f[2] * t.x;
-        n[2] = n[2] + f[1] * t.x;
-    }
-    if nz[1] {
-        n[0] = n[0] + f[2] * t.y;
-        n[2] = n[2] - f[0] * t.y;
-    }
-    if nz[2] {
-        n[0] = n[0] - f[1] * t.z;
-        n[1] = n[1] + f[0] * t.z;
-    }
-    [f[0], f[1], f[2], n[0], n[1], n[2]]
-}
-
 /// Featherstone's CRBA in body frames for chains of revolute joints about `±z` with
 /// signed-permutation placements: every joint's motion axis is its body's `z`, so
 /// `F_i = Ic_i S_i` is one column of the composite inertia and `S_k · F` one entry of
@@ -251,7 +222,7 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
         let sign = joints[k - 1].axis_sign;
         let ok = with_z_perm!(jk, p => {
             for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
-                *v = forces_to_parent(p, cs, jk, v);
+                *v = force_to_parent(p, cs, jk, v);
                 // M_{k-1, i} = S_{k-1} · F_i for the chains of this pair (the second
                 // lane of the last pair is not a chain yet when k is its first).
                 let i = n - 1 - 2 * pi;

@@ -5,7 +5,8 @@
 //! [`RotKind`]: crate::model::RotKind
 
 use crate::math::{Mat3, Real, Vec3};
-use crate::model::RotKind;
+use crate::model::{Joint, RotKind};
+use crate::simd::Lanes;
 
 /// A signed permutation matrix `P`: column `k` is `sign(k)` times `e_{row(k)}`.
 pub(crate) trait SignedPerm: Copy {
@@ -28,6 +29,12 @@ pub(crate) trait SignedPerm: Copy {
             o[self.row(k)] = v[k] * self.sign(k);
         }
         o
+    }
+
+    /// `Pᵀ v` for a vector of anything that scales.
+    #[inline(always)]
+    fn permute_t<T: Copy + std::ops::Mul<Real, Output = T>>(self, v: [T; 3]) -> [T; 3] {
+        [0, 1, 2].map(|k| v[self.row(k)] * self.sign(k))
     }
 
     /// Column `k` of `M P`.
@@ -96,6 +103,69 @@ impl SignedPerm for Runtime {
     fn sign(self, k: usize) -> Real {
         self.sign[k]
     }
+}
+
+/// `acc + t × l` for the origin `t` of joint `j`, its zero entries skipped (DH-style
+/// origins have one or two).
+#[inline(always)]
+fn add_origin_cross<T: Lanes>(j: &Joint, l: &[T; 3], mut acc: [T; 3]) -> [T; 3] {
+    let t = &j.placement.trans;
+    let nz = &j.placement_trans_nonzero;
+    if nz[0] {
+        acc[1] = acc[1] - l[2] * t.x;
+        acc[2] = acc[2] + l[1] * t.x;
+    }
+    if nz[1] {
+        acc[0] = acc[0] + l[2] * t.y;
+        acc[2] = acc[2] - l[0] * t.y;
+    }
+    if nz[2] {
+        acc[0] = acc[0] - l[1] * t.z;
+        acc[1] = acc[1] + l[0] * t.z;
+    }
+    acc
+}
+
+/// A spatial force `[f; n]` of the child body of a revolute joint `j` about `±z`
+/// (placement rotation `p`, turned by the cosine and sine `(c, s)`) in its parent's
+/// frame: `f ← P Rz f`, `n ← P Rz n + t × f`. Lane-generic: one force, or one per lane.
+#[inline(always)]
+pub(crate) fn force_to_parent<T: Lanes, P: SignedPerm>(
+    p: P,
+    (c, s): (T, T),
+    j: &Joint,
+    v: &[T; 6],
+) -> [T; 6] {
+    let f = p.permute([v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]]);
+    let n = p.permute([v[3] * c - v[4] * s, v[3] * s + v[4] * c, v[5]]);
+    let n = add_origin_cross(j, &f, n);
+    [f[0], f[1], f[2], n[0], n[1], n[2]]
+}
+
+/// A spatial motion `[v; w]` of the parent of a revolute joint `j` about `±z` (as in
+/// [`force_to_parent`]) in the child's frame: `w ← Rzᵀ Pᵀ w`, `v ← Rzᵀ Pᵀ (v - t × w)`.
+#[inline(always)]
+pub(crate) fn motion_to_child<T: Lanes, P: SignedPerm>(
+    p: P,
+    (c, s): (T, T),
+    j: &Joint,
+    m: &[T; 6],
+) -> [T; 6] {
+    let w = [m[3], m[4], m[5]];
+    let v = p.permute_t(add_origin_cross(
+        j,
+        &w.map(|x| x * -1.0),
+        [m[0], m[1], m[2]],
+    ));
+    let w = p.permute_t(w);
+    [
+        v[0] * c + v[1] * s,
+        v[1] * c - v[0] * s,
+        v[2],
+        w[0] * c + w[1] * s,
+        w[1] * c - w[0] * s,
+        w[2],
+    ]
 }
 
 /// Evaluates `$body` with `$p` bound to the joint's placement rotation as a
