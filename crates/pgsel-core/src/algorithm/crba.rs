@@ -1,9 +1,12 @@
 use crate::error::Result;
-use crate::math::{DMat, Real};
-use crate::model::{Data, Model};
+use crate::math::{DMat, Real, Vec3};
+use crate::model::{Data, FastJoint, Joint, Model};
+use crate::spatial::{Force, OriginInertia};
 
-use super::kinematics::fk_axes_unchecked;
+use super::kinematics::{axis_rots, fk_axes_unchecked, AxisRot};
+use super::perm::{force_to_parent, with_z_perm, SignedPerm};
 use super::{check_len, check_payload, world_inertias, Payload};
+use crate::simd::F64x2;
 
 /// Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (both triangles),
 /// payload included, in `data.m`.
@@ -22,12 +25,24 @@ pub fn crba<'d>(
     Ok(&data.m)
 }
 
+/// CRBA into `data.m` (inputs checked by the caller). Chains whose joints are all
+/// revolute about `±z` with signed-permutation placements (after snapping, most arms)
+/// take [`crba_z_chain`]; any other joint sends the whole call to [`crba_world`].
 pub(crate) fn crba_unchecked(
     model: &Model,
     data: &mut Data,
     q: &[Real],
     payload: Option<&Payload>,
 ) {
+    if !crba_z_chain(model, data, q, payload) {
+        crba_world(model, data, q, payload);
+    }
+}
+
+/// The general CRBA, in the world frame: forward kinematics with the joint axes, every
+/// body inertia rotated to the world, composite inertias as a plain sum down the chain
+/// and `M_ij = S_j · (Ic_i S_i)`.
+pub(crate) fn crba_world(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) {
     fk_axes_unchecked(model, data, q);
     world_inertias(model, data, payload);
     let n = model.nq();
@@ -45,6 +60,189 @@ pub(crate) fn crba_unchecked(
             m[j * n + i] = mij;
         }
     }
+}
+
+/// A spatial inertia about a frame's origin with its rotational part stored as the six
+/// entries of a symmetric matrix.
+#[derive(Clone, Copy, Debug)]
+struct SymInertia {
+    mass: Real,
+    /// First moment `m c`.
+    h: Vec3,
+    /// Rotational inertia about the origin: `[xx, yy, zz, xy, xz, yz]`.
+    i: [Real; 6],
+}
+
+impl SymInertia {
+    #[inline(always)]
+    fn of(o: &OriginInertia) -> Self {
+        let m = &o.i_o;
+        Self {
+            mass: o.mass,
+            h: o.h,
+            i: [
+                m[(0, 0)],
+                m[(1, 1)],
+                m[(2, 2)],
+                m[(0, 1)],
+                m[(0, 2)],
+                m[(1, 2)],
+            ],
+        }
+    }
+
+    #[inline(always)]
+    fn add(&self, o: &SymInertia) -> Self {
+        Self {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            i: std::array::from_fn(|k| self.i[k] + o.i[k]),
+        }
+    }
+
+    /// `Ic S` for `S` the unit angular motion about `+z`: the momentum `(-h_y, h_x, 0)`
+    /// and the third column of the rotational inertia.
+    #[inline(always)]
+    fn apply_z(&self) -> Force {
+        Force {
+            lin: Vec3::new(-self.h.y, self.h.x, 0.0),
+            ang: Vec3::new(self.i[4], self.i[5], self.i[2]),
+        }
+    }
+
+    /// The body expressed in the parent frame of joint `j` (placement rotation `p`)
+    /// turned by `r`: rotated
+    /// about `z` (double-angle form), permuted by `p`, then moved to the parent origin
+    /// with the parallel-axis rule written in `h` (no division by the mass).
+    #[inline(always)]
+    fn in_parent<P: SignedPerm>(&self, p: P, r: AxisRot, j: &Joint) -> Self {
+        let [xx, yy, zz, xy, xz, yz] = self.i;
+        let (c, s) = (r.c, r.s);
+        let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+        let avg = 0.5 * (xx + yy);
+        let dif = 0.5 * (xx - yy);
+        let e = c2 * dif - s2 * xy;
+        let rotated = [
+            [avg + e, s2 * dif + c2 * xy, c * xz - s * yz],
+            [s2 * dif + c2 * xy, avg - e, s * xz + c * yz],
+            [c * xz - s * yz, s * xz + c * yz, zz],
+        ];
+        // P I Pᵀ: entry (row a, row b) is sign a · sign b · I[a][b].
+        let mut q = [[0.0; 3]; 3];
+        for a in 0..3 {
+            for b in 0..3 {
+                q[p.row(a)][p.row(b)] = p.sign(a) * p.sign(b) * rotated[a][b];
+            }
+        }
+        let mut h = p.mul_vec(&rot_z(r, &self.h));
+        let mut i = [q[0][0], q[1][1], q[2][2], q[0][1], q[0][2], q[1][2]];
+        // Moved to the parent origin one non-zero entry of the joint origin `t` at a
+        // time (translations compose), each a parallel-axis shift along one axis `a`
+        // by `τ`, written in `h` (no division by the mass): the diagonal entries but
+        // `a`'s grow by `2 τ h_a + m τ²`, the off-diagonal ones of row `a` lose
+        // `τ h_b`, and `h_a` grows by `m τ`.
+        const OTHERS: [(usize, usize, usize, usize); 3] =
+            [(1, 2, 3, 4), (0, 2, 3, 5), (0, 1, 4, 5)];
+        for (a, &(b, c, ab, ac)) in OTHERS.iter().enumerate() {
+            if j.placement_trans_nonzero[a] {
+                let tau = j.placement.trans[a];
+                let d = tau * (2.0 * h[a] + self.mass * tau);
+                i[b] += d;
+                i[c] += d;
+                i[ab] -= tau * h[b];
+                i[ac] -= tau * h[c];
+                h[a] += self.mass * tau;
+            }
+        }
+        Self {
+            mass: self.mass,
+            h,
+            i,
+        }
+    }
+}
+
+/// `Rz v` for the rotation `r` about `z`.
+#[inline(always)]
+fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
+    Vec3::new(r.c * v.x - r.s * v.y, r.s * v.x + r.c * v.y, v.z)
+}
+
+/// The forces `F = (f, n)` of two chains side by side, `[f_x, f_y, f_z, n_x, n_y, n_z]`,
+/// each entry holding the two chains in its lanes.
+pub(crate) type ForcePair = [F64x2; 6];
+
+/// Featherstone's CRBA in body frames for chains of revolute joints about `±z` with
+/// signed-permutation placements: every joint's motion axis is its body's `z`, so
+/// `F_i = Ic_i S_i` is one column of the composite inertia and `S_k · F` one entry of
+/// the force, and each step to the parent body is a rotation about `z`, a permutation
+/// (free when known at compile time) and a shift. Walking from the tip, each joint `k`
+/// moves the composite inertia and the forces of all the bodies beyond to its parent
+/// together, two chains per SSE2 register (chain `i` in pair `(n-1-i)/2`, lane
+/// `(n-1-i)%2`). Returns false, leaving `data.m` partly written, when a joint is of
+/// another kind.
+fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) -> bool {
+    let n = model.nq();
+    let joints = &model.joints;
+    if n == 0 || joints[0].fast == FastJoint::General {
+        return n == 0;
+    }
+    let body = |k: usize| {
+        let mut b = SymInertia::of(&model.inertias_origin[k]);
+        if let Some(p) = payload.filter(|p| p.body == Some(k)) {
+            b = b.add(&SymInertia::of(&p.inertia_origin));
+        }
+        b
+    };
+    axis_rots(joints, q, &mut data.axis_rot);
+    let rot = &data.axis_rot[..n];
+    let pairs = &mut data.force_pairs[..n.div_ceil(2)];
+    let m = data.m.as_mut_slice();
+    let mut ic = body(n - 1);
+    for k in (0..n).rev() {
+        let jk = &joints[k];
+        // Chain k starts: F_k = Ic_k S_k in body k, M_kk = S_k · F_k.
+        let f = ic.apply_z() * jk.axis_sign;
+        let fk = [f.lin.x, f.lin.y, f.lin.z, f.ang.x, f.ang.y, f.ang.z];
+        let (pk, lane) = ((n - 1 - k) / 2, (n - 1 - k) % 2);
+        let pair = &mut pairs[pk];
+        if lane == 0 {
+            *pair = fk.map(|x| F64x2::new(x, 0.0));
+        } else {
+            for (e, &x) in pair.iter_mut().zip(&fk) {
+                *e = F64x2::new(e.lo(), x);
+            }
+        }
+        m[k * n + k] = ic.i[2];
+        if k == 0 {
+            break;
+        }
+        let r = rot[k];
+        let cs = (F64x2::splat(r.c), F64x2::splat(r.s));
+        let sign = joints[k - 1].axis_sign;
+        let ok = with_z_perm!(jk, p => {
+            for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
+                *v = force_to_parent(p, cs, jk, v);
+                // M_{k-1, i} = S_{k-1} · F_i for the chains of this pair (the second
+                // lane of the last pair is not a chain yet when k is its first).
+                let i = n - 1 - 2 * pi;
+                let mki = v[5].lo() * sign;
+                m[i * n + k - 1] = mki;
+                m[(k - 1) * n + i] = mki;
+                if i > k {
+                    let mki = v[5].hi() * sign;
+                    m[(i - 1) * n + k - 1] = mki;
+                    m[(k - 1) * n + i - 1] = mki;
+                }
+            }
+            ic = body(k - 1).add(&ic.in_parent(p, r, jk));
+            true
+        }, _ => false);
+        if !ok {
+            return false;
+        }
+    }
+    true
 }
 
 /// In-place Cholesky `m = L Lᵀ` into the lower triangle of `l`; false when `m` is not
@@ -81,5 +279,61 @@ pub(crate) fn forward_substitute(l: &DMat, b: &mut [Real]) {
             s -= l[(i, k)] * b[k];
         }
         b[i] = s / l[(i, i)];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Mat3;
+    use crate::spatial::Se3;
+
+    /// The body-frame fast path against the general world-frame CRBA, with and without
+    /// a payload, on random configurations of the Panda, with its placements
+    /// specialised at compile time and (`runtime`) as run-time permutations.
+    fn z_chain_matches_the_world_frame_crba(runtime: bool) {
+        let mut model = Model::panda();
+        assert!(model.joints.iter().all(|j| j.fast != FastJoint::General));
+        if runtime {
+            for j in &mut model.joints {
+                j.fast = FastJoint::RzPermutation;
+            }
+        }
+        let payload = Payload::new(
+            &model,
+            model.tcp_frame,
+            0.8,
+            &Se3::from_xyz_rpy([0.01, -0.02, 0.05], [0.1, 0.2, 0.3]),
+            &Mat3::from_diagonal(&Vec3::new(2e-3, 3e-3, 1e-3)),
+        )
+        .expect("payload");
+        let mut data = Data::new(&model);
+        let mut x: Real = 0.3;
+        for case in 0..200 {
+            let q: Vec<Real> = model
+                .joints
+                .iter()
+                .map(|j| {
+                    x = (x * 7.31 + 0.17).fract();
+                    j.lower + x * (j.upper - j.lower)
+                })
+                .collect();
+            let pl = (case % 2 == 1).then_some(&payload);
+            assert!(crba_z_chain(&model, &mut data, &q, pl));
+            let fast = data.m.clone();
+            crba_world(&model, &mut data, &q, pl);
+            let err = (&fast - &data.m).abs().max();
+            assert!(err <= 1e-13 * data.m.abs().max(), "case {case}: {err:e}");
+        }
+    }
+
+    #[test]
+    fn z_chain_matches_the_world_frame_crba_fixed_permutations() {
+        z_chain_matches_the_world_frame_crba(false);
+    }
+
+    #[test]
+    fn z_chain_matches_the_world_frame_crba_runtime_permutations() {
+        z_chain_matches_the_world_frame_crba(true);
     }
 }

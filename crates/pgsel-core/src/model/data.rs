@@ -12,8 +12,9 @@ pub struct Data {
     /// World placement of each frame, `oMf` (filled by [`crate::algorithm::update_frame_placements`]).
     pub omf: Vec<Se3>,
     /// World spatial axis of each joint, taken at the world origin (Pinocchio's `J` in
-    /// the `WORLD` convention), filled by [`crate::algorithm::compute_joint_jacobians`]
-    /// and by the dynamics.
+    /// the `WORLD` convention), filled by [`crate::algorithm::compute_joint_jacobians`],
+    /// [`crate::algorithm::gravity`] and [`crate::algorithm::effective_mass`] (the CRBA
+    /// and RNEA work in body frames and leave it alone).
     pub s: Vec<Motion>,
     /// 6×n world joint Jacobian: the columns of `s` (`[linear; angular]` at the world
     /// origin).
@@ -30,6 +31,10 @@ pub struct Data {
     pub m: DMat,
     /// Cholesky factor scratch.
     pub(crate) chol: DMat,
+    /// Each joint's rotation about its axis (CRBA scratch).
+    pub(crate) axis_rot: Vec<crate::algorithm::AxisRot>,
+    /// Forces of the CRBA's chains, two per entry (CRBA scratch).
+    pub(crate) force_pairs: Vec<crate::algorithm::ForcePair>,
     /// n-vector scratch.
     pub(crate) tmp_n: DVec,
     /// 3×n / 6×n scratch for point Jacobians.
@@ -53,6 +58,8 @@ impl Data {
             m: DMat::zeros(n, n),
             chol: DMat::zeros(n, n),
             tmp_n: DVec::zeros(n),
+            force_pairs: vec![[crate::simd::F64x2::splat(0.0); 6]; n.div_ceil(2)],
+            axis_rot: vec![crate::algorithm::AxisRot { s: 0.0, c: 1.0 }; n],
             jtmp: Jacobian::zeros(n),
         }
     }
