@@ -25,11 +25,11 @@ mod distance_ball_capsule;
 mod distance_ball_cuboid;
 mod distance_ball_cylinder;
 mod distance_capsule_capsule;
-pub mod distance_cylinder_cuboid;
+mod distance_cylinder_cuboid;
 mod distance_segment_cuboid;
 mod distance_support_map_cuboid;
 mod distance_support_map_support_map;
-pub mod field;
+mod field;
 mod mesh;
 mod obstacles;
 
