@@ -322,9 +322,8 @@ fn core_distance(
         }
         // Hulls are left to GJK: three support scans of a large hull cost more than they
         // save.
-        (Core::Cuboid { .. }, Core::Cuboid { half }) => {
-            core_cuboid_face(a, pa, pb, half).unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm, stop_above))
-        }
+        (Core::Cuboid { .. }, Core::Cuboid { half }) => core_cuboid_face(a, pa, pb, half)
+            .unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm, stop_above)),
         _ => gjk_distance(a, pa, b, pb, warm, stop_above),
     }
 }

@@ -9,7 +9,7 @@
 //! as in the plain loop.
 
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
-use super::distance_ball_cuboid::point_cuboid;
+use super::distance_ball_cuboid::{point_cuboid, point_cuboid_distance};
 use super::distance_capsule_capsule::segment_segment_with_parameters;
 use super::obstacles::Obstacle;
 use super::{
@@ -70,20 +70,11 @@ fn empty_field() -> SampleField {
 /// [`super::SMOOTH_GJK_PRECISION`] above the true ones (GJK on a cylinder).
 const CARRY_MARGIN: Real = 1e-10;
 
-/// The largest displacement of any point of body `j` since the placement stored in
-/// `scratch` (`inf` without one): `|Δc| + ρ ‖ΔR‖_F`, `c` its bounding centre and `ρ` the
-/// bounding radius of its core (the dilation radius turns with the body unchanged).
+/// `‖R − R'‖₂ = 2 sin(θ/2) <= θ` for rotations, the Frobenius norm over √2: how far a
+/// point at unit distance from the rotation centre moves (with a rounding margin).
 #[inline]
-fn displacement(scratch: &CollisionScratch, j: usize, c: &Vec3, rot: &Mat3, rho: Real) -> Real {
-    if !scratch.placed[j] {
-        return Real::INFINITY;
-    }
-    let turn = if rho > 0.0 {
-        rho * (rot - scratch.prev_rot[j]).norm()
-    } else {
-        0.0
-    };
-    (c - scratch.prev_center[j]).norm() + turn + CARRY_MARGIN
+fn turn(r: &Mat3, prev: &Mat3) -> Real {
+    (r - prev).norm() * (std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-12))
 }
 
 pub(crate) fn sample(
@@ -101,6 +92,19 @@ pub(crate) fn sample(
     if nh == 0 {
         return field;
     }
+    // The largest displacement of any point of a body since the last query is at most
+    // `|Δc| + ρ · turn` (`c` its bounding centre, `ρ` its core's bounding radius: the
+    // dilation radius turns unchanged), `inf` without a last query.
+    let placed = scratch.placed;
+    for (b, omi) in data.omi.iter().enumerate() {
+        scratch.turns[b] = if placed {
+            turn(&omi.rot, &scratch.prev_rot[b])
+        } else {
+            Real::INFINITY
+        };
+        scratch.prev_rot[b] = omi.rot;
+    }
+    scratch.placed = true;
     for j in 0..w.num_moving {
         let body = &w.bodies[j];
         let Some(mb) = body.body else { continue };
@@ -114,10 +118,18 @@ pub(crate) fn sample(
             omi.mul(&body.offset)
         };
         let r = body.shape.bound_radius;
-        let moved = displacement(scratch, j, &c, &omi.rot, r - body.shape.radius);
-        scratch.placed[j] = true;
+        let rho = r - body.shape.radius;
+        let moved = if placed {
+            let t = if rho > 0.0 {
+                rho * scratch.turns[mb]
+            } else {
+                0.0
+            };
+            (c - scratch.prev_center[j]).norm() + t + CARRY_MARGIN
+        } else {
+            Real::INFINITY
+        };
         scratch.prev_center[j] = c;
-        scratch.prev_rot[j] = omi.rot;
         let skip = &w.skip[j * nh..(j + 1) * nh];
         let carried = &mut scratch.carried[j * nh..(j + 1) * nh];
         let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
@@ -148,7 +160,7 @@ pub(crate) fn sample(
             if point {
                 if let Core::Cuboid { half } = &o.shape.core {
                     // Sphere against box: the same operations as the pair query's closed form.
-                    let d = point_cuboid(&c, &o.pose, half).dist - r - o.shape.radius;
+                    let d = point_cuboid_distance(&c, &o.pose, half) - r - o.shape.radius;
                     return if d <= CONTACT_TOLERANCE { 0.0 } else { d };
                 }
             }
@@ -246,7 +258,10 @@ fn closed_form_pair(a: &Core, b: &Core) -> bool {
         (Core::Hull { .. }, _)
             | (_, Core::Hull { .. })
             | (Core::Cuboid { .. }, Core::Cuboid { .. })
-            | (Core::Segment { .. } | Core::Cylinder { .. }, Core::Cylinder { .. })
+            | (
+                Core::Segment { .. } | Core::Cylinder { .. },
+                Core::Cylinder { .. }
+            )
             | (Core::Cylinder { .. }, Core::Segment { .. })
     )
 }
@@ -266,8 +281,16 @@ fn narrow(
     spheres: Real,
     warm: &mut WarmStart,
 ) -> (bool, Real) {
-    if let (Core::Cylinder { radius: ra, half: ha }, Core::Cylinder { radius: rb, half: hb }) =
-        (&a.core, &b.core)
+    if let (
+        Core::Cylinder {
+            radius: ra,
+            half: ha,
+        },
+        Core::Cylinder {
+            radius: rb,
+            half: hb,
+        },
+    ) = (&a.core, &b.core)
     {
         let (c, s, t) = segment_segment_with_parameters(pa, *ha, pb, *hb);
         let capsules = c.dist - ra - rb - a.radius - b.radius;
@@ -314,7 +337,13 @@ pub(crate) fn self_collision_filter(
 
 /// The world centre of body `j`'s bounding sphere for this query, computed once.
 #[inline]
-fn center_of(w: &CollisionWorld, model: &Model, data: &Data, s: &mut CollisionScratch, j: usize) -> Vec3 {
+fn center_of(
+    w: &CollisionWorld,
+    model: &Model,
+    data: &Data,
+    s: &mut CollisionScratch,
+    j: usize,
+) -> Vec3 {
     if !s.centered[j] {
         let b = &w.bodies[j];
         let frame = b.body.map_or(&model.base, |i| &data.omi[i]);
@@ -326,7 +355,13 @@ fn center_of(w: &CollisionWorld, model: &Model, data: &Data, s: &mut CollisionSc
 
 /// The world placement of body `j` for this query, computed once.
 #[inline]
-fn pose_of(w: &CollisionWorld, model: &Model, data: &Data, s: &mut CollisionScratch, j: usize) -> Se3 {
+fn pose_of(
+    w: &CollisionWorld,
+    model: &Model,
+    data: &Data,
+    s: &mut CollisionScratch,
+    j: usize,
+) -> Se3 {
     if !s.posed[j] {
         s.poses[j] = if j < w.num_moving {
             w.bodies[j].pose(model, &data.omi)
@@ -367,7 +402,10 @@ pub(crate) fn self_collision(
         } else {
             // ‖R − R'‖₂ = 2 sin(θ/2) ≤ θ is the Frobenius norm over √2 for rotations.
             let turn = (frame.rot - s.rots[g]).norm() * std::f64::consts::FRAC_1_SQRT_2;
-            s.step[g] = [(c - s.centers[g]).norm() + CARRY_MARGIN, turn * (1.0 + 1e-12)];
+            s.step[g] = [
+                (c - s.centers[g]).norm() + CARRY_MARGIN,
+                turn * (1.0 + 1e-12),
+            ];
             s.moved[g][0] += s.step[g][0];
             s.moved[g][1] += s.step[g][1];
         }
@@ -376,8 +414,12 @@ pub(crate) fn self_collision(
     }
     if fresh {
         s.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
-        s.group_bound.iter_mut().for_each(|b| *b = Real::NEG_INFINITY);
-        s.pair_bound.iter_mut().for_each(|b| *b = Real::NEG_INFINITY);
+        s.group_bound
+            .iter_mut()
+            .for_each(|b| *b = Real::NEG_INFINITY);
+        s.pair_bound
+            .iter_mut()
+            .for_each(|b| *b = Real::NEG_INFINITY);
         s.placed = true;
     }
     scratch.posed.iter_mut().for_each(|p| *p = false);
@@ -413,7 +455,18 @@ pub(crate) fn self_collision(
             if gap > CONTACT_TOLERANCE {
                 continue;
             }
-            run_pairs(w, model, data, scratch, filter, run.clone(), &mut first, (ma, mb), (sa, sb), *ga);
+            run_pairs(
+                w,
+                model,
+                data,
+                scratch,
+                filter,
+                run.clone(),
+                &mut first,
+                (ma, mb),
+                (sa, sb),
+                *ga,
+            );
         }
     }
     first
@@ -444,7 +497,11 @@ fn run_pairs(
             let (x, y) = pair;
             // Bodies are ordered within a pair; their groups may not be.
             let (lx, ly) = (w.levers[x], w.levers[y]);
-            let (gx, gy) = if w.group_of[x] == ga { (ma, mb) } else { (mb, ma) };
+            let (gx, gy) = if w.group_of[x] == ga {
+                (ma, mb)
+            } else {
+                (mb, ma)
+            };
             let pair_travel = travel(&gx, lx) + travel(&gy, ly);
             if filter.allowed.get(i).copied().unwrap_or(false)
                 || scratch.self_state.pair_bound[i] - pair_travel > CONTACT_TOLERANCE
@@ -457,7 +514,11 @@ fn run_pairs(
             let spheres = (cy - cx).norm() - bx.bound_radius - by.bound_radius;
             // Bodies this much apart stay apart for several more samples at this speed:
             // their bounding spheres bound them well enough.
-            let (px_step, py_step) = if w.group_of[x] == ga { (sa, sb) } else { (sb, sa) };
+            let (px_step, py_step) = if w.group_of[x] == ga {
+                (sa, sb)
+            } else {
+                (sb, sa)
+            };
             let speed = travel(&px_step, lx) + travel(&py_step, ly);
             if spheres > CONTACT_TOLERANCE + 8.0 * speed {
                 scratch.self_state.pair_bound[i] = spheres + pair_travel;
@@ -522,7 +583,8 @@ pub(crate) fn object_overlap(
         }
         let Some(mb) = body.body else { return false };
         let c = data.omi[mb].act_point(&body.center);
-        let spheres = (object_center - c).norm() - body.shape.bound_radius - shape.shape.bound_radius;
+        let spheres =
+            (object_center - c).norm() - body.shape.bound_radius - shape.shape.bound_radius;
         spheres <= CONTACT_TOLERANCE
             && narrow(
                 &body.shape,

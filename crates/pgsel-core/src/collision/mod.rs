@@ -127,6 +127,8 @@ pub struct CollisionWorld {
     /// Moving bodies first (`0..num_moving`), then the base-fixed ones.
     bodies: Vec<bodies::Body>,
     num_moving: usize,
+    /// Model bodies (`data.omi.len()`).
+    num_model_bodies: usize,
     obstacles: Vec<obstacles::Obstacle>,
     /// `num_moving × num_obstacles`, true where `allowed_contacts` removes the pair.
     skip: Vec<bool>,
@@ -168,10 +170,13 @@ pub struct CollisionScratch {
     /// Per (moving body, obstacle): a lower bound on the pair's distance at the body's
     /// last placement (its exact distance where it was computed).
     carried: Vec<Real>,
-    /// Per moving body: whether the next three hold its last placement.
-    placed: Vec<bool>,
+    /// Whether the next three hold the last query's placements.
+    placed: bool,
+    /// Per moving body: its last bounding centre.
     prev_center: Vec<Vec3>,
+    /// Per model body: its last rotation, and its turn since (see `field::turn`).
     prev_rot: Vec<Mat3>,
+    turns: Vec<Real>,
     poses: Vec<Se3>,
     /// Per body: whether `poses` holds its placement for the current query.
     posed: Vec<bool>,
@@ -206,7 +211,7 @@ impl CollisionScratch {
     /// [`GJK_TOLERANCE`]).
     pub fn reset(&mut self) {
         self.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
-        self.placed.iter_mut().for_each(|p| *p = false);
+        self.placed = false;
         self.self_state.placed = false;
     }
 }
@@ -372,7 +377,8 @@ impl CollisionWorld {
                 (b.center - groups[g].center).norm() + b.shape.bound_radius - b.shape.radius
             })
             .collect();
-        let key = |&(a, b): &(usize, usize)| (group_of[a].min(group_of[b]), group_of[a].max(group_of[b]));
+        let key =
+            |&(a, b): &(usize, usize)| (group_of[a].min(group_of[b]), group_of[a].max(group_of[b]));
         self_pairs.sort_by_key(|p| (key(p), *p));
         // Runs of pairs sharing their first body, within runs of pairs sharing groups.
         let mut self_runs: Vec<(usize, usize, std::ops::Range<usize>)> = Vec::new();
@@ -380,7 +386,8 @@ impl CollisionWorld {
         for (i, p) in self_pairs.iter().enumerate() {
             let (ga, gb) = key(p);
             let other = if group_of[p.0] == ga { gb } else { ga };
-            let new_group_pair = !matches!(group_pairs.last(), Some((a, b, _)) if (*a, *b) == (ga, gb));
+            let new_group_pair =
+                !matches!(group_pairs.last(), Some((a, b, _)) if (*a, *b) == (ga, gb));
             match self_runs.last_mut() {
                 Some((a, _, r)) if !new_group_pair && *a == p.0 => r.end = i + 1,
                 _ => self_runs.push((p.0, other, i..i + 1)),
@@ -413,6 +420,7 @@ impl CollisionWorld {
         Ok(Self {
             bodies,
             num_moving,
+            num_model_bodies: model.nq(),
             obstacles: obs,
             skip,
             hand,
@@ -431,9 +439,10 @@ impl CollisionWorld {
         CollisionScratch {
             warm: vec![WarmStart::cold(); self.num_moving * self.obstacles.len()],
             carried: vec![Real::NEG_INFINITY; self.num_moving * self.obstacles.len()],
-            placed: vec![false; self.num_moving],
+            placed: false,
             prev_center: vec![Vec3::zeros(); self.num_moving],
-            prev_rot: vec![Mat3::zeros(); self.num_moving],
+            prev_rot: vec![Mat3::zeros(); self.num_model_bodies],
+            turns: vec![0.0; self.num_model_bodies],
             poses: vec![Se3::identity(); self.bodies.len()],
             posed: vec![false; self.bodies.len()],
             centers: vec![Vec3::zeros(); self.bodies.len()],
