@@ -1,14 +1,21 @@
 #!/usr/bin/env bash
 # Instructions per call (callgrind), a load-independent cost measure beside the
-# criterion timings: pgsel's algorithms on the bundled Panda.
+# criterion timings, on the bundled Panda: the dynamics algorithms, the collision field
+# against 3 boxes (one warm-started sample), and a whole ranking of scene (a) on one
+# thread.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-cargo build --release -q -p pgsel-core --example dyn_calls
-bin=target/release/examples/dyn_calls
-count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" "$1" "$2" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'; }
-n=20000
+cargo build --release -q -p pgsel-core --example dyn_calls --example field_calls --example rank_calls
+count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'; }
+per_call() { # label n command...
+  local label=$1 n=$2; shift 2
+  local a b
+  a=$(count "$@" 0); b=$(count "$@" "$n")
+  echo "$label $(( (b - a) / n ))"
+}
 for f in fk jacobians rnea rnea_payload crba effective_mass; do
-  a=$(count "$f" 0); b=$(count "$f" $n)
-  echo "$f $(( (b - a) / n ))"
+  per_call "$f" 20000 target/release/examples/dyn_calls "$f"
 done
+per_call field_sample 4000 target/release/examples/field_calls
+per_call rank_scene_a 2 target/release/examples/rank_calls

@@ -1,7 +1,8 @@
 //! Convex shapes and the distance between two of them: the general entry point, which
-//! dispatches to the closed forms (`distance_ball_*.rs`, `distance_capsule_capsule.rs`)
-//! where both shapes allow one and to GJK (`distance_support_map_support_map.rs`)
-//! otherwise.
+//! dispatches to the closed forms (`distance_ball_*.rs`, `distance_capsule_capsule.rs`,
+//! `distance_segment_cuboid.rs`) where both shapes allow one, to the certified
+//! cylinder–box routes (`distance_cylinder_cuboid.rs`), and to GJK
+//! (`distance_support_map_support_map.rs`) otherwise.
 //!
 //! Every shape is a *core* (a point, a segment, a box, a cylinder or a convex hull)
 //! dilated by a radius: a sphere is a point plus its radius, a capsule a segment plus

@@ -1,12 +1,14 @@
 //! The per-sample field (SPEC.md section 4.1, paper eq. 2) and the overlap checks of
 //! section 5.
 //!
-//! Per moving body the nearest obstacle is found exactly, with two tricks that do not
-//! change the result: a lower bound on each pair's distance (the body's bounding sphere
-//! against the obstacle's box, or bounding sphere) lets a pair be skipped once the
-//! body's best exact distance is below it, and every (body, obstacle) pair keeps its
-//! GJK search direction from the previous sample. Ties go to the lower obstacle index,
-//! as in the plain loop.
+//! Per moving body the nearest obstacle is found exactly, with tricks that do not change
+//! the result: a lower bound on each pair's distance lets a pair be skipped once the
+//! body's best exact distance is below it. The bound is the pair's last distance less how
+//! far the body can have moved since (`|Δc| + ρ · turn`), or, when that is too weak or
+//! there is no last sample, the body's bounding sphere against the obstacle's box (with
+//! the box's separating axes), or bounding sphere. Every (body, obstacle) pair keeps its
+//! warm start (GJK direction, cylinder–box route) from the previous sample. Ties go to
+//! the lower obstacle index, as in the plain loop.
 
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
 use super::distance_ball_cuboid::{point_cuboid, point_cuboid_distance};

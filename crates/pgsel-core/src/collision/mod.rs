@@ -8,11 +8,14 @@
 //! - `obstacles.rs`: scene shapes ([`ShapeSpec`]); halfspace polytopes become vertices.
 //! - `mesh.rs`: STL/OBJ/DAE files through `mesh-loader`, hulled by parry.
 //! - `distance.rs` and `distance_*.rs`: the pair query, closed forms (sphere–sphere,
-//!   sphere–capsule, capsule–capsule, sphere–box, sphere–cylinder) and warm-started GJK
-//!   for the rest. Distances are 0 on contact or overlap, with a penetration flag.
+//!   sphere–capsule, capsule–capsule, sphere–box, sphere–cylinder, capsule–box), the
+//!   certified cylinder–box routes and warm-started GJK for the rest. Distances are 0 on
+//!   contact or overlap, with a penetration flag.
 //! - `field.rs`: [`CollisionWorld::sample`], per body the nearest obstacle, with
 //!   bounding-volume pruning (exact: a pair is skipped only when a lower bound on its
-//!   distance exceeds the body's best distance so far) and GJK warm starts per pair.
+//!   distance exceeds the body's best distance so far), lower bounds carried between
+//!   samples and warm starts per pair; the self-collision check with rigid-group spheres
+//!   and carried bounds; the object check.
 //!
 //! Indices: bodies `0..num_bodies()` are the moving bodies (the field's); the bodies of
 //! links fixed to the base follow, `num_bodies()..num_bodies() + num_fixed_bodies()`, and
