@@ -251,23 +251,6 @@ fn all_poses(w: &CollisionWorld, model: &Model, data: &Data, poses: &mut [Se3]) 
     true
 }
 
-/// True for pairs whose distance has a closed form (or the cylinder–box route): worth
-/// computing for a tighter bound even when their bounding spheres are apart.
-#[inline]
-fn closed_form_pair(a: &Core, b: &Core) -> bool {
-    !matches!(
-        (a, b),
-        (Core::Hull { .. }, _)
-            | (_, Core::Hull { .. })
-            | (Core::Cuboid { .. }, Core::Cuboid { .. })
-            | (
-                Core::Segment { .. } | Core::Cylinder { .. },
-                Core::Cylinder { .. }
-            )
-            | (Core::Cylinder { .. }, Core::Segment { .. })
-    )
-}
-
 /// Whether `a` at `pa` and `b` at `pb` (bounding spheres `spheres` apart) touch or
 /// overlap, and a lower bound on their distance. Cylinder pairs go by their axes:
 /// each cylinder lies inside the capsule on its axis, so capsules apart mean cylinders
@@ -303,8 +286,6 @@ fn narrow(
         if inside(s) && inside(t) {
             return (true, capsules);
         }
-    } else if spheres > CONTACT_TOLERANCE && !closed_form_pair(&a.core, &b.core) {
-        return (false, spheres);
     }
     // An overlap test: GJK may stop once the pair is proven apart.
     let d = separation_unchecked(a, pa, b, pb, warm, CONTACT_TOLERANCE);
@@ -400,16 +381,9 @@ pub(crate) fn self_collision(
         let c = frame.act_point(&group.center);
         if fresh {
             s.moved[g] = [0.0; 2];
-            s.step[g] = [0.0; 2];
         } else {
-            // ‖R − R'‖₂ = 2 sin(θ/2) ≤ θ is the Frobenius norm over √2 for rotations.
-            let turn = (frame.rot - s.rots[g]).norm() * std::f64::consts::FRAC_1_SQRT_2;
-            s.step[g] = [
-                (c - s.centers[g]).norm() + CARRY_MARGIN,
-                turn * (1.0 + 1e-12),
-            ];
-            s.moved[g][0] += s.step[g][0];
-            s.moved[g][1] += s.step[g][1];
+            s.moved[g][0] += (c - s.centers[g]).norm() + CARRY_MARGIN;
+            s.moved[g][1] += turn(&frame.rot, &s.rots[g]);
         }
         s.centers[g] = c;
         s.rots[g] = frame.rot;
@@ -433,7 +407,6 @@ pub(crate) fn self_collision(
     for (gp, (ga, gb, range)) in w.group_pairs.iter().enumerate() {
         let s = &mut scratch.self_state;
         let (ma, mb) = (s.moved[*ga], s.moved[*gb]);
-        let (sa, sb) = (s.step[*ga], s.step[*gb]);
         let (ra, rb) = (w.groups[*ga].radius, w.groups[*gb].radius);
         let groups_travel = travel(&ma, ra) + travel(&mb, rb);
         if s.group_bound[gp] - groups_travel > CONTACT_TOLERANCE {
@@ -466,7 +439,6 @@ pub(crate) fn self_collision(
                 run.clone(),
                 &mut first,
                 (ma, mb),
-                (sa, sb),
                 *ga,
             );
         }
@@ -486,7 +458,6 @@ fn run_pairs(
     range: std::ops::Range<usize>,
     first: &mut Option<(usize, usize)>,
     (ma, mb): ([Real; 2], [Real; 2]),
-    (sa, sb): ([Real; 2], [Real; 2]),
     ga: usize,
 ) {
     let travel = |m: &[Real; 2], lever: Real| m[0] + lever * m[1];
@@ -514,15 +485,9 @@ fn run_pairs(
             let cx = center_of(w, model, data, scratch, x);
             let cy = center_of(w, model, data, scratch, y);
             let spheres = (cy - cx).norm() - bx.bound_radius - by.bound_radius;
-            // Bodies this much apart stay apart for several more samples at this speed:
-            // their bounding spheres bound them well enough.
-            let (px_step, py_step) = if w.group_of[x] == ga {
-                (sa, sb)
-            } else {
-                (sb, sa)
-            };
-            let speed = travel(&px_step, lx) + travel(&py_step, ly);
-            if spheres > CONTACT_TOLERANCE + 8.0 * speed {
+            // Bounding spheres apart: their gap is the bound carried (computing a tighter
+            // one with the closed forms costs more than it saves, measured).
+            if spheres > CONTACT_TOLERANCE {
                 scratch.self_state.pair_bound[i] = spheres + pair_travel;
                 continue;
             }

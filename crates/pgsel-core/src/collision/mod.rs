@@ -195,11 +195,10 @@ struct SelfState {
     /// Whether the rest holds a previous query.
     placed: bool,
     /// Per rigid group: its last world centre and rotation; its cumulative centre travel
-    /// and turn (rad), and those of the last query alone.
+    /// and turn (rad).
     centers: Vec<Vec3>,
     rots: Vec<Mat3>,
     moved: Vec<[Real; 2]>,
-    step: Vec<[Real; 2]>,
     /// Per group pair and per candidate body pair: a lower bound on the distance plus
     /// the two groups' travel when it was computed.
     group_bound: Vec<Real>,
@@ -455,7 +454,6 @@ impl CollisionWorld {
                 centers: vec![Vec3::zeros(); self.groups.len()],
                 rots: vec![Mat3::zeros(); self.groups.len()],
                 moved: vec![[0.0; 2]; self.groups.len()],
-                step: vec![[0.0; 2]; self.groups.len()],
                 group_bound: vec![Real::NEG_INFINITY; self.group_pairs.len()],
                 pair_bound: vec![Real::NEG_INFINITY; self.self_pairs.len()],
                 warm: vec![WarmStart::cold(); self.self_pairs.len()],
