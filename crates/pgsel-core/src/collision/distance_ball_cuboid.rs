@@ -8,7 +8,7 @@ use crate::spatial::Se3;
 #[inline]
 pub(crate) fn point_cuboid(p: &Vec3, b: &Se3, half: &Vec3) -> CoreDistance {
     let local = b.inv_act_point(p);
-    let clamped = clamp(&local, half);
+    let clamped = clamp_box(&local, half);
     let dist = (local - clamped).norm();
     CoreDistance {
         dist,
@@ -17,8 +17,9 @@ pub(crate) fn point_cuboid(p: &Vec3, b: &Se3, half: &Vec3) -> CoreDistance {
     }
 }
 
+/// The point of the box `|x_i| <= half_i` nearest to `local` (box frame).
 #[inline(always)]
-fn clamp(local: &Vec3, half: &Vec3) -> Vec3 {
+pub(crate) fn clamp_box(local: &Vec3, half: &Vec3) -> Vec3 {
     Vec3::new(
         local.x.clamp(-half.x, half.x),
         local.y.clamp(-half.y, half.y),
@@ -30,5 +31,5 @@ fn clamp(local: &Vec3, half: &Vec3) -> Vec3 {
 #[inline(always)]
 pub(crate) fn point_cuboid_distance(p: &Vec3, b: &Se3, half: &Vec3) -> Real {
     let local = b.inv_act_point(p);
-    (local - clamp(&local, half)).norm()
+    (local - clamp_box(&local, half)).norm()
 }

@@ -19,7 +19,8 @@
 //! Warm start: the route that certified a pair last time ([`Hint`]) is tried first.
 
 use super::distance::{Core, CoreDistance, GJK_TOLERANCE};
-use super::distance_segment_cuboid::{clamp_box, segment_cuboid_local};
+use super::distance_ball_cuboid::clamp_box;
+use super::distance_segment_cuboid::segment_cuboid_local;
 use super::distance_support_map_cuboid::core_cuboid_face;
 use crate::math::{Real, Vec3};
 use crate::spatial::Se3;
@@ -148,14 +149,14 @@ pub(crate) fn cylinder_cuboid(
         (certified(&x, &y), y)
     };
     let edge = |k: usize, y: &Vec3, warm: bool| along_edge(&cyl, half_box, y, k, warm, certified);
-    // The last route first.
+    // The last route first; a route that fails is not tried again below.
+    let mut axis_start = None;
     match *hint {
         Hint::None => {}
-        Hint::Lateral => {
-            if let (Some(c), _) = lateral() {
-                return Some(c);
-            }
-        }
+        Hint::Lateral => match lateral() {
+            (Some(c), _) => return Some(c),
+            (None, y) => axis_start = Some(y),
+        },
         Hint::Face => {
             if let Some(c) = face() {
                 return Some(c);
@@ -175,14 +176,22 @@ pub(crate) fn cylinder_cuboid(
         }
     }
     // Then all of them, cheapest first.
-    let (c, mut y) = lateral();
-    if let Some(c) = c {
-        *hint = Hint::Lateral;
-        return Some(c);
-    }
-    if let Some(c) = face() {
-        *hint = Hint::Face;
-        return Some(c);
+    let tried_face = *hint == Hint::Face;
+    let mut y = match axis_start {
+        Some(y) => y,
+        None => match lateral() {
+            (Some(c), _) => {
+                *hint = Hint::Lateral;
+                return Some(c);
+            }
+            (None, y) => y,
+        },
+    };
+    if !tried_face {
+        if let Some(c) = face() {
+            *hint = Hint::Face;
+            return Some(c);
+        }
     }
     for _ in 0..PROJECTION_STEPS {
         let (c, next) = project(&y);

@@ -7,6 +7,7 @@
 //! the nearest breakpoints (at most six, no sorting needed) and interpolate linearly.
 
 use super::distance::CoreDistance;
+use super::distance_ball_cuboid::clamp_box;
 use crate::math::{Real, Vec3};
 use crate::spatial::Se3;
 
@@ -22,16 +23,6 @@ pub(crate) struct SegmentCuboid {
     pub box_point: Vec3,
     /// Their distance (0 when the segment meets the box).
     pub dist: Real,
-}
-
-/// The point of the box `|x_i| <= h_i` nearest to `q` (box frame).
-#[inline]
-pub(crate) fn clamp_box(q: &Vec3, h: &Vec3) -> Vec3 {
-    Vec3::new(
-        q.x.clamp(-h.x, h.x),
-        q.y.clamp(-h.y, h.y),
-        q.z.clamp(-h.z, h.z),
-    )
 }
 
 /// `f'(t) / 2`.
