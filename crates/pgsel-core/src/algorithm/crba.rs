@@ -292,13 +292,9 @@ mod tests {
     /// a payload, on random configurations of the Panda, with its placements
     /// specialised at compile time and (`runtime`) as run-time permutations.
     fn z_chain_matches_the_world_frame_crba(runtime: bool) {
-        let mut model = Model::panda();
-        assert!(model.joints.iter().all(|j| j.fast != FastJoint::General));
-        if runtime {
-            for j in &mut model.joints {
-                j.fast = FastJoint::RzPermutation;
-            }
-        }
+        let [compiled, permuted, _] = crate::algorithm::panda_fast_path_variants();
+        assert!(compiled.joints.iter().all(|j| j.fast != FastJoint::General));
+        let model = if runtime { permuted } else { compiled };
         let payload = Payload::new(
             &model,
             model.tcp_frame,

@@ -263,28 +263,14 @@ pub fn frame_jacobian(model: &Model, data: &Data, frame: usize, out: &mut Jacobi
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::FastJoint;
 
     /// The specialised placements (compile-time and run-time permutations) against the
     /// general path, on the Panda.
     #[test]
     fn fast_paths_match_the_general_forward_kinematics() {
-        let model = Model::panda();
-        let with = |fast: Option<FastJoint>| {
-            let mut m = model.clone();
-            if let Some(f) = fast {
-                for j in &mut m.joints {
-                    j.fast = f;
-                }
-            }
-            m
-        };
-        let models = [
-            with(None),
-            with(Some(FastJoint::RzPermutation)),
-            with(Some(FastJoint::General)),
-        ];
-        let mut data = Data::new(&model);
+        let models = crate::algorithm::panda_fast_path_variants();
+        let model = &models[0];
+        let mut data = Data::new(model);
         let mut x: Real = 0.7;
         for _ in 0..100 {
             let q: Vec<Real> = (0..model.nq())

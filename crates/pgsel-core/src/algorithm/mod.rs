@@ -101,3 +101,25 @@ pub(crate) fn check_payload(model: &Model, payload: Option<&Payload>) -> Result<
     }
     Ok(())
 }
+
+/// The bundled Panda three ways, for the fast-path tests: as loaded (placements
+/// specialised at compile time), every joint as a run-time permutation, and every joint
+/// on the general path.
+#[cfg(test)]
+pub(crate) fn panda_fast_path_variants() -> [Model; 3] {
+    use crate::model::FastJoint;
+    let with = |fast: Option<FastJoint>| {
+        let mut m = Model::panda();
+        if let Some(f) = fast {
+            for j in &mut m.joints {
+                j.fast = f;
+            }
+        }
+        m
+    };
+    [
+        with(None),
+        with(Some(FastJoint::RzPermutation)),
+        with(Some(FastJoint::General)),
+    ]
+}

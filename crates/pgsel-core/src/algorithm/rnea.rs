@@ -130,31 +130,16 @@ pub fn gravity<'d>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::FastJoint;
 
     /// The specialised steps (compile-time and run-time permutations) against the
     /// general path, on the Panda with a payload.
     #[test]
     fn fast_paths_match_the_general_rnea() {
-        let model = Model::panda();
-        let with = |fast: Option<FastJoint>| {
-            let mut m = model.clone();
-            if let Some(f) = fast {
-                for j in &mut m.joints {
-                    j.fast = f;
-                }
-            }
-            m
-        };
-        let models = [
-            with(None),
-            with(Some(FastJoint::RzPermutation)),
-            with(Some(FastJoint::General)),
-        ];
-        let payload =
-            Payload::point_mass(&model, model.tcp_frame, 0.7, &Vec3::new(0.0, 0.01, 0.04))
-                .expect("payload");
-        let mut data = Data::new(&model);
+        let models = crate::algorithm::panda_fast_path_variants();
+        let model = &models[0];
+        let payload = Payload::point_mass(model, model.tcp_frame, 0.7, &Vec3::new(0.0, 0.01, 0.04))
+            .expect("payload");
+        let mut data = Data::new(model);
         let mut x: Real = 0.1;
         let mut next = || {
             x = (x * 7.31 + 0.29).fract();
