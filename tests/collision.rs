@@ -828,33 +828,32 @@ fn warm_pruned_field_equals_the_plain_query() {
 #[test]
 fn unknown_names_in_options_are_errors() {
     let model = Model::panda();
-    let mut o = CollisionOptions::default();
-    o.allowed_contacts
-        .push(("panda_link99".into(), "wall".into()));
-    let e = CollisionWorld::new(&model, &three_boxes(), &o)
-        .unwrap_err()
-        .to_string();
+    let error = |edit: &dyn Fn(&mut CollisionOptions)| {
+        let mut o = CollisionOptions::default();
+        edit(&mut o);
+        CollisionWorld::new(&model, &three_boxes(), &o)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = error(&|o| {
+        o.allowed_contacts
+            .push(("panda_link99".into(), "wall".into()))
+    });
     assert!(e.contains("panda_link99"), "{e}");
-    let mut o = CollisionOptions::default();
-    o.allowed_contacts
-        .push(("panda_hand".into(), "door".into()));
-    let e = CollisionWorld::new(&model, &three_boxes(), &o)
-        .unwrap_err()
-        .to_string();
+    let e = error(&|o| {
+        o.allowed_contacts
+            .push(("panda_hand".into(), "door".into()))
+    });
     assert!(e.contains("door"), "{e}");
-    let mut o = CollisionOptions::default();
-    o.allowed_self_contacts
-        .push(("panda_link5".into(), "nope".into()));
-    let e = CollisionWorld::new(&model, &three_boxes(), &o)
-        .unwrap_err()
-        .to_string();
+    let e = error(&|o| {
+        o.allowed_self_contacts
+            .push(("panda_link5".into(), "nope".into()))
+    });
     assert!(e.contains("nope"), "{e}");
-    let mut o = CollisionOptions::default();
-    o.body_points
-        .insert("ghost".into(), vec![[0.0, 0.0, 0.0, 0.1]]);
-    let e = CollisionWorld::new(&model, &three_boxes(), &o)
-        .unwrap_err()
-        .to_string();
+    let e = error(&|o| {
+        o.body_points
+            .insert("ghost".into(), vec![[0.0, 0.0, 0.0, 0.1]]);
+    });
     assert!(e.contains("ghost"), "{e}");
 }
 
