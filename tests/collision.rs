@@ -204,17 +204,17 @@ fn support_value(shape: &str, dims: (Real, Real, Vec3), pose: &Se3, n: &Vec3) ->
 fn capsule_and_cylinder_box_distances_are_certified() {
     let box_half = Vec3::new(0.1, 0.05, 0.15);
     let cube = ConvexShape::cuboid([0.2, 0.1, 0.3]).unwrap();
+    // The same box as a polytope `{x : ±x_i <= half_i}`, which goes to GJK.
     let poly = shape_from_spec(
         &ShapeSpec::Halfspaces {
-            a: vec![
-                [1.0, 0.0, 0.0],
-                [-1.0, 0.0, 0.0],
-                [0.0, 1.0, 0.0],
-                [0.0, -1.0, 0.0],
-                [0.0, 0.0, 1.0],
-                [0.0, 0.0, -1.0],
-            ],
-            b: vec![0.1, 0.1, 0.05, 0.05, 0.15, 0.15],
+            a: (0..6)
+                .map(|r| {
+                    let mut row = [0.0; 3];
+                    row[r / 2] = if r % 2 == 0 { 1.0 } else { -1.0 };
+                    row
+                })
+                .collect(),
+            b: (0..6).map(|r| box_half[r / 2]).collect(),
         },
         "test",
     )
