@@ -7,21 +7,25 @@
 //!   perpendicular to the axis, so the point `r` along it lies on the lateral surface and
 //!   realises the capsule distance, a lower bound for the cylinder (it is inside the
 //!   capsule): the cylinder distance is `d − r`, or an overlap when `d <= r`;
-//! - otherwise an end disk is closest. A box face is tried in closed form
-//!   (`distance_support_map_cuboid.rs`), then alternating projections between the box and
+//! - otherwise an end disk is closest. A box face is tried in closed form (the
+//!   cylinder's support point toward the face projects inside it: the face's separation
+//!   is then the distance), then alternating projections between the box and
 //!   the cylinder (both projections are closed forms), accepted only once the duality gap
 //!   of the pair (its distance against the separation of the two support planes normal to
 //!   it, a lower bound on the distance) is within [`GJK_TOLERANCE`], the same test GJK
 //!   stops on. Box vertices end in one step. When they do not end in a few, the iterate
 //!   is usually on a box edge facing the rim: a one-dimensional convex search along that
-//!   edge, certified the same way. Whatever is still not certified is left to GJK.
+//!   edge (Newton steps from the last root, else a bracketed search), certified the
+//!   same way. Whatever is still not certified is left to GJK.
 //!
 //! Warm start: the route that certified a pair last time ([`Hint`]) is tried first.
+//!
+//! Everything runs in the box frame ([`cylinder_cuboid_local`]); the collision field
+//! calls that directly and never maps the closest points back to the world.
 
-use super::distance::{Core, CoreDistance, GJK_TOLERANCE};
+use super::distance::{CoreDistance, GJK_TOLERANCE};
 use super::distance_ball_cuboid::clamp_box;
 use super::distance_segment_cuboid::segment_cuboid_local;
-use super::distance_support_map_cuboid::core_cuboid_face;
 use crate::math::{Real, Vec3};
 use crate::spatial::Se3;
 
@@ -29,21 +33,49 @@ use crate::spatial::Se3;
 const PROJECTION_STEPS: usize = 3;
 /// Root-finding steps along a box edge (superlinear: a dozen reach round-off).
 const EDGE_STEPS: usize = 40;
-/// Warm secant steps along a box edge before the bracketed search.
-const SECANT_STEPS: usize = 6;
+/// Warm Newton steps along a box edge before the bracketed search.
+const NEWTON_STEPS: usize = 6;
 /// Along an edge, the pair is checked for its certificate once the gap vector's
 /// component along the edge is below this (m; the check costs about one step).
 const SLOPE_CHECK: Real = 1e-7;
 
-/// The cylinder `(centre, axis, radius, half)` in the box frame.
-struct LocalCylinder {
-    centre: Vec3,
-    axis: Vec3,
-    radius: Real,
-    half: Real,
+/// The cylinder `(centre, axis, radius, half)` in the box frame (`axis` a unit vector,
+/// the cylinder `|z| <= half` along it).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LocalCylinder {
+    pub centre: Vec3,
+    pub axis: Vec3,
+    pub radius: Real,
+    pub half: Real,
+}
+
+/// The closest points of a cylinder (`x`) and a box (`y`), in the box frame, and their
+/// distance (0 when they meet).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LocalPair {
+    pub dist: Real,
+    pub x: Vec3,
+    pub y: Vec3,
 }
 
 impl LocalCylinder {
+    /// The cylinder of frame `a` (along its z) in the frame `b`.
+    #[inline]
+    pub(crate) fn new(a: &Se3, radius: Real, half: Real, b: &Se3) -> Self {
+        Self::from_world(&a.trans, &a.rot.column(2).into_owned(), radius, half, b)
+    }
+
+    /// The cylinder centred at `centre` along the unit `axis` (world) in the frame `b`.
+    #[inline]
+    pub(crate) fn from_world(centre: &Vec3, axis: &Vec3, radius: Real, half: Real, b: &Se3) -> Self {
+        Self {
+            centre: b.inv_act_point(centre),
+            axis: b.rot.tr_mul(axis),
+            radius,
+            half,
+        }
+    }
+
     /// The point of the cylinder nearest to `p`.
     #[inline]
     fn project(&self, p: &Vec3) -> Vec3 {
@@ -57,6 +89,32 @@ impl LocalCylinder {
             radial
         };
         self.centre + self.axis * z.clamp(-self.half, self.half) + radial
+    }
+
+    /// [`LocalCylinder::project`] and `∂P_k/∂p_k`, the derivative of the projection's
+    /// coordinate `k` along that coordinate (each piece of `P` is an affine map or the
+    /// radial normalisation, differentiated in closed form).
+    #[inline]
+    fn project_with_slope(&self, p: &Vec3, k: usize) -> (Vec3, Real) {
+        let w = p - self.centre;
+        let z = w.dot(&self.axis);
+        let radial = w - self.axis * z;
+        let rho2 = radial.norm_squared();
+        let ak = self.axis[k];
+        let inside_z = z.abs() < self.half;
+        let along = if inside_z { ak * ak } else { 0.0 };
+        let (radial, across) = if rho2 > self.radius * self.radius {
+            let rho = rho2.sqrt();
+            let u = radial[k] / rho;
+            let s = self.radius / rho;
+            (radial * s, s * (1.0 - ak * ak - u * u))
+        } else {
+            (radial, 1.0 - ak * ak)
+        };
+        (
+            self.centre + self.axis * z.clamp(-self.half, self.half) + radial,
+            along + across,
+        )
     }
 
     /// `min_{x in cylinder} n·x` for a unit `n`.
@@ -77,8 +135,9 @@ pub(crate) enum Hint {
     None,
     /// The lateral surface (the axis closed form).
     Lateral,
-    /// A box face against the cylinder's support point.
-    Face,
+    /// The box face normal to axis `k` on side `sign` against the cylinder's support
+    /// point.
+    Face(usize, Real),
     /// Alternating projections from this box point (box frame): a vertex ends in one.
     Project(Vec3),
     /// The search along the box edge through this point (box frame), free coordinate `k`.
@@ -96,59 +155,121 @@ pub(crate) fn cylinder_cuboid(
     half_box: &Vec3,
     hint: &mut Hint,
 ) -> Option<CoreDistance> {
-    let cyl = LocalCylinder {
-        centre: b.inv_act_point(&a.trans),
-        axis: b.rot.tr_mul(&a.rot.column(2).into_owned()),
-        radius,
-        half,
-    };
-    let world = |pa: &Vec3, pb: &Vec3, dist: Real| CoreDistance {
-        dist,
-        pa: b.act_point(pa),
-        pb: b.act_point(pb),
-    };
+    let cyl = LocalCylinder::new(a, radius, half, b);
+    cylinder_cuboid_local(&cyl, half_box, hint).map(|p| CoreDistance {
+        dist: p.dist,
+        pa: b.act_point(&p.x),
+        pb: b.act_point(&p.y),
+    })
+}
+
+/// The separation of `cyl` from the box face normal to axis `k` on side `sign`, with
+/// the cylinder's support point toward it: the distance when that point projects
+/// inside the face (the plane separates and the pair realises it).
+#[inline]
+fn face(cyl: &LocalCylinder, half_box: &Vec3, k: usize, sign: Real) -> (Real, Vec3) {
+    let ak = cyl.axis[k];
+    // The cylinder point minimising `sign · x_k`: the end disk farther along `-sign e_k`,
+    // then the rim point in the direction of `-sign e_k` within that disk.
+    // `v = e_k − a_k a`, of norm `sqrt(1 − a_k²)`, taken as the norm of the other two
+    // components of `a` (no cancellation when the axis is nearly normal to the face).
+    let end = -cyl.half * (sign * ak).signum();
+    let mut x = cyl.centre + cyl.axis * end;
+    let across2 = (0..3).filter(|&j| j != k).map(|j| cyl.axis[j] * cyl.axis[j]).sum::<Real>();
+    if across2 > 0.0 {
+        let across = across2.sqrt();
+        let mut v = cyl.axis * (-ak);
+        v[k] = across2;
+        x -= v * (sign * cyl.radius / across);
+    }
+    (sign * x[k] - half_box[k], x)
+}
+
+/// [`face`] accepted: separated and inside the face's rectangle.
+#[inline]
+fn face_pair(half_box: &Vec3, k: usize, sign: Real, (s, x): (Real, Vec3)) -> Option<LocalPair> {
+    if s <= 0.0 {
+        return None;
+    }
+    for j in 0..3 {
+        if j != k && x[j].abs() > half_box[j] {
+            return None;
+        }
+    }
+    let mut y = x;
+    y[k] = sign * half_box[k];
+    Some(LocalPair { dist: s, x, y })
+}
+
+/// [`cylinder_cuboid`] in the box frame.
+#[inline]
+pub(crate) fn cylinder_cuboid_local(
+    cyl: &LocalCylinder,
+    half_box: &Vec3,
+    hint: &mut Hint,
+) -> Option<LocalPair> {
     // A pair (x on the cylinder, y on the box) is the closest one, within GJK's
     // tolerance, when the support planes normal to x − y close the gap.
-    let certified = |x: &Vec3, y: &Vec3| -> Option<CoreDistance> {
+    let certified = |x: &Vec3, y: &Vec3| -> Option<LocalPair> {
         let v = x - y;
         let dist = v.norm();
         if dist == 0.0 {
-            return Some(world(x, y, 0.0));
+            return Some(LocalPair { dist, x: *x, y: *y });
         }
         let n = v / dist;
         let lower = cyl.min_along(&n) - half_box.dot(&n.abs());
-        (dist - lower <= GJK_TOLERANCE + 1e-12 * dist).then(|| world(x, y, dist))
+        (dist - lower <= GJK_TOLERANCE + 1e-12 * dist).then_some(LocalPair { dist, x: *x, y: *y })
     };
     let lateral = || {
         let s = segment_cuboid_local(
-            &(cyl.centre - cyl.axis * half),
-            &(cyl.axis * (2.0 * half)),
+            &(cyl.centre - cyl.axis * cyl.half),
+            &(cyl.axis * (2.0 * cyl.half)),
             half_box,
         );
         let result = if s.dist == 0.0 {
-            Some(world(&s.seg_point, &s.box_point, 0.0))
+            Some(LocalPair {
+                dist: 0.0,
+                x: s.seg_point,
+                y: s.box_point,
+            })
         } else if !s.interior {
             None
-        } else if s.dist <= radius {
-            Some(world(&s.box_point, &s.box_point, 0.0))
+        } else if s.dist <= cyl.radius {
+            Some(LocalPair {
+                dist: 0.0,
+                x: s.box_point,
+                y: s.box_point,
+            })
         } else {
             let n = (s.box_point - s.seg_point) / s.dist;
-            Some(world(
-                &(s.seg_point + n * radius),
-                &s.box_point,
-                s.dist - radius,
-            ))
+            Some(LocalPair {
+                dist: s.dist - cyl.radius,
+                x: s.seg_point + n * cyl.radius,
+                y: s.box_point,
+            })
         };
         (result, s.box_point)
     };
-    let core = Core::Cylinder { radius, half };
-    let face = || core_cuboid_face(&core, a, b, half_box);
+    // Only the face of largest separation can realise the distance (it bounds the
+    // others); the body's side of each face is the one its centre is on.
+    let any_face = || {
+        let mut best = (Real::NEG_INFINITY, 0, 1.0, Vec3::zeros());
+        for k in 0..3 {
+            let sign = if cyl.centre[k] >= 0.0 { 1.0 } else { -1.0 };
+            let (s, x) = face(cyl, half_box, k, sign);
+            if s > best.0 {
+                best = (s, k, sign, x);
+            }
+        }
+        let (s, k, sign, x) = best;
+        face_pair(half_box, k, sign, (s, x)).map(|p| (p, k, sign))
+    };
     let project = |y: &Vec3| {
         let x = cyl.project(y);
         let y = clamp_box(&x, half_box);
         (certified(&x, &y), y)
     };
-    let edge = |k: usize, y: &Vec3, warm: bool| along_edge(&cyl, half_box, y, k, warm, certified);
+    let edge = |k: usize, y: &Vec3, warm: bool| along_edge(cyl, half_box, y, k, warm, certified);
     // The last route first; a route that fails is not tried again below.
     let mut axis_start = None;
     match *hint {
@@ -157,8 +278,9 @@ pub(crate) fn cylinder_cuboid(
             (Some(c), _) => return Some(c),
             (None, y) => axis_start = Some(y),
         },
-        Hint::Face => {
-            if let Some(c) = face() {
+        Hint::Face(k, sign) => {
+            // Any separated face whose support point projects inside it is exact.
+            if let Some(c) = face_pair(half_box, k, sign, face(cyl, half_box, k, sign)) {
                 return Some(c);
             }
         }
@@ -176,7 +298,6 @@ pub(crate) fn cylinder_cuboid(
         }
     }
     // Then all of them, cheapest first.
-    let tried_face = *hint == Hint::Face;
     let mut y = match axis_start {
         Some(y) => y,
         None => match lateral() {
@@ -187,11 +308,9 @@ pub(crate) fn cylinder_cuboid(
             (None, y) => y,
         },
     };
-    if !tried_face {
-        if let Some(c) = face() {
-            *hint = Hint::Face;
-            return Some(c);
-        }
+    if let Some((c, k, sign)) = any_face() {
+        *hint = Hint::Face(k, sign);
+        return Some(c);
     }
     for _ in 0..PROJECTION_STEPS {
         let (c, next) = project(&y);
@@ -223,9 +342,9 @@ fn free_axis(half_box: &Vec3, y: &Vec3) -> Option<usize> {
 /// certified by `certify` (which also makes the result): `h(s) = dist(edge(s), cylinder)`
 /// is convex and so is `h²`, with the exact derivative `2 (e − P(e))_k` (`P` the
 /// projection onto the cylinder), whose root is bracketed and found by the Illinois
-/// variant of regula falsi,
-/// stopping as soon as the pair is certified. `warm`: first try secant steps from `y`
-/// (the last sample's root), which end in two or three when the pair moved little.
+/// variant of regula falsi, stopping as soon as the pair is certified. `warm`: first try
+/// Newton steps from `y` (the last sample's root) with the exact second derivative
+/// `2 (1 − ∂P_k/∂e_k)`, which end in two or three when the pair moved little.
 fn along_edge<F>(
     cyl: &LocalCylinder,
     half_box: &Vec3,
@@ -233,9 +352,9 @@ fn along_edge<F>(
     k: usize,
     warm: bool,
     certify: F,
-) -> Option<(CoreDistance, Vec3)>
+) -> Option<(LocalPair, Vec3)>
 where
-    F: Fn(&Vec3, &Vec3) -> Option<CoreDistance>,
+    F: Fn(&Vec3, &Vec3) -> Option<LocalPair>,
 {
     let at = |s: Real| {
         let mut e = *y;
@@ -250,33 +369,28 @@ where
     };
     let h = half_box[k];
     if warm {
-        // From the last root: secant steps (superlinear), each candidate certified.
-        let s0 = y[k];
-        let (f0, x0, e0) = at(s0);
-        if f0.abs() <= SLOPE_CHECK {
-            if let Some(c) = certify(&x0, &e0) {
-                return Some((c, e0));
-            }
-        }
-        let eps = 1e-7 * h.max(1e-3);
-        let s1 = if s0 + eps <= h { s0 + eps } else { s0 - eps };
-        let (mut a, mut b) = ((s0, f0), (s1, at(s1).0));
-        for _ in 0..SECANT_STEPS {
-            if b.1 == a.1 {
-                break;
-            }
-            let s = (b.0 - b.1 * (b.0 - a.0) / (b.1 - a.1)).clamp(-h, h);
-            if !s.is_finite() {
-                break;
-            }
-            let (f, x, e) = at(s);
+        // From the last root: Newton steps (quadratic), each candidate certified.
+        let mut s = y[k];
+        for _ in 0..NEWTON_STEPS {
+            let mut e = *y;
+            e[k] = s;
+            let (x, dp) = cyl.project_with_slope(&e, k);
+            let f = e[k] - x[k];
             let at_end = (s == -h && f >= 0.0) || (s == h && f <= 0.0);
             if f.abs() <= SLOPE_CHECK || at_end {
                 if let Some(c) = certify(&x, &e) {
                     return Some((c, e));
                 }
             }
-            (a, b) = (b, (s, f));
+            let curvature = 1.0 - dp;
+            if !(curvature > 1e-9) {
+                break;
+            }
+            let next = (s - f / curvature).clamp(-h, h);
+            if next == s || !next.is_finite() {
+                break;
+            }
+            s = next;
         }
     }
     // Bracketed between the edge's ends.
@@ -318,3 +432,4 @@ where
     }
     None
 }
+
