@@ -383,7 +383,7 @@ where
                 }
             }
             let curvature = 1.0 - dp;
-            if !(curvature > 1e-9) {
+            if curvature.is_nan() || curvature <= 1e-9 {
                 break;
             }
             let next = (s - f / curvature).clamp(-h, h);
