@@ -22,6 +22,8 @@ pub(crate) struct Body {
     pub shape: ConvexShape,
     /// The shape's bounding-sphere centre in the model body's frame.
     pub center: Vec3,
+    /// The shape's local z (a cylinder's or capsule's axis) in the model body's frame.
+    pub axis: Vec3,
 }
 
 impl Body {
@@ -37,6 +39,7 @@ impl Body {
             offset,
             shape,
             center,
+            axis: offset.rot.column(2).into_owned(),
         }
     }
 

@@ -13,6 +13,7 @@
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
 use super::distance_ball_cuboid::{point_cuboid, point_cuboid_distance};
 use super::distance_capsule_capsule::segment_segment_with_parameters;
+use super::distance_cylinder_cuboid::{cylinder_cuboid_local, LocalCylinder};
 use super::obstacles::Obstacle;
 use super::{
     CollisionScratch, CollisionWorld, ObjectShape, SampleField, SelfCollisionFilter,
@@ -79,6 +80,37 @@ fn turn(r: &Mat3, prev: &Mat3) -> Real {
     (r - prev).norm() * (std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-12))
 }
 
+/// The exact distance of moving body `j` (bounding centre `c`, world placement
+/// `pose()`) to obstacle `o`, as the pair query gives it: spheres and cylinders against
+/// boxes go straight to their closed forms and certified routes in the box frame (the
+/// same operations as the pair query, without its world closest points), the rest to
+/// the pair query.
+#[inline]
+fn exact(
+    body: &super::bodies::Body,
+    c: &Vec3,
+    axis: &Vec3,
+    pose: &mut dyn FnMut() -> Se3,
+    o: &Obstacle,
+    warm: &mut WarmStart,
+) -> Real {
+    let contact = |d: Real| if d <= CONTACT_TOLERANCE { 0.0 } else { d };
+    if let Core::Cuboid { half } = &o.shape.core {
+        let margin = body.shape.radius + o.shape.radius;
+        match body.shape.core {
+            Core::Point => return contact(point_cuboid_distance(c, &o.pose, half) - margin),
+            Core::Cylinder { radius, half: h } => {
+                let cyl = LocalCylinder::from_world(c, axis, radius, h, &o.pose);
+                if let Some(p) = cylinder_cuboid_local(&cyl, half, &mut warm.hint) {
+                    return contact(p.dist - margin);
+                }
+            }
+            _ => {}
+        }
+    }
+    distance_unchecked(&body.shape, &pose(), &o.shape, &o.pose, warm).distance
+}
+
 pub(crate) fn sample(
     w: &CollisionWorld,
     _model: &Model,
@@ -111,14 +143,15 @@ pub(crate) fn sample(
         let body = &w.bodies[j];
         let Some(mb) = body.body else { continue };
         let omi = &data.omi[mb];
+        // The bounding centre is the shape's origin for every core but a hull's.
         let c = omi.act_point(&body.center);
-        let point = matches!(body.shape.core, Core::Point);
-        // A sphere's core has support 0 in every direction: its orientation never enters.
-        let pose = if point {
-            Se3::new(omi.rot, c)
+        let axis = if matches!(body.shape.core, Core::Cylinder { .. }) {
+            omi.rot * body.axis
         } else {
-            omi.mul(&body.offset)
+            Vec3::zeros()
         };
+        let mut placement = None;
+        let mut pose = || *placement.get_or_insert_with(|| omi.mul(&body.offset));
         let r = body.shape.bound_radius;
         let rho = r - body.shape.radius;
         let moved = if placed {
@@ -135,9 +168,10 @@ pub(crate) fn sample(
         let skip = &w.skip[j * nh..(j + 1) * nh];
         let carried = &mut scratch.carried[j * nh..(j + 1) * nh];
         let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
-        // `bound[h]`: a lower bound on the pair's distance now, either carried from the
+        let point = matches!(body.shape.core, Core::Point);
+        // `carried[h]`: a lower bound on the pair's distance now, either carried from the
         // last sample (its bound or exact distance, less how far the body moved) or,
-        // without one, the geometric bound; `exact_bound[h]` when it is the distance.
+        // without one, the geometric bound.
         let mut first = usize::MAX;
         let mut first_bound = Real::INFINITY;
         for h in 0..nh {
@@ -146,7 +180,7 @@ pub(crate) fn sample(
             } else if moved.is_finite() {
                 carried[h] - moved
             } else {
-                lower_bound(&c, r, &body.shape, &pose, &w.obstacles[h])
+                lower_bound(&c, r, &body.shape, &pose(), &w.obstacles[h])
             };
             carried[h] = b;
             if b < first_bound || (first == usize::MAX && !skip[h]) {
@@ -157,18 +191,7 @@ pub(crate) fn sample(
         if first == usize::MAX {
             continue; // every obstacle allowed: the body adds 1/(inf + δ) = 0
         }
-        let mut exact = |h: usize| -> Real {
-            let o = &w.obstacles[h];
-            if point {
-                if let Core::Cuboid { half } = &o.shape.core {
-                    // Sphere against box: the same operations as the pair query's closed form.
-                    let d = point_cuboid_distance(&c, &o.pose, half) - r - o.shape.radius;
-                    return if d <= CONTACT_TOLERANCE { 0.0 } else { d };
-                }
-            }
-            distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, &mut warm[h]).distance
-        };
-        let mut best = exact(first);
+        let mut best = exact(body, &c, &axis, &mut pose, &w.obstacles[first], &mut warm[first]);
         carried[first] = best;
         let mut best_h = first;
         for h in 0..nh {
@@ -177,13 +200,13 @@ pub(crate) fn sample(
             }
             if moved.is_finite() && !point {
                 // The carried bound is too weak: try the geometric one before the query.
-                let b = lower_bound(&c, r, &body.shape, &pose, &w.obstacles[h]);
+                let b = lower_bound(&c, r, &body.shape, &pose(), &w.obstacles[h]);
                 carried[h] = carried[h].max(b);
                 if carried[h] > best {
                     continue;
                 }
             }
-            let d = exact(h);
+            let d = exact(body, &c, &axis, &mut pose, &w.obstacles[h], &mut warm[h]);
             carried[h] = d;
             if d < best || (d == best && h < best_h) {
                 best = d;
