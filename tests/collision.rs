@@ -742,6 +742,12 @@ fn warm_pruned_field_equals_the_plain_query() {
     options
         .allowed_contacts
         .push(("panda_hand".into(), "wall".into()));
+    // A link allowed to touch every obstacle: its bodies add nothing, warm or cold.
+    for o in mixed_obstacles() {
+        options
+            .allowed_contacts
+            .push(("panda_link3".into(), o.id.clone()));
+    }
     let world = CollisionWorld::new(&model, &mixed_obstacles(), &options).unwrap();
     assert_eq!(
         (0..world.num_bodies())

@@ -154,65 +154,68 @@ pub(crate) fn sample(
         let mut pose = || *placement.get_or_insert_with(|| omi.mul(&body.offset));
         let r = body.shape.bound_radius;
         let rho = r - body.shape.radius;
-        let moved = if placed {
+        let skip = &w.skip[j * nh..(j + 1) * nh];
+        let carried = &mut scratch.carried[j * nh..(j + 1) * nh];
+        let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
+        let point = matches!(body.shape.core, Core::Point);
+        let obstacles = &w.obstacles;
+        // Warm: the bound on pair `h` now is `carried[h] − travel` (its last bound or
+        // exact distance less how far the body moved since), and last time's nearest
+        // obstacle is the one with the smallest. Cold: the geometric bounds.
+        let (first, travel) = if placed {
             let t = if rho > 0.0 {
                 rho * scratch.turns[mb]
             } else {
                 0.0
             };
-            (c - scratch.prev_center[j]).norm() + t + CARRY_MARGIN
+            let moved = (c - scratch.prev_center[j]).norm() + t + CARRY_MARGIN;
+            (scratch.nearest[j], scratch.travel[j] + moved)
         } else {
-            Real::INFINITY
+            let mut first = usize::MAX;
+            let mut first_bound = Real::INFINITY;
+            for h in 0..nh {
+                if skip[h] {
+                    carried[h] = Real::INFINITY;
+                    continue;
+                }
+                let b = lower_bound(&c, r, &body.shape, &pose(), &obstacles[h]);
+                carried[h] = b;
+                if b < first_bound || first == usize::MAX {
+                    first_bound = b;
+                    first = h;
+                }
+            }
+            (first, 0.0)
         };
         scratch.prev_center[j] = c;
-        let skip = &w.skip[j * nh..(j + 1) * nh];
-        let carried = &mut scratch.carried[j * nh..(j + 1) * nh];
-        let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
-        let point = matches!(body.shape.core, Core::Point);
-        // `carried[h]`: a lower bound on the pair's distance now, either carried from the
-        // last sample (its bound or exact distance, less how far the body moved) or,
-        // without one, the geometric bound.
-        let mut first = usize::MAX;
-        let mut first_bound = Real::INFINITY;
-        for h in 0..nh {
-            let b = if skip[h] {
-                Real::INFINITY
-            } else if moved.is_finite() {
-                carried[h] - moved
-            } else {
-                lower_bound(&c, r, &body.shape, &pose(), &w.obstacles[h])
-            };
-            carried[h] = b;
-            if b < first_bound || (first == usize::MAX && !skip[h]) {
-                first_bound = b;
-                first = h;
-            }
-        }
+        scratch.travel[j] = travel;
         if first == usize::MAX {
+            scratch.nearest[j] = usize::MAX;
             continue; // every obstacle allowed: the body adds 1/(inf + δ) = 0
         }
-        let mut best = exact(body, &c, &axis, &mut pose, &w.obstacles[first], &mut warm[first]);
-        carried[first] = best;
+        let mut best = exact(body, &c, &axis, &mut pose, &obstacles[first], &mut warm[first]);
+        carried[first] = best + travel;
         let mut best_h = first;
         for h in 0..nh {
-            if h == first || skip[h] || carried[h] > best {
+            if h == first || skip[h] || carried[h] - travel > best {
                 continue;
             }
-            if moved.is_finite() && !point {
+            if placed && !point {
                 // The carried bound is too weak: try the geometric one before the query.
-                let b = lower_bound(&c, r, &body.shape, &pose(), &w.obstacles[h]);
-                carried[h] = carried[h].max(b);
-                if carried[h] > best {
+                let b = lower_bound(&c, r, &body.shape, &pose(), &obstacles[h]);
+                if b > best {
+                    carried[h] = carried[h].max(b + travel);
                     continue;
                 }
             }
-            let d = exact(body, &c, &axis, &mut pose, &w.obstacles[h], &mut warm[h]);
-            carried[h] = d;
+            let d = exact(body, &c, &axis, &mut pose, &obstacles[h], &mut warm[h]);
+            carried[h] = d + travel;
             if d < best || (d == best && h < best_h) {
                 best = d;
                 best_h = h;
             }
         }
+        scratch.nearest[j] = best_h;
         accumulate(&mut field, j, best, best_h, delta);
     }
     field

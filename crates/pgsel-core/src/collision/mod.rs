@@ -170,13 +170,16 @@ struct Group {
 #[derive(Debug, Clone)]
 pub struct CollisionScratch {
     warm: Vec<WarmStart>,
-    /// Per (moving body, obstacle): a lower bound on the pair's distance at the body's
-    /// last placement (its exact distance where it was computed).
+    /// Per (moving body, obstacle): a lower bound on the pair's distance when it was
+    /// last computed (its exact distance where it was), plus the body's `travel` then.
     carried: Vec<Real>,
-    /// Whether the next three hold the last query's placements.
+    /// Whether the next four hold the last query's placements.
     placed: bool,
-    /// Per moving body: its last bounding centre.
+    /// Per moving body: its last bounding centre, its cumulative travel (the sum of its
+    /// largest point displacements between queries), its nearest obstacle last time.
     prev_center: Vec<Vec3>,
+    travel: Vec<Real>,
+    nearest: Vec<usize>,
     /// Per model body: its last rotation, and its turn since (see `field::turn`).
     prev_rot: Vec<Mat3>,
     turns: Vec<Real>,
@@ -443,6 +446,8 @@ impl CollisionWorld {
             carried: vec![Real::NEG_INFINITY; self.num_moving * self.obstacles.len()],
             placed: false,
             prev_center: vec![Vec3::zeros(); self.num_moving],
+            travel: vec![0.0; self.num_moving],
+            nearest: vec![0; self.num_moving],
             prev_rot: vec![Mat3::zeros(); self.num_model_bodies],
             turns: vec![0.0; self.num_model_bodies],
             poses: vec![Se3::identity(); self.bodies.len()],
