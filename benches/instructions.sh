@@ -14,8 +14,9 @@ per_call() { # label n command...
   a=$(count "$@" 0); b=$(count "$@" "$n")
   echo "$label $(( (b - a) / n ))"
 }
-for f in fk jacobians rnea rnea_payload crba effective_mass; do
+for f in ${DYN_FUNCS-fk jacobians rnea rnea_payload crba effective_mass}; do
   per_call "$f" 20000 target/release/examples/dyn_calls "$f"
 done
 per_call field_sample 4000 target/release/examples/field_calls
+per_call field_sample_cold 4000 target/release/examples/field_calls cold
 per_call rank_scene_a 2 target/release/examples/rank_calls

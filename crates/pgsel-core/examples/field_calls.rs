@@ -1,7 +1,8 @@
 //! The collision field of the bundled Panda against three boxes (the issue-4 benchmark
 //! scene) N times along a smooth 200-sample path, warm-started, for instruction counts
 //! under `valgrind --tool=callgrind`: `benches/instructions.sh` runs it with N and 0
-//! samples and prints the difference / N.
+//! samples and prints the difference / N. With `cold` before N the scratch is reset
+//! before every sample (the cold query).
 #![allow(clippy::unwrap_used)]
 use pgsel_core::algorithm::forward_kinematics;
 use pgsel_core::collision::{CollisionOptions, CollisionWorld, ObstacleSpec, ShapeSpec};
@@ -10,11 +11,13 @@ use pgsel_core::spatial::Se3;
 use pgsel_core::{Data, Model};
 
 fn main() {
-    let Some(count) = std::env::args()
-        .nth(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cold = args.first().map(String::as_str) == Some("cold");
+    let Some(count) = args
+        .get(usize::from(cold))
         .and_then(|c| c.parse::<usize>().ok())
     else {
-        eprintln!("usage: field_calls COUNT");
+        eprintln!("usage: field_calls [cold] COUNT");
         std::process::exit(2);
     };
     let b = |id: &str, size: [Real; 3], p: [Real; 3]| ObstacleSpec {
@@ -46,6 +49,9 @@ fn main() {
         // Back and forth along the path: consecutive samples stay close.
         let i = k % 398;
         let i = if i < 200 { i } else { 398 - i };
+        if cold {
+            scratch.reset();
+        }
         total += world.sample(&model, &datas[i], &mut scratch, 0.01).cost;
     }
     println!("{total}");

@@ -19,7 +19,7 @@ use super::distance_ball_cylinder::point_cylinder;
 use super::distance_capsule_capsule::segment_segment;
 use super::distance_cylinder_cuboid::{cylinder_cuboid, Hint};
 use super::distance_segment_cuboid::segment_cuboid;
-use super::distance_support_map_cuboid::core_cuboid_face;
+use super::distance_cuboid_cuboid::cuboid_cuboid;
 use super::distance_support_map_support_map::gjk_distance;
 
 /// Two shapes closer than this (m) are in contact: their distance is reported as 0.
@@ -323,8 +323,9 @@ fn core_distance(
         }
         // Hulls are left to GJK: three support scans of a large hull cost more than they
         // save.
-        (Core::Cuboid { .. }, Core::Cuboid { half }) => core_cuboid_face(a, pa, pb, half)
-            .unwrap_or_else(|| gjk_distance(a, pa, b, pb, warm, stop_above)),
+        (Core::Cuboid { half: ha }, Core::Cuboid { half: hb }) => {
+            cuboid_cuboid((a, ha, pa), (b, hb, pb), warm, stop_above)
+        }
         _ => gjk_distance(a, pa, b, pb, warm, stop_above),
     }
 }

@@ -40,7 +40,7 @@ pub(crate) fn segment_segment_with_parameters(
 
 /// Parameters `(s, t)` in `[0, 1]²` of the closest points of `p1 + s d1` and `p2 + t d2`.
 #[inline]
-fn closest_parameters(p1: &Vec3, d1: &Vec3, p2: &Vec3, d2: &Vec3) -> (Real, Real) {
+pub(crate) fn closest_parameters(p1: &Vec3, d1: &Vec3, p2: &Vec3, d2: &Vec3) -> (Real, Real) {
     const EPS: Real = 1e-300;
     let r = p1 - p2;
     let a = d1.dot(d1);

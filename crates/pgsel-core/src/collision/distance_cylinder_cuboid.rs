@@ -125,9 +125,9 @@ impl LocalCylinder {
     }
 }
 
-/// Which route certified a cylinder–box pair last time: tried first at the next query
-/// of the pair (every route is certified, so the hint never changes the answer beyond
-/// [`GJK_TOLERANCE`]).
+/// Which route certified a cylinder–box or box–box pair last time: tried first at the
+/// next query of the pair (every route is certified, so the hint never changes the
+/// answer beyond [`GJK_TOLERANCE`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) enum Hint {
     /// No previous query.
@@ -136,8 +136,15 @@ pub(crate) enum Hint {
     /// The lateral surface (the axis closed form).
     Lateral,
     /// The box face normal to axis `k` on side `sign` against the cylinder's support
-    /// point.
+    /// point (box–box: a face of the second box).
     Face(usize, Real),
+    /// Box–box: face `k` of the first box, side `sign`.
+    FaceOfA(usize, Real),
+    /// Box–box: an edge of each.
+    Edges(
+        super::distance_cuboid_cuboid::Edge,
+        super::distance_cuboid_cuboid::Edge,
+    ),
     /// Alternating projections from this box point (box frame): a vertex ends in one.
     Project(Vec3),
     /// The search along the box edge through this point (box frame), free coordinate `k`.
@@ -273,7 +280,7 @@ pub(crate) fn cylinder_cuboid_local(
     // The last route first; a route that fails is not tried again below.
     let mut axis_start = None;
     match *hint {
-        Hint::None => {}
+        Hint::None | Hint::FaceOfA(..) | Hint::Edges(..) => {}
         Hint::Lateral => match lateral() {
             (Some(c), _) => return Some(c),
             (None, y) => axis_start = Some(y),

@@ -11,7 +11,7 @@
 //! the lower obstacle index, as in the plain loop.
 
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
-use super::distance_ball_cuboid::{point_cuboid, point_cuboid_distance};
+use super::distance_ball_cuboid::point_cuboid_distance;
 use super::distance_capsule_capsule::segment_segment_with_parameters;
 use super::distance_cylinder_cuboid::{cylinder_cuboid_local, LocalCylinder};
 use super::obstacles::Obstacle;
@@ -23,17 +23,25 @@ use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
-/// A lower bound on the distance between a body (shape `shape` at `pose`, inside the
-/// sphere `(c, r)`) and `o`. Against a box, also the body's separation along each of the
-/// box's axes (the separating-axis bound), which is tight for elongated bodies facing a
-/// box face; for spheres the point–box bound is already exact.
+/// A lower bound on the distance between a body (shape `shape` placed by `pose()`,
+/// inside the sphere `(c, r)`) and `o`. Against a box, also the body's separation along
+/// each of the box's axes (the separating-axis bound), which is tight for elongated
+/// bodies facing a box face; for spheres the point–box bound is already exact (and
+/// needs no placement).
 #[inline]
-fn lower_bound(c: &Vec3, r: Real, shape: &ConvexShape, pose: &Se3, o: &Obstacle) -> Real {
+fn lower_bound(
+    c: &Vec3,
+    r: Real,
+    shape: &ConvexShape,
+    pose: &mut dyn FnMut() -> Se3,
+    o: &Obstacle,
+) -> Real {
     match &o.shape.core {
         Core::Cuboid { half } => {
-            let mut lb = point_cuboid(c, &o.pose, half).dist - r;
+            let mut lb = point_cuboid_distance(c, &o.pose, half) - r;
             if !matches!(shape.core, Core::Point | Core::Hull { .. }) {
                 // Centrally symmetric about the shape origin `pose.trans`.
+                let pose = pose();
                 let offset = pose.trans - o.pose.trans;
                 for k in 0..3 {
                     let u = o.pose.rot.column(k).into_owned();
@@ -178,7 +186,7 @@ pub(crate) fn sample(
                     carried[h] = Real::INFINITY;
                     continue;
                 }
-                let b = lower_bound(&c, r, &body.shape, &pose(), &obstacles[h]);
+                let b = lower_bound(&c, r, &body.shape, &mut pose, &obstacles[h]);
                 carried[h] = b;
                 if b < first_bound || first == usize::MAX {
                     first_bound = b;
@@ -202,7 +210,7 @@ pub(crate) fn sample(
             }
             if placed && !point {
                 // The carried bound is too weak: try the geometric one before the query.
-                let b = lower_bound(&c, r, &body.shape, &pose(), &obstacles[h]);
+                let b = lower_bound(&c, r, &body.shape, &mut pose, &obstacles[h]);
                 if b > best {
                     carried[h] = carried[h].max(b + travel);
                     continue;
