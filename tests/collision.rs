@@ -195,17 +195,9 @@ fn support_value(shape: &str, dims: (Real, Real, Vec3), pose: &Se3, n: &Vec3) ->
         }
 }
 
-/// Capsule–box and cylinder–box (closed forms and alternating projections with GJK as
-/// the last resort) checked by a certificate independent of how they were computed: the
-/// closest points lie on their shapes, realise the distance, and the support planes
-/// normal to them are no further apart than the distance (so it is the exact distance
-/// within the pair's precision); overlaps agree with GJK on the same box written as a polytope.
-#[test]
-fn capsule_and_cylinder_box_distances_are_certified() {
-    let box_half = Vec3::new(0.1, 0.05, 0.15);
-    let cube = ConvexShape::cuboid([0.2, 0.1, 0.3]).unwrap();
-    // The same box as a polytope `{x : ±x_i <= half_i}`, which goes to GJK.
-    let poly = shape_from_spec(
+/// The box `half` as a polytope `{x : ±x_i <= half_i}`, which goes to GJK.
+fn box_polytope(half: &Vec3) -> ConvexShape {
+    shape_from_spec(
         &ShapeSpec::Halfspaces {
             a: (0..6)
                 .map(|r| {
@@ -214,84 +206,187 @@ fn capsule_and_cylinder_box_distances_are_certified() {
                     row
                 })
                 .collect(),
-            b: (0..6).map(|r| box_half[r / 2]).collect(),
+            b: (0..6).map(|r| half[r / 2]).collect(),
         },
         "test",
     )
-    .unwrap();
-    let shapes = [
-        (
-            "capsule",
-            (0.04, 0.1),
-            ConvexShape::capsule(0.04, 0.2).unwrap(),
-        ),
-        (
-            "cylinder",
-            (0.05, 0.125),
-            ConvexShape::cylinder(0.05, 0.25).unwrap(),
-        ),
-        (
-            "cylinder",
-            (0.12, 0.01),
-            ConvexShape::cylinder(0.12, 0.02).unwrap(),
-        ),
+    .unwrap()
+}
+
+/// A shape of [`certified_distances`]: its kind and dimensions for [`support_value`],
+/// the shape, and the same shape as GJK sees it when it is a box.
+struct Certified {
+    kind: &'static str,
+    dims: (Real, Real, Vec3),
+    shape: ConvexShape,
+    reference: ConvexShape,
+}
+
+fn certified_shapes() -> Vec<Certified> {
+    let shape = |kind: &'static str, radius: Real, half: Real, box_half: [Real; 3]| {
+        let box_half = Vec3::from(box_half);
+        let shape = match kind {
+            "capsule" => ConvexShape::capsule(radius, 2.0 * half).unwrap(),
+            "cylinder" => ConvexShape::cylinder(radius, 2.0 * half).unwrap(),
+            _ => ConvexShape::cuboid((box_half * 2.0).into()).unwrap(),
+        };
+        let reference = if kind == "box" {
+            box_polytope(&box_half)
+        } else {
+            shape.clone()
+        };
+        Certified {
+            kind,
+            dims: (radius, half, box_half),
+            shape,
+            reference,
+        }
+    };
+    vec![
+        shape("capsule", 0.04, 0.1, [0.0; 3]),
+        shape("cylinder", 0.05, 0.125, [0.0; 3]),
+        shape("cylinder", 0.12, 0.01, [0.0; 3]),
+        shape("box", 0.0, 0.0, [0.011, 0.013, 0.0275]),
+        shape("box", 0.0, 0.0, [0.2, 0.05, 0.1]),
+    ]
+}
+
+/// Checks the pair query of `a` at `pa` against the box `half` at `pb` (`r`) by a
+/// certificate independent of how it was computed: the closest points lie on their
+/// shapes and realise the distance, and the support planes normal to them are no
+/// further apart than the distance, so it is the exact distance within the pair's
+/// precision; overlaps agree with GJK on the box written as a polytope. True when the
+/// pair is apart.
+fn check_certified(
+    a: &Certified,
+    pa: &Se3,
+    half: &Vec3,
+    pb: &Se3,
+    r: &pgsel_core::collision::PairDistance,
+) -> bool {
+    let Certified {
+        kind,
+        dims,
+        reference: ref_a,
+        ..
+    } = a;
+    let (radius, half_a, box_a) = *dims;
+    let reference = distance(ref_a, pa, &box_polytope(half), pb).unwrap();
+    assert_eq!(
+        r.penetrating, reference.penetrating,
+        "{kind}: {r:?} {reference:?}"
+    );
+    if r.penetrating {
+        return false;
+    }
+    let v = r.point_a - r.point_b;
+    assert!((v.norm() - r.distance).abs() <= 1e-14, "{kind}: {r:?}");
+    let n = v / v.norm();
+    let lower =
+        -support_value(kind, *dims, pa, &-n) - support_value("box", (0.0, 0.0, *half), pb, &n);
+    // Closed forms close the gap to round-off; a GJK fallback (a rim grazing a box edge)
+    // to the cylinder pairs' documented precision.
+    let tol = pair_tolerance(&a.shape, ref_a, r.distance);
+    assert!(
+        r.distance - lower <= tol,
+        "{kind} {dims:?} at {pa:?} vs {pb:?}: gap {} d {} ref {} {:?}",
+        r.distance - lower,
+        r.distance,
+        reference.distance,
+        reference
+    );
+    // Both points on (within round-off of) their shapes.
+    let on_box = pb.inv_act_point(&r.point_b);
+    assert!(
+        (on_box.abs() - half).max() <= 1e-12,
+        "{kind}: {on_box:?}"
+    );
+    let local = pa.inv_act_point(&r.point_a);
+    let off = match *kind {
+        "capsule" => {
+            let z = local.z.clamp(-half_a, half_a);
+            (local - Vec3::new(0.0, 0.0, z)).norm() - radius
+        }
+        "cylinder" => (local.xy().norm() - radius).max(local.z.abs() - half_a),
+        _ => (local.abs() - box_a).max(),
+    };
+    assert!(off <= 1e-12, "{kind}: {off}");
+    assert!(
+        (r.distance - reference.distance).abs() <= tol,
+        "{kind}: {r:?} {reference:?}"
+    );
+    true
+}
+
+/// A rotation a right angle about a random axis of the box frame composed with a
+/// rotation by `tiny` about a random axis: faces and axes nearly parallel.
+fn nearly_aligned(rng: &mut ChaCha8Rng, tiny: Real) -> Mat3 {
+    let quarter = std::f64::consts::FRAC_PI_2 * Real::from(rng.random_range(0..4u8));
+    let mut axis = [0.0; 3];
+    axis[rng.random_range(0..3usize)] = 1.0;
+    let wobble = [
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
     ];
+    rot(axis, quarter) * rot(wobble, tiny)
+}
+
+/// Capsule–box, cylinder–box and box–box (closed forms, certified routes, GJK as the
+/// last resort) checked by [`check_certified`]: cold queries at random placements and
+/// at nearly aligned ones, and warm-started ones along smooth random motions.
+#[test]
+fn capsule_cylinder_and_box_box_distances_are_certified() {
+    let box_half = Vec3::new(0.1, 0.05, 0.15);
+    let cube = ConvexShape::cuboid((box_half * 2.0).into()).unwrap();
+    let shapes = certified_shapes();
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let (mut separated, mut overlapping) = (0, 0);
-    for _ in 0..4000 {
-        for (kind, (radius, half), shape) in &shapes {
+    let mut count = |apart: bool| {
+        if apart {
+            separated += 1;
+        } else {
+            overlapping += 1;
+        }
+    };
+    for _ in 0..3000 {
+        for a in &shapes {
             let pa = random_pose(&mut rng, 0.35);
             let pb = random_pose(&mut rng, 0.35);
-            let r = distance(shape, &pa, &cube, &pb).unwrap();
-            let reference = distance(shape, &pa, &poly, &pb).unwrap();
-            assert_eq!(
-                r.penetrating, reference.penetrating,
-                "{kind}: {r:?} {reference:?}"
-            );
-            if r.penetrating {
-                overlapping += 1;
-                continue;
-            }
-            separated += 1;
-            let v = r.point_a - r.point_b;
-            assert!((v.norm() - r.distance).abs() <= 1e-14, "{kind}: {r:?}");
-            let n = v / v.norm();
-            let dims = (*radius, *half, Vec3::zeros());
-            let lower = -support_value(kind, dims, &pa, &-n)
-                - support_value("box", (0.0, 0.0, box_half), &pb, &n);
-            // Closed forms close the gap to round-off; a GJK fallback (a rim grazing a box
-            // edge) to the cylinder pairs' documented precision.
-            let tol = pair_tolerance(shape, &poly, r.distance);
-            assert!(
-                r.distance - lower <= tol,
-                "{kind} {radius} {half}: gap {} d {} ref {} {:?}",
-                r.distance - lower,
-                r.distance,
-                reference.distance,
-                reference
-            );
-            // Both points on (within round-off of) their shapes.
-            let on_box = pb.inv_act_point(&r.point_b);
-            assert!(
-                (on_box.abs() - box_half).max() <= 1e-12,
-                "{kind}: {on_box:?}"
-            );
-            let local = pa.inv_act_point(&r.point_a);
-            let off = if *kind == "capsule" {
-                let z = local.z.clamp(-half, *half);
-                (local - Vec3::new(0.0, 0.0, z)).norm() - radius
-            } else {
-                (local.xy().norm() - radius).max(local.z.abs() - half)
+            let r = distance(&a.shape, &pa, &cube, &pb).unwrap();
+            count(check_certified(a, &pa, &box_half, &pb, &r));
+            // Nearly aligned: face to face, edge along face, axis normal to a face.
+            let tiny = [0.0, 1e-17, 1e-12, 1e-9, 1e-6][rng.random_range(0..5usize)];
+            let pb = Se3::new(nearly_aligned(&mut rng, tiny), pb.trans);
+            let pa = Se3::new(pb.rot * nearly_aligned(&mut rng, tiny), pa.trans);
+            let r = distance(&a.shape, &pa, &cube, &pb).unwrap();
+            count(check_certified(a, &pa, &box_half, &pb, &r));
+        }
+    }
+    // Warm: smooth motions (a constant twist, 2 mm and 0.01 rad per step at most).
+    for _ in 0..150 {
+        for a in &shapes {
+            let mut pa = random_pose(&mut rng, 0.3);
+            let pb = random_pose(&mut rng, 0.3);
+            let step = |rng: &mut ChaCha8Rng, s: Real| {
+                [
+                    rng.random_range(-s..s),
+                    rng.random_range(-s..s),
+                    rng.random_range(-s..s),
+                ]
             };
-            assert!(off <= 1e-12, "{kind}: {off}");
-            assert!(
-                (r.distance - reference.distance).abs() <= tol,
-                "{kind}: {r:?} {reference:?}"
-            );
+            let dv = Vec3::from(step(&mut rng, 0.002));
+            let dw = rot(step(&mut rng, 1.0), rng.random_range(0.0..0.01));
+            let mut warm = WarmStart::cold();
+            for _ in 0..40 {
+                pa = Se3::new(dw * pa.rot, pa.trans + dv);
+                let r = distance_warm(&a.shape, &pa, &cube, &pb, &mut warm).unwrap();
+                count(check_certified(a, &pa, &box_half, &pb, &r));
+            }
         }
     }
     assert!(
-        separated > 5000 && overlapping > 500,
+        separated > 20000 && overlapping > 2000,
         "{separated} {overlapping}"
     );
 }

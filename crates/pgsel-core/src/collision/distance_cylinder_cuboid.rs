@@ -31,6 +31,8 @@ use crate::spatial::Se3;
 
 /// Alternating-projection steps tried before the edge search.
 const PROJECTION_STEPS: usize = 3;
+/// Projection steps at most while the iterate slides over a face, not yet on an edge.
+const SLIDE_STEPS: usize = 40;
 /// Root-finding steps along a box edge (superlinear: a dozen reach round-off).
 const EDGE_STEPS: usize = 40;
 /// Warm Newton steps along a box edge before the bracketed search.
@@ -119,9 +121,12 @@ impl LocalCylinder {
 
     /// `min_{x in cylinder} n·x` for a unit `n`.
     #[inline]
+    ///
+    /// The rim term `sqrt(1 − (n·a)²)` is taken as `|n × a|`: without the cancellation
+    /// of `1 − (n·a)²`, which near `n ∥ a` would cost `radius · 1e-8` m of the bound.
     fn min_along(&self, n: &Vec3) -> Real {
         let na = n.dot(&self.axis);
-        n.dot(&self.centre) - self.half * na.abs() - self.radius * (1.0 - na * na).max(0.0).sqrt()
+        n.dot(&self.centre) - self.half * na.abs() - self.radius * n.cross(&self.axis).norm()
     }
 }
 
@@ -319,15 +324,26 @@ pub(crate) fn cylinder_cuboid_local(
         *hint = Hint::Face(k, sign);
         return Some(c);
     }
-    for _ in 0..PROJECTION_STEPS {
+    // Projections until certified, or until the iterate reaches a box edge (it slides
+    // over a face toward one when the rim faces that edge).
+    let mut steps = 0;
+    let k = loop {
         let (c, next) = project(&y);
         y = next;
         if let Some(c) = c {
             *hint = Hint::Project(y);
             return Some(c);
         }
-    }
-    let k = free_axis(half_box, &y)?;
+        steps += 1;
+        if steps >= PROJECTION_STEPS {
+            if let Some(k) = free_axis(half_box, &y) {
+                break k;
+            }
+            if steps >= SLIDE_STEPS {
+                return None;
+            }
+        }
+    };
     let (c, y) = edge(k, &y, false)?;
     *hint = Hint::Edge(k, y);
     Some(c)
@@ -439,4 +455,5 @@ where
     }
     None
 }
+
 
