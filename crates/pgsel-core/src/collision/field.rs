@@ -93,7 +93,7 @@ fn turn(r: &Mat3, prev: &Mat3) -> Real {
 /// boxes go straight to their closed forms and certified routes in the box frame (the
 /// same operations as the pair query, without its world closest points), the rest to
 /// the pair query.
-#[inline]
+#[inline(always)]
 fn exact(
     body: &super::bodies::Body,
     c: &Vec3,
@@ -147,10 +147,26 @@ pub(crate) fn sample(
         scratch.prev_rot[b] = omi.rot;
     }
     scratch.placed = true;
-    for j in 0..w.num_moving {
-        let body = &w.bodies[j];
+    // One row per moving body, walked in step (no index checks in the loop).
+    let rows = w.bodies[..w.num_moving]
+        .iter()
+        .zip(w.skip.chunks_exact(nh))
+        .zip(scratch.carried.chunks_exact_mut(nh))
+        .zip(scratch.warm.chunks_exact_mut(nh))
+        .zip(
+            scratch
+                .prev_center
+                .iter_mut()
+                .zip(scratch.travel.iter_mut())
+                .zip(scratch.nearest.iter_mut()),
+        );
+    let turns = &scratch.turns;
+    let obstacles = &w.obstacles[..nh];
+    for (j, ((((body, skip), carried), warm), ((prev_center, prev_travel), nearest))) in
+        rows.enumerate()
+    {
         let Some(mb) = body.body else { continue };
-        let omi = &data.omi[mb];
+        let Some(omi) = data.omi.get(mb) else { continue };
         // The bounding centre is the shape's origin for every core but a hull's.
         let c = omi.act_point(&body.center);
         let axis = if matches!(body.shape.core, Core::Cylinder { .. }) {
@@ -162,32 +178,28 @@ pub(crate) fn sample(
         let mut pose = || *placement.get_or_insert_with(|| omi.mul(&body.offset));
         let r = body.shape.bound_radius;
         let rho = r - body.shape.radius;
-        let skip = &w.skip[j * nh..(j + 1) * nh];
-        let carried = &mut scratch.carried[j * nh..(j + 1) * nh];
-        let warm = &mut scratch.warm[j * nh..(j + 1) * nh];
         let point = matches!(body.shape.core, Core::Point);
-        let obstacles = &w.obstacles;
         // Warm: the bound on pair `h` now is `carried[h] − travel` (its last bound or
         // exact distance less how far the body moved since), and last time's nearest
         // obstacle is the one with the smallest. Cold: the geometric bounds.
         let (first, travel) = if placed {
             let t = if rho > 0.0 {
-                rho * scratch.turns[mb]
+                rho * turns.get(mb).copied().unwrap_or(Real::INFINITY)
             } else {
                 0.0
             };
-            let moved = (c - scratch.prev_center[j]).norm() + t + CARRY_MARGIN;
-            (scratch.nearest[j], scratch.travel[j] + moved)
+            let moved = (c - *prev_center).norm() + t + CARRY_MARGIN;
+            (*nearest, *prev_travel + moved)
         } else {
             let mut first = usize::MAX;
             let mut first_bound = Real::INFINITY;
-            for h in 0..nh {
-                if skip[h] {
-                    carried[h] = Real::INFINITY;
+            for (h, ((o, &sk), cr)) in obstacles.iter().zip(skip).zip(carried.iter_mut()).enumerate() {
+                if sk {
+                    *cr = Real::INFINITY;
                     continue;
                 }
-                let b = lower_bound(&c, r, &body.shape, &mut pose, &obstacles[h]);
-                carried[h] = b;
+                let b = lower_bound(&c, r, &body.shape, &mut pose, o);
+                *cr = b;
                 if b < first_bound || first == usize::MAX {
                     first_bound = b;
                     first = h;
@@ -195,35 +207,43 @@ pub(crate) fn sample(
             }
             (first, 0.0)
         };
-        scratch.prev_center[j] = c;
-        scratch.travel[j] = travel;
-        if first == usize::MAX {
-            scratch.nearest[j] = usize::MAX;
+        *prev_center = c;
+        *prev_travel = travel;
+        let (Some(o), Some(wf)) = (obstacles.get(first), warm.get_mut(first)) else {
+            *nearest = usize::MAX;
             continue; // every obstacle allowed: the body adds 1/(inf + δ) = 0
-        }
-        let mut best = exact(body, &c, &axis, &mut pose, &obstacles[first], &mut warm[first]);
-        carried[first] = best + travel;
+        };
+        let mut best = exact(body, &c, &axis, &mut pose, o, wf);
         let mut best_h = first;
-        for h in 0..nh {
-            if h == first || skip[h] || carried[h] - travel > best {
+        if let Some(cr) = carried.get_mut(first) {
+            *cr = best + travel;
+        }
+        for (h, (((o, &sk), cr), wh)) in obstacles
+            .iter()
+            .zip(skip)
+            .zip(carried.iter_mut())
+            .zip(warm.iter_mut())
+            .enumerate()
+        {
+            if h == first || sk || *cr - travel > best {
                 continue;
             }
             if placed && !point {
                 // The carried bound is too weak: try the geometric one before the query.
-                let b = lower_bound(&c, r, &body.shape, &mut pose, &obstacles[h]);
+                let b = lower_bound(&c, r, &body.shape, &mut pose, o);
                 if b > best {
-                    carried[h] = carried[h].max(b + travel);
+                    *cr = cr.max(b + travel);
                     continue;
                 }
             }
-            let d = exact(body, &c, &axis, &mut pose, &obstacles[h], &mut warm[h]);
-            carried[h] = d + travel;
+            let d = exact(body, &c, &axis, &mut pose, o, wh);
+            *cr = d + travel;
             if d < best || (d == best && h < best_h) {
                 best = d;
                 best_h = h;
             }
         }
-        scratch.nearest[j] = best_h;
+        *nearest = best_h;
         accumulate(&mut field, j, best, best_h, delta);
     }
     field
