@@ -20,6 +20,7 @@ use super::{
     CONTACT_TOLERANCE,
 };
 use crate::math::{Mat3, Real, Vec3};
+use crate::simd::F64x2;
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -119,6 +120,133 @@ fn exact(
     distance_unchecked(&body.shape, &pose(), &o.shape, &o.pose, warm).distance
 }
 
+/// A sphere body of the field's two-at-a-time pass: its index, model body, centre in
+/// that body's frame and radius.
+#[derive(Debug, Clone)]
+pub(crate) struct SphereRow {
+    j: usize,
+    body: usize,
+    center: Vec3,
+    radius: Real,
+}
+
+/// A box obstacle, as the sphere pass reads it.
+#[derive(Debug, Clone)]
+pub(crate) struct BoxRow {
+    rot: Mat3,
+    trans: Vec3,
+    half: Vec3,
+    radius: Real,
+}
+
+/// The field's passes over the moving bodies: the spheres taken two at a time (when
+/// every obstacle is a box and the sphere has no allowed contact), the rest one by one.
+pub(crate) fn field_rows(
+    moving: &[super::bodies::Body],
+    obstacles: &[Obstacle],
+    skip: &[bool],
+) -> (Vec<SphereRow>, Vec<usize>, Vec<BoxRow>) {
+    let nh = obstacles.len();
+    let boxes: Vec<BoxRow> = obstacles
+        .iter()
+        .filter_map(|o| match &o.shape.core {
+            Core::Cuboid { half } => Some(BoxRow {
+                rot: o.pose.rot,
+                trans: o.pose.trans,
+                half: *half,
+                radius: o.shape.radius,
+            }),
+            _ => None,
+        })
+        .collect();
+    let all_boxes = nh > 0 && boxes.len() == nh;
+    let mut spheres = Vec::new();
+    let mut general = Vec::new();
+    for (j, b) in moving.iter().enumerate() {
+        let free = skip.get(j * nh..(j + 1) * nh).is_some_and(|s| !s.contains(&true));
+        match (b.body, &b.shape.core) {
+            (Some(body), Core::Point) if all_boxes && free => spheres.push(SphereRow {
+                j,
+                body,
+                center: b.center,
+                radius: b.shape.radius,
+            }),
+            _ => general.push(j),
+        }
+    }
+    (spheres, general, if all_boxes { boxes } else { Vec::new() })
+}
+
+/// The sphere pass: for each pair of sphere rows, the distance of each to every box,
+/// lane by lane the same IEEE operations as [`point_cuboid_distance`] (so the same
+/// values), nearest kept with ties to the lower obstacle index.
+fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
+    let lanes = |a: Real, b: Real| F64x2::new(a, b);
+    let mut pairs = w.field_spheres.chunks_exact(2);
+    let one = |s: &SphereRow, c: Vec3| {
+        let mut nearest = (Real::INFINITY, usize::MAX);
+        for (h, o) in w.field_boxes.iter().enumerate() {
+            let d = point_cuboid_distance(&c, &Se3::new(o.rot, o.trans), &o.half)
+                - (s.radius + o.radius);
+            let d = if d <= CONTACT_TOLERANCE { 0.0 } else { d };
+            if d < nearest.0 {
+                nearest = (d, h);
+            }
+        }
+        nearest
+    };
+    let centre = |s: &SphereRow| data.omi.get(s.body).map(|omi| omi.act_point(&s.center));
+    for pair in pairs.by_ref() {
+        let [a, b] = pair else { continue };
+        let (Some(ca), Some(cb)) = (centre(a), centre(b)) else {
+            continue;
+        };
+        let (x, y, z) = (lanes(ca.x, cb.x), lanes(ca.y, cb.y), lanes(ca.z, cb.z));
+        let radius = lanes(a.radius, b.radius);
+        let mut na = (Real::INFINITY, usize::MAX);
+        let mut nb = na;
+        for (h, o) in w.field_boxes.iter().enumerate() {
+            // `rot.tr_mul(p − trans)`: row i of Rᵀ is column i of R.
+            let (dx, dy, dz) = (
+                x - F64x2::splat(o.trans.x),
+                y - F64x2::splat(o.trans.y),
+                z - F64x2::splat(o.trans.z),
+            );
+            let local = |i: usize| {
+                let col = o.rot.column(i);
+                dx * col[0] + dy * col[1] + dz * col[2]
+            };
+            let out = |v: F64x2, half: Real| {
+                let clamped = v.min(F64x2::splat(half)).max(F64x2::splat(-half));
+                v - clamped
+            };
+            let (ex, ey, ez) = (
+                out(local(0), o.half.x),
+                out(local(1), o.half.y),
+                out(local(2), o.half.z),
+            );
+            let dist = (ex * ex + ey * ey + ez * ez).sqrt() - (radius + F64x2::splat(o.radius));
+            for (n, d) in [(&mut na, dist.lo()), (&mut nb, dist.hi())] {
+                let d = if d <= CONTACT_TOLERANCE { 0.0 } else { d };
+                if d < n.0 {
+                    *n = (d, h);
+                }
+            }
+        }
+        if let Some(x) = best.get_mut(a.j) {
+            *x = na;
+        }
+        if let Some(x) = best.get_mut(b.j) {
+            *x = nb;
+        }
+    }
+    for s in pairs.remainder() {
+        if let (Some(c), Some(b)) = (centre(s), best.get_mut(s.j)) {
+            *b = one(s, c);
+        }
+    }
+}
+
 pub(crate) fn sample(
     w: &CollisionWorld,
     _model: &Model,
@@ -147,24 +275,37 @@ pub(crate) fn sample(
         scratch.prev_rot[b] = omi.rot;
     }
     scratch.placed = true;
-    // One row per moving body, walked in step (no index checks in the loop).
-    let rows = w.bodies[..w.num_moving]
-        .iter()
-        .zip(w.skip.chunks_exact(nh))
-        .zip(scratch.carried.chunks_exact_mut(nh))
-        .zip(scratch.warm.chunks_exact_mut(nh))
-        .zip(
-            scratch
-                .prev_center
-                .iter_mut()
-                .zip(scratch.travel.iter_mut())
-                .zip(scratch.nearest.iter_mut()),
-        );
+    // Each body's nearest obstacle into `best` (a body every obstacle is allowed to
+    // touch adds nothing), then the sum in body order, as the plain loop adds it.
+    scratch
+        .best
+        .iter_mut()
+        .for_each(|b| *b = (Real::INFINITY, usize::MAX));
+    sphere_pass(w, data, &mut scratch.best);
     let turns = &scratch.turns;
     let obstacles = &w.obstacles[..nh];
-    for (j, ((((body, skip), carried), warm), ((prev_center, prev_travel), nearest))) in
-        rows.enumerate()
-    {
+    for &j in &w.field_general {
+        let rows = (
+            w.bodies.get(j),
+            w.skip.get(j * nh..(j + 1) * nh),
+            scratch.carried.get_mut(j * nh..(j + 1) * nh),
+            scratch.warm.get_mut(j * nh..(j + 1) * nh),
+            scratch.prev_center.get_mut(j),
+            scratch.travel.get_mut(j),
+            scratch.nearest.get_mut(j),
+        );
+        let (
+            Some(body),
+            Some(skip),
+            Some(carried),
+            Some(warm),
+            Some(prev_center),
+            Some(prev_travel),
+            Some(nearest),
+        ) = rows
+        else {
+            continue;
+        };
         let Some(mb) = body.body else { continue };
         let Some(omi) = data.omi.get(mb) else { continue };
         // The bounding centre is the shape's origin for every core but a hull's.
@@ -244,7 +385,14 @@ pub(crate) fn sample(
             }
         }
         *nearest = best_h;
-        accumulate(&mut field, j, best, best_h, delta);
+        if let Some(b) = scratch.best.get_mut(j) {
+            *b = (best, best_h);
+        }
+    }
+    for (j, &(best, best_h)) in scratch.best.iter().enumerate() {
+        if best_h != usize::MAX {
+            accumulate(&mut field, j, best, best_h, delta);
+        }
     }
     field
 }

@@ -155,6 +155,13 @@ pub struct CollisionWorld {
     /// Runs of `self_pairs` with the same first body: that body, the other group, the
     /// range.
     self_runs: Vec<(usize, usize, std::ops::Range<usize>)>,
+    /// The field's sphere bodies taken two at a time against every obstacle (when all
+    /// obstacles are boxes and the sphere has no allowed contact), and the other moving
+    /// bodies (see `field::sample`).
+    field_spheres: Vec<field::SphereRow>,
+    field_general: Vec<usize>,
+    /// The obstacles as boxes, when they all are.
+    field_boxes: Vec<field::BoxRow>,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -180,6 +187,8 @@ pub struct CollisionScratch {
     prev_center: Vec<Vec3>,
     travel: Vec<Real>,
     nearest: Vec<usize>,
+    /// Per moving body: its distance to its nearest obstacle at this query, and which.
+    best: Vec<(Real, usize)>,
     /// Per model body: its last rotation, and its turn since (see `field::turn`).
     prev_rot: Vec<Mat3>,
     turns: Vec<Real>,
@@ -417,6 +426,8 @@ impl CollisionWorld {
                 }
             }
         };
+        let (field_spheres, field_general, field_boxes) =
+            field::field_rows(&bodies[..num_moving], &obs, &skip);
         let hand = bodies[..num_moving]
             .iter()
             .map(|b| (tcp_body.is_some() && b.body == tcp_body) || below_tcp(b.link_index))
@@ -436,6 +447,9 @@ impl CollisionWorld {
             group_of,
             group_pairs,
             self_runs,
+            field_spheres,
+            field_general,
+            field_boxes,
         })
     }
 
@@ -448,6 +462,7 @@ impl CollisionWorld {
             prev_center: vec![Vec3::zeros(); self.num_moving],
             travel: vec![0.0; self.num_moving],
             nearest: vec![0; self.num_moving],
+            best: vec![(Real::INFINITY, usize::MAX); self.num_moving],
             prev_rot: vec![Mat3::zeros(); self.num_model_bodies],
             turns: vec![0.0; self.num_model_bodies],
             poses: vec![Se3::identity(); self.bodies.len()],
