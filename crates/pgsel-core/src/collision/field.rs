@@ -130,13 +130,20 @@ pub(crate) struct SphereRow {
     radius: Real,
 }
 
-/// A box obstacle, as the sphere pass reads it.
+/// A box obstacle, as the sphere pass reads it: its placement, half sizes and radius,
+/// and the same values in both lanes of a pair (loaded, not broadcast, in the pass).
 #[derive(Debug, Clone)]
 pub(crate) struct BoxRow {
     rot: Mat3,
     trans: Vec3,
     half: Vec3,
     radius: Real,
+    /// `rot`'s columns, `trans`, `half`, `-half` and `radius`, splat.
+    lanes_rot: [[F64x2; 3]; 3],
+    lanes_trans: [F64x2; 3],
+    lanes_half: [F64x2; 3],
+    lanes_neg_half: [F64x2; 3],
+    lanes_radius: F64x2,
 }
 
 /// The field's passes over the moving bodies: the spheres taken two at a time (when
@@ -150,12 +157,21 @@ pub(crate) fn field_rows(
     let boxes: Vec<BoxRow> = obstacles
         .iter()
         .filter_map(|o| match &o.shape.core {
-            Core::Cuboid { half } => Some(BoxRow {
-                rot: o.pose.rot,
-                trans: o.pose.trans,
-                half: *half,
-                radius: o.shape.radius,
-            }),
+            Core::Cuboid { half } => {
+                let splat3 = |v: &Vec3| [0, 1, 2].map(|i| F64x2::splat(v[i]));
+                let (rot, trans) = (o.pose.rot, o.pose.trans);
+                Some(BoxRow {
+                    rot,
+                    trans,
+                    half: *half,
+                    radius: o.shape.radius,
+                    lanes_rot: [0, 1, 2].map(|i| splat3(&rot.column(i).into_owned())),
+                    lanes_trans: splat3(&trans),
+                    lanes_half: splat3(half),
+                    lanes_neg_half: splat3(&-half),
+                    lanes_radius: F64x2::splat(o.shape.radius),
+                })
+            }
             _ => None,
         })
         .collect();
@@ -207,25 +223,15 @@ fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
         let mut nb = na;
         for (h, o) in w.field_boxes.iter().enumerate() {
             // `rot.tr_mul(p − trans)`: row i of Rᵀ is column i of R.
-            let (dx, dy, dz) = (
-                x - F64x2::splat(o.trans.x),
-                y - F64x2::splat(o.trans.y),
-                z - F64x2::splat(o.trans.z),
-            );
-            let local = |i: usize| {
-                let col = o.rot.column(i);
-                dx * col[0] + dy * col[1] + dz * col[2]
+            let [tx, ty, tz] = o.lanes_trans;
+            let (dx, dy, dz) = (x - tx, y - ty, z - tz);
+            let out = |i: usize| {
+                let [c0, c1, c2] = o.lanes_rot[i];
+                let v = dx * c0 + dy * c1 + dz * c2;
+                v - v.min(o.lanes_half[i]).max(o.lanes_neg_half[i])
             };
-            let out = |v: F64x2, half: Real| {
-                let clamped = v.min(F64x2::splat(half)).max(F64x2::splat(-half));
-                v - clamped
-            };
-            let (ex, ey, ez) = (
-                out(local(0), o.half.x),
-                out(local(1), o.half.y),
-                out(local(2), o.half.z),
-            );
-            let dist = (ex * ex + ey * ey + ez * ez).sqrt() - (radius + F64x2::splat(o.radius));
+            let (ex, ey, ez) = (out(0), out(1), out(2));
+            let dist = (ex * ex + ey * ey + ez * ez).sqrt() - (radius + o.lanes_radius);
             for (n, d) in [(&mut na, dist.lo()), (&mut nb, dist.hi())] {
                 let d = if d <= CONTACT_TOLERANCE { 0.0 } else { d };
                 if d < n.0 {
