@@ -11,7 +11,7 @@
 //! the lower obstacle index, as in the plain loop.
 
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
-use super::distance_ball_cuboid::point_cuboid_distance;
+use super::distance_ball_cuboid::{clamp_box, point_cuboid_distance};
 use super::distance_capsule_capsule::segment_segment_with_parameters;
 use super::distance_cylinder_cuboid::{cylinder_cuboid_local, LocalCylinder};
 use super::obstacles::Obstacle;
@@ -146,13 +146,34 @@ pub(crate) struct BoxRow {
     lanes_radius: F64x2,
 }
 
-/// The field's passes over the moving bodies: the spheres taken two at a time (when
-/// every obstacle is a box and the sphere has no allowed contact), the rest one by one.
+/// A cylinder body of the field's cylinder pass: its index, model body, centre and
+/// axis in that body's frame, radius and half length.
+#[derive(Debug, Clone)]
+pub(crate) struct CylinderRow {
+    j: usize,
+    body: usize,
+    center: Vec3,
+    axis: Vec3,
+    radius: Real,
+    half: Real,
+}
+
+/// The field's passes over the moving bodies: when every obstacle is a box, the spheres
+/// two at a time (those with no allowed contact) and the cylinders; the rest one by one.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FieldRows {
+    spheres: Vec<SphereRow>,
+    cylinders: Vec<CylinderRow>,
+    general: Vec<usize>,
+    /// The obstacles, when they are all boxes (else empty).
+    boxes: Vec<BoxRow>,
+}
+
 pub(crate) fn field_rows(
     moving: &[super::bodies::Body],
     obstacles: &[Obstacle],
     skip: &[bool],
-) -> (Vec<SphereRow>, Vec<usize>, Vec<BoxRow>) {
+) -> FieldRows {
     let nh = obstacles.len();
     let boxes: Vec<BoxRow> = obstacles
         .iter()
@@ -176,21 +197,216 @@ pub(crate) fn field_rows(
         })
         .collect();
     let all_boxes = nh > 0 && boxes.len() == nh;
-    let mut spheres = Vec::new();
-    let mut general = Vec::new();
+    let mut rows = FieldRows::default();
     for (j, b) in moving.iter().enumerate() {
         let free = skip.get(j * nh..(j + 1) * nh).is_some_and(|s| !s.contains(&true));
         match (b.body, &b.shape.core) {
-            (Some(body), Core::Point) if all_boxes && free => spheres.push(SphereRow {
+            (Some(body), Core::Point) if all_boxes && free => rows.spheres.push(SphereRow {
                 j,
                 body,
                 center: b.center,
                 radius: b.shape.radius,
             }),
-            _ => general.push(j),
+            (Some(body), &Core::Cylinder { radius, half }) if all_boxes && b.shape.radius == 0.0 => {
+                rows.cylinders.push(CylinderRow {
+                    j,
+                    body,
+                    center: b.center,
+                    axis: b.axis,
+                    radius,
+                    half,
+                });
+            }
+            _ => rows.general.push(j),
         }
     }
-    (spheres, general, if all_boxes { boxes } else { Vec::new() })
+    if all_boxes {
+        rows.boxes = boxes;
+    }
+    rows
+}
+
+/// A moving body's state carried between field queries: its last bounding centre, its
+/// cumulative travel (the sum of its largest point displacements between queries) and
+/// its nearest obstacle last time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BodyState {
+    prev_center: Vec3,
+    travel: Real,
+    nearest: usize,
+}
+
+impl Default for BodyState {
+    fn default() -> Self {
+        Self {
+            prev_center: Vec3::zeros(),
+            travel: 0.0,
+            nearest: 0,
+        }
+    }
+}
+
+/// A (moving body, obstacle) pair's state: a lower bound on its distance when it was
+/// last computed (its exact distance where it was) plus the body's travel then, and its
+/// warm start.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairState {
+    carried: Real,
+    pub(super) warm: WarmStart,
+}
+
+impl Default for PairState {
+    fn default() -> Self {
+        Self {
+            carried: Real::NEG_INFINITY,
+            warm: WarmStart::cold(),
+        }
+    }
+}
+
+/// The nearest obstacle of one body (bounding centre `c`) and its distance, `(inf,
+/// usize::MAX)` when every obstacle is allowed. `moved`: how far any point of the body
+/// can have moved since the last query (`None`: cold). `query(o, Some(warm))` is the
+/// exact distance to `o`, `query(o, None)` a cheap lower bound on it.
+///
+/// Warm, the bound on pair `h` is its carried value less the body's travel since, and
+/// last time's nearest obstacle (the smallest bound) is queried first; cold, the cheap
+/// bounds order them. A pair is queried only when its bound is not above the best
+/// distance so far; with `warm_bound`, the cheap bound is tried before that. Ties go to
+/// the lower obstacle index, as in the plain loop.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn nearest_obstacle<Q>(
+    state: &mut BodyState,
+    c: Vec3,
+    moved: Option<Real>,
+    obstacles: &[Obstacle],
+    skip: &[bool],
+    pairs: &mut [PairState],
+    warm_bound: bool,
+    mut query: Q,
+) -> (Real, usize)
+where
+    Q: FnMut(&Obstacle, Option<&mut WarmStart>) -> Real,
+{
+    let (first, travel) = match moved {
+        Some(m) => (state.nearest, state.travel + m),
+        None => {
+            let mut first = usize::MAX;
+            let mut first_bound = Real::INFINITY;
+            for (h, ((o, &sk), p)) in obstacles.iter().zip(skip).zip(pairs.iter_mut()).enumerate()
+            {
+                if sk {
+                    p.carried = Real::INFINITY;
+                    continue;
+                }
+                let b = query(o, None);
+                p.carried = b;
+                if b < first_bound || first == usize::MAX {
+                    first_bound = b;
+                    first = h;
+                }
+            }
+            (first, 0.0)
+        }
+    };
+    state.prev_center = c;
+    state.travel = travel;
+    let (Some(o), Some(p)) = (obstacles.get(first), pairs.get_mut(first)) else {
+        state.nearest = usize::MAX;
+        return (Real::INFINITY, usize::MAX); // every obstacle allowed: adds 1/(inf + δ) = 0
+    };
+    let mut best = query(o, Some(&mut p.warm));
+    p.carried = best + travel;
+    let mut best_h = first;
+    for (h, ((o, &sk), p)) in obstacles.iter().zip(skip).zip(pairs.iter_mut()).enumerate() {
+        if h == first || sk || p.carried - travel > best {
+            continue;
+        }
+        if warm_bound && moved.is_some() {
+            // The carried bound is too weak: try the cheap one before the query.
+            let b = query(o, None);
+            if b > best {
+                p.carried = p.carried.max(b + travel);
+                continue;
+            }
+        }
+        let d = query(o, Some(&mut p.warm));
+        p.carried = d + travel;
+        if d < best || (d == best && h < best_h) {
+            best = d;
+            best_h = h;
+        }
+    }
+    state.nearest = best_h;
+    (best, best_h)
+}
+
+/// The cylinder pass: each cylinder's nearest box by [`nearest_obstacle`], the exact
+/// distances by the cylinder–box routes in the box frame, the cheap bounds computed
+/// there too: the bounding sphere against the box and the cylinder's separation along
+/// each box axis (`|c_k| − h_k − (half |a_k| + r |e_k × a|)`).
+fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch, placed: bool) {
+    let nh = w.obstacles.len();
+    let obstacles = &w.obstacles[..nh];
+    for row in &w.field_rows.cylinders {
+        let j = row.j;
+        let (Some(body), Some(omi), Some(skip), Some(pairs), Some(state), Some(out)) = (
+            w.bodies.get(j),
+            data.omi.get(row.body),
+            w.skip.get(j * nh..(j + 1) * nh),
+            scratch.pairs.get_mut(j * nh..(j + 1) * nh),
+            scratch.states.get_mut(j),
+            scratch.best.get_mut(j),
+        ) else {
+            continue;
+        };
+        let c = omi.act_point(&row.center);
+        let axis = omi.rot * row.axis;
+        let bound_radius = body.shape.bound_radius;
+        let moved = placed.then(|| {
+            let turn = scratch.turns.get(row.body).copied().unwrap_or(Real::INFINITY);
+            (c - state.prev_center).norm() + bound_radius * turn + CARRY_MARGIN
+        });
+        let query = |o: &Obstacle, warm: Option<&mut WarmStart>| -> Real {
+            let Core::Cuboid { half } = &o.shape.core else {
+                return match warm {
+                    Some(wh) => {
+                        let pose = omi.mul(&body.offset);
+                        distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, wh).distance
+                    }
+                    None => Real::NEG_INFINITY,
+                };
+            };
+            let cyl = LocalCylinder::from_world(&c, &axis, row.radius, row.half, &o.pose);
+            let Some(wh) = warm else {
+                let mut lb = (cyl.centre - clamp_box(&cyl.centre, half)).norm() - bound_radius;
+                for k in 0..3 {
+                    let mut e = Vec3::zeros();
+                    e[k] = 1.0;
+                    let extent =
+                        row.half * cyl.axis[k].abs() + row.radius * e.cross(&cyl.axis).norm();
+                    lb = lb.max(cyl.centre[k].abs() - half[k] - extent);
+                }
+                return lb - o.shape.radius;
+            };
+            match cylinder_cuboid_local(&cyl, half, &mut wh.hint) {
+                Some(p) => {
+                    let d = p.dist - o.shape.radius;
+                    if d <= CONTACT_TOLERANCE {
+                        0.0
+                    } else {
+                        d
+                    }
+                }
+                None => {
+                    let pose = omi.mul(&body.offset);
+                    distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, wh).distance
+                }
+            }
+        };
+        *out = nearest_obstacle(state, c, moved, obstacles, skip, pairs, true, query);
+    }
 }
 
 /// The sphere pass: for each pair of sphere rows, the distance of each to every box,
@@ -198,10 +414,10 @@ pub(crate) fn field_rows(
 /// values), nearest kept with ties to the lower obstacle index.
 fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
     let lanes = |a: Real, b: Real| F64x2::new(a, b);
-    let mut pairs = w.field_spheres.chunks_exact(2);
+    let mut pairs = w.field_rows.spheres.chunks_exact(2);
     let one = |s: &SphereRow, c: Vec3| {
         let mut nearest = (Real::INFINITY, usize::MAX);
-        for (h, o) in w.field_boxes.iter().enumerate() {
+        for (h, o) in w.field_rows.boxes.iter().enumerate() {
             let d = point_cuboid_distance(&c, &Se3::new(o.rot, o.trans), &o.half)
                 - (s.radius + o.radius);
             let d = if d <= CONTACT_TOLERANCE { 0.0 } else { d };
@@ -221,7 +437,7 @@ fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
         let radius = lanes(a.radius, b.radius);
         let mut na = (Real::INFINITY, usize::MAX);
         let mut nb = na;
-        for (h, o) in w.field_boxes.iter().enumerate() {
+        for (h, o) in w.field_rows.boxes.iter().enumerate() {
             // `rot.tr_mul(p − trans)`: row i of Rᵀ is column i of R.
             let [tx, ty, tz] = o.lanes_trans;
             let (dx, dy, dz) = (x - tx, y - ty, z - tz);
@@ -288,28 +504,17 @@ pub(crate) fn sample(
         .iter_mut()
         .for_each(|b| *b = (Real::INFINITY, usize::MAX));
     sphere_pass(w, data, &mut scratch.best);
+    cylinder_pass(w, data, scratch, placed);
     let turns = &scratch.turns;
     let obstacles = &w.obstacles[..nh];
-    for &j in &w.field_general {
-        let rows = (
+    for &j in &w.field_rows.general {
+        let (Some(body), Some(skip), Some(pairs), Some(state), Some(out)) = (
             w.bodies.get(j),
             w.skip.get(j * nh..(j + 1) * nh),
-            scratch.carried.get_mut(j * nh..(j + 1) * nh),
-            scratch.warm.get_mut(j * nh..(j + 1) * nh),
-            scratch.prev_center.get_mut(j),
-            scratch.travel.get_mut(j),
-            scratch.nearest.get_mut(j),
-        );
-        let (
-            Some(body),
-            Some(skip),
-            Some(carried),
-            Some(warm),
-            Some(prev_center),
-            Some(prev_travel),
-            Some(nearest),
-        ) = rows
-        else {
+            scratch.pairs.get_mut(j * nh..(j + 1) * nh),
+            scratch.states.get_mut(j),
+            scratch.best.get_mut(j),
+        ) else {
             continue;
         };
         let Some(mb) = body.body else { continue };
@@ -325,75 +530,20 @@ pub(crate) fn sample(
         let mut pose = || *placement.get_or_insert_with(|| omi.mul(&body.offset));
         let r = body.shape.bound_radius;
         let rho = r - body.shape.radius;
-        let point = matches!(body.shape.core, Core::Point);
-        // Warm: the bound on pair `h` now is `carried[h] − travel` (its last bound or
-        // exact distance less how far the body moved since), and last time's nearest
-        // obstacle is the one with the smallest. Cold: the geometric bounds.
-        let (first, travel) = if placed {
+        let moved = placed.then(|| {
             let t = if rho > 0.0 {
                 rho * turns.get(mb).copied().unwrap_or(Real::INFINITY)
             } else {
                 0.0
             };
-            let moved = (c - *prev_center).norm() + t + CARRY_MARGIN;
-            (*nearest, *prev_travel + moved)
-        } else {
-            let mut first = usize::MAX;
-            let mut first_bound = Real::INFINITY;
-            for (h, ((o, &sk), cr)) in obstacles.iter().zip(skip).zip(carried.iter_mut()).enumerate() {
-                if sk {
-                    *cr = Real::INFINITY;
-                    continue;
-                }
-                let b = lower_bound(&c, r, &body.shape, &mut pose, o);
-                *cr = b;
-                if b < first_bound || first == usize::MAX {
-                    first_bound = b;
-                    first = h;
-                }
-            }
-            (first, 0.0)
+            (c - state.prev_center).norm() + t + CARRY_MARGIN
+        });
+        let point = matches!(body.shape.core, Core::Point);
+        let query = |o: &Obstacle, warm: Option<&mut WarmStart>| match warm {
+            Some(wh) => exact(body, &c, &axis, &mut pose, o, wh),
+            None => lower_bound(&c, r, &body.shape, &mut pose, o),
         };
-        *prev_center = c;
-        *prev_travel = travel;
-        let (Some(o), Some(wf)) = (obstacles.get(first), warm.get_mut(first)) else {
-            *nearest = usize::MAX;
-            continue; // every obstacle allowed: the body adds 1/(inf + δ) = 0
-        };
-        let mut best = exact(body, &c, &axis, &mut pose, o, wf);
-        let mut best_h = first;
-        if let Some(cr) = carried.get_mut(first) {
-            *cr = best + travel;
-        }
-        for (h, (((o, &sk), cr), wh)) in obstacles
-            .iter()
-            .zip(skip)
-            .zip(carried.iter_mut())
-            .zip(warm.iter_mut())
-            .enumerate()
-        {
-            if h == first || sk || *cr - travel > best {
-                continue;
-            }
-            if placed && !point {
-                // The carried bound is too weak: try the geometric one before the query.
-                let b = lower_bound(&c, r, &body.shape, &mut pose, o);
-                if b > best {
-                    *cr = cr.max(b + travel);
-                    continue;
-                }
-            }
-            let d = exact(body, &c, &axis, &mut pose, o, wh);
-            *cr = d + travel;
-            if d < best || (d == best && h < best_h) {
-                best = d;
-                best_h = h;
-            }
-        }
-        *nearest = best_h;
-        if let Some(b) = scratch.best.get_mut(j) {
-            *b = (best, best_h);
-        }
+        *out = nearest_obstacle(state, c, moved, obstacles, skip, pairs, !point, query);
     }
     for (j, &(best, best_h)) in scratch.best.iter().enumerate() {
         if best_h != usize::MAX {

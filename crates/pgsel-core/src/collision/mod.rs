@@ -155,13 +155,8 @@ pub struct CollisionWorld {
     /// Runs of `self_pairs` with the same first body: that body, the other group, the
     /// range.
     self_runs: Vec<(usize, usize, std::ops::Range<usize>)>,
-    /// The field's sphere bodies taken two at a time against every obstacle (when all
-    /// obstacles are boxes and the sphere has no allowed contact), and the other moving
-    /// bodies (see `field::sample`).
-    field_spheres: Vec<field::SphereRow>,
-    field_general: Vec<usize>,
-    /// The obstacles as boxes, when they all are.
-    field_boxes: Vec<field::BoxRow>,
+    /// The field's passes over the moving bodies (see `field::sample`).
+    field_rows: field::FieldRows,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -176,17 +171,12 @@ struct Group {
 /// one per thread with [`CollisionWorld::scratch`]; the queries allocate nothing.
 #[derive(Debug, Clone)]
 pub struct CollisionScratch {
-    warm: Vec<WarmStart>,
-    /// Per (moving body, obstacle): a lower bound on the pair's distance when it was
-    /// last computed (its exact distance where it was), plus the body's `travel` then.
-    carried: Vec<Real>,
-    /// Whether the next four hold the last query's placements.
+    /// Per (moving body, obstacle): the field's carried bound and warm start.
+    pairs: Vec<field::PairState>,
+    /// Whether `states` and `prev_rot` hold the last query's placements.
     placed: bool,
-    /// Per moving body: its last bounding centre, its cumulative travel (the sum of its
-    /// largest point displacements between queries), its nearest obstacle last time.
-    prev_center: Vec<Vec3>,
-    travel: Vec<Real>,
-    nearest: Vec<usize>,
+    /// Per moving body: the field's carried state.
+    states: Vec<field::BodyState>,
     /// Per moving body: its distance to its nearest obstacle at this query, and which.
     best: Vec<(Real, usize)>,
     /// Per model body: its last rotation, and its turn since (see `field::turn`).
@@ -224,7 +214,9 @@ impl CollisionScratch {
     /// self-collision check (the next query is a cold one; results do not change beyond
     /// [`GJK_TOLERANCE`]).
     pub fn reset(&mut self) {
-        self.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
+        self.pairs
+            .iter_mut()
+            .for_each(|p| p.warm = WarmStart::cold());
         self.placed = false;
         self.self_state.placed = false;
     }
@@ -426,8 +418,7 @@ impl CollisionWorld {
                 }
             }
         };
-        let (field_spheres, field_general, field_boxes) =
-            field::field_rows(&bodies[..num_moving], &obs, &skip);
+        let field_rows = field::field_rows(&bodies[..num_moving], &obs, &skip);
         let hand = bodies[..num_moving]
             .iter()
             .map(|b| (tcp_body.is_some() && b.body == tcp_body) || below_tcp(b.link_index))
@@ -447,21 +438,16 @@ impl CollisionWorld {
             group_of,
             group_pairs,
             self_runs,
-            field_spheres,
-            field_general,
-            field_boxes,
+            field_rows,
         })
     }
 
     /// Per-thread scratch for this world.
     pub fn scratch(&self) -> CollisionScratch {
         CollisionScratch {
-            warm: vec![WarmStart::cold(); self.num_moving * self.obstacles.len()],
-            carried: vec![Real::NEG_INFINITY; self.num_moving * self.obstacles.len()],
+            pairs: vec![field::PairState::default(); self.num_moving * self.obstacles.len()],
             placed: false,
-            prev_center: vec![Vec3::zeros(); self.num_moving],
-            travel: vec![0.0; self.num_moving],
-            nearest: vec![0; self.num_moving],
+            states: vec![field::BodyState::default(); self.num_moving],
             best: vec![(Real::INFINITY, usize::MAX); self.num_moving],
             prev_rot: vec![Mat3::zeros(); self.num_model_bodies],
             turns: vec![0.0; self.num_model_bodies],
