@@ -198,21 +198,48 @@ impl Pair<'_> {
 /// [`gjk_distance`]'s `stop_above`).
 #[inline]
 pub(crate) fn cuboid_cuboid(
+    a: (&Core, &Vec3, &Se3),
+    b: (&Core, &Vec3, &Se3),
+    warm: &mut WarmStart,
+    stop_above: Real,
+) -> CoreDistance {
+    let pb = b.2;
+    match routes(a, b, warm, stop_above) {
+        Ok(l) => CoreDistance {
+            dist: l.dist,
+            pa: pb.act_point(&l.x),
+            pb: pb.act_point(&l.y),
+        },
+        Err(g) => g,
+    }
+}
+
+/// [`cuboid_cuboid`]'s distance alone (the field needs no closest points).
+#[inline]
+pub(crate) fn cuboid_cuboid_distance(
+    a: (&Core, &Vec3, &Se3),
+    b: (&Core, &Vec3, &Se3),
+    warm: &mut WarmStart,
+) -> Real {
+    match routes(a, b, warm, Real::INFINITY) {
+        Ok(l) => l.dist,
+        Err(g) => g.dist,
+    }
+}
+
+/// The routes: a route's pair in `B`'s frame, or GJK's answer.
+#[inline]
+fn routes(
     (core_a, ha, pa): (&Core, &Vec3, &Se3),
     (core_b, hb, pb): (&Core, &Vec3, &Se3),
     warm: &mut WarmStart,
     stop_above: Real,
-) -> CoreDistance {
+) -> Result<Local, CoreDistance> {
     let pair = Pair {
         r: pb.rot.tr_mul(&pa.rot),
         c: pb.inv_act_point(&pa.trans),
         ha,
         hb,
-    };
-    let world = |l: Local| CoreDistance {
-        dist: l.dist,
-        pa: pb.act_point(&l.x),
-        pb: pb.act_point(&l.y),
     };
     let hinted = match warm.hint {
         Hint::Face(k, sign) => pair.face_of_b_pair(k, sign),
@@ -221,11 +248,11 @@ pub(crate) fn cuboid_cuboid(
         _ => None,
     };
     if let Some(l) = hinted {
-        return world(l);
+        return Ok(l);
     }
     if let Some((l, hint)) = pair.any_face() {
         warm.hint = hint;
-        return world(l);
+        return Ok(l);
     }
     let g = gjk_distance(core_a, pa, core_b, pb, warm, stop_above);
     // The edges through GJK's closest points, for the next query (a vertex takes the
@@ -248,5 +275,5 @@ pub(crate) fn cuboid_cuboid(
             warm.hint = Hint::Edges(ea, eb);
         }
     }
-    g
+    Err(g)
 }

@@ -13,6 +13,7 @@
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
 use super::distance_ball_cuboid::{clamp_box, point_cuboid_distance};
 use super::distance_capsule_capsule::segment_segment_with_parameters;
+use super::distance_cuboid_cuboid::cuboid_cuboid_distance;
 use super::distance_cylinder_cuboid::{cylinder_cuboid_local, LocalCylinder};
 use super::obstacles::Obstacle;
 use super::{
@@ -113,6 +114,10 @@ fn exact(
                 if let Some(p) = cylinder_cuboid_local(&cyl, half, &mut warm.hint) {
                     return contact(p.dist - margin);
                 }
+            }
+            Core::Cuboid { half: ha } => {
+                let (a, b) = ((&body.shape.core, &ha, &pose()), (&o.shape.core, half, &o.pose));
+                return contact(cuboid_cuboid_distance(a, b, warm) - margin);
             }
             _ => {}
         }
