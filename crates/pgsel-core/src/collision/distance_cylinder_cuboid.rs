@@ -282,6 +282,30 @@ pub(crate) fn cylinder_cuboid_local(
         (certified(&x, &y), y)
     };
     let edge = |k: usize, y: &Vec3, warm: bool| along_edge(cyl, half_box, y, k, warm, certified);
+    // Projections from `y` until certified, or until the iterate reaches a box edge (it
+    // slides over a face toward one when the rim faces that edge), then the search along
+    // that edge (`warm`: Newton steps from the iterate first); with the hint it ends on.
+    let slide = |mut y: Vec3, warm: bool| -> Option<(LocalPair, Hint)> {
+        let mut steps = 0;
+        let k = loop {
+            let (c, next) = project(&y);
+            y = next;
+            if let Some(c) = c {
+                return Some((c, Hint::Project(y)));
+            }
+            steps += 1;
+            if steps >= PROJECTION_STEPS {
+                if let Some(k) = free_axis(half_box, &y) {
+                    break k;
+                }
+                if steps >= SLIDE_STEPS {
+                    return None;
+                }
+            }
+        };
+        let (c, y) = edge(k, &y, warm)?;
+        Some((c, Hint::Edge(k, y)))
+    };
     // The last route first; a route that fails is not tried again below.
     let mut axis_start = None;
     match *hint {
@@ -297,8 +321,14 @@ pub(crate) fn cylinder_cuboid_local(
             }
         }
         Hint::Project(y) => {
-            if let (Some(c), y) = project(&y) {
+            let (c, y) = project(&y);
+            if let Some(c) = c {
                 *hint = Hint::Project(y);
+                return Some(c);
+            }
+            // Off its vertex: on along the projections from there.
+            if let Some((c, h)) = slide(y, true) {
+                *hint = h;
                 return Some(c);
             }
         }
@@ -310,7 +340,7 @@ pub(crate) fn cylinder_cuboid_local(
         }
     }
     // Then all of them, cheapest first.
-    let mut y = match axis_start {
+    let y = match axis_start {
         Some(y) => y,
         None => match lateral() {
             (Some(c), _) => {
@@ -324,28 +354,8 @@ pub(crate) fn cylinder_cuboid_local(
         *hint = Hint::Face(k, sign);
         return Some(c);
     }
-    // Projections until certified, or until the iterate reaches a box edge (it slides
-    // over a face toward one when the rim faces that edge).
-    let mut steps = 0;
-    let k = loop {
-        let (c, next) = project(&y);
-        y = next;
-        if let Some(c) = c {
-            *hint = Hint::Project(y);
-            return Some(c);
-        }
-        steps += 1;
-        if steps >= PROJECTION_STEPS {
-            if let Some(k) = free_axis(half_box, &y) {
-                break k;
-            }
-            if steps >= SLIDE_STEPS {
-                return None;
-            }
-        }
-    };
-    let (c, y) = edge(k, &y, false)?;
-    *hint = Hint::Edge(k, y);
+    let (c, h) = slide(y, false)?;
+    *hint = h;
     Some(c)
 }
 
