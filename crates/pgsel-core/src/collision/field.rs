@@ -687,16 +687,20 @@ fn center_of(
     w: &CollisionWorld,
     model: &Model,
     data: &Data,
-    s: &mut CollisionScratch,
+    (centers, centered): (&mut [Vec3], &mut [bool]),
     j: usize,
 ) -> Vec3 {
-    if !s.centered[j] {
-        let b = &w.bodies[j];
-        let frame = b.body.map_or(&model.base, |i| &data.omi[i]);
-        s.centers[j] = frame.act_point(&b.center);
-        s.centered[j] = true;
+    match (centers.get_mut(j), centered.get_mut(j), w.bodies.get(j)) {
+        (Some(c), Some(done), Some(b)) => {
+            if !*done {
+                let frame = b.body.and_then(|i| data.omi.get(i)).unwrap_or(&model.base);
+                *c = frame.act_point(&b.center);
+                *done = true;
+            }
+            *c
+        }
+        _ => Vec3::zeros(),
     }
-    s.centers[j]
 }
 
 /// The world placement of body `j` for this query, computed once.
@@ -705,18 +709,29 @@ fn pose_of(
     w: &CollisionWorld,
     model: &Model,
     data: &Data,
-    s: &mut CollisionScratch,
+    (poses, posed): (&mut [Se3], &mut [bool]),
     j: usize,
 ) -> Se3 {
-    if !s.posed[j] {
-        s.poses[j] = if j < w.num_moving {
+    if !posed[j] {
+        poses[j] = if j < w.num_moving {
             w.bodies[j].pose(model, &data.omi)
         } else {
             w.fixed_poses[j - w.num_moving]
         };
-        s.posed[j] = true;
+        posed[j] = true;
     }
-    s.poses[j]
+    poses[j]
+}
+
+/// A candidate self-collision pair as the run loop reads it: its bodies, their lever
+/// arms, whether `x` is in the pair's first group.
+#[derive(Debug, Clone)]
+pub(crate) struct SelfPairRow {
+    pub x: usize,
+    pub y: usize,
+    pub lever_x: Real,
+    pub lever_y: Real,
+    pub x_in_first: bool,
 }
 
 /// The pairs of rigid groups whose bounding spheres are apart are skipped whole; in the
@@ -785,7 +800,13 @@ pub(crate) fn self_collision(
                 break; // sorted within the group pair
             }
             // The run's first body against the other group's sphere.
-            let ca = center_of(w, model, data, scratch, *a);
+            let ca = center_of(
+                w,
+                model,
+                data,
+                (&mut scratch.centers, &mut scratch.centered),
+                *a,
+            );
             let s = &scratch.self_state;
             let gap = (s.centers[*other] - ca).norm()
                 - w.bodies[*a].shape.bound_radius
@@ -802,7 +823,6 @@ pub(crate) fn self_collision(
                 run.clone(),
                 &mut first,
                 (ma, mb),
-                *ga,
             );
         }
     }
@@ -821,47 +841,55 @@ fn run_pairs(
     range: std::ops::Range<usize>,
     first: &mut Option<(usize, usize)>,
     (ma, mb): ([Real; 2], [Real; 2]),
-    ga: usize,
 ) {
     let travel = |m: &[Real; 2], lever: Real| m[0] + lever * m[1];
-    {
-        for i in range {
-            let pair = w.self_pairs[i];
-            if first.is_some_and(|f| pair >= f) {
-                break; // sorted within the range
-            }
-            let (x, y) = pair;
-            // Bodies are ordered within a pair; their groups may not be.
-            let (lx, ly) = (w.levers[x], w.levers[y]);
-            let (gx, gy) = if w.group_of[x] == ga {
-                (ma, mb)
-            } else {
-                (mb, ma)
-            };
-            let pair_travel = travel(&gx, lx) + travel(&gy, ly);
-            if filter.allowed.get(i).copied().unwrap_or(false)
-                || scratch.self_state.pair_bound[i] - pair_travel > CONTACT_TOLERANCE
-            {
-                continue;
-            }
-            let (bx, by) = (&w.bodies[x].shape, &w.bodies[y].shape);
-            let cx = center_of(w, model, data, scratch, x);
-            let cy = center_of(w, model, data, scratch, y);
-            let spheres = (cy - cx).norm() - bx.bound_radius - by.bound_radius;
-            // Bounding spheres apart: their gap is the bound carried (computing a tighter
-            // one with the closed forms costs more than it saves, measured).
-            if spheres > CONTACT_TOLERANCE {
-                scratch.self_state.pair_bound[i] = spheres + pair_travel;
-                continue;
-            }
-            let px = pose_of(w, model, data, scratch, x);
-            let py = pose_of(w, model, data, scratch, y);
-            let warm = &mut scratch.self_state.warm[i];
-            let (hit, lower) = narrow(bx, &px, by, &py, spheres, warm);
-            scratch.self_state.pair_bound[i] = lower + pair_travel;
-            if hit {
-                *first = Some(pair);
-            }
+    let CollisionScratch {
+        poses,
+        posed,
+        centers,
+        centered,
+        self_state,
+        ..
+    } = scratch;
+    let (Some(rows), Some(bounds), Some(warms)) = (
+        w.self_rows.get(range.clone()),
+        self_state.pair_bound.get_mut(range.clone()),
+        self_state.warm.get_mut(range.clone()),
+    ) else {
+        return;
+    };
+    for (i, ((row, bound), warm)) in range.zip(rows.iter().zip(bounds).zip(warms)) {
+        let pair = (row.x, row.y);
+        if first.is_some_and(|f| pair >= f) {
+            break; // sorted within the range
+        }
+        // Bodies are ordered within a pair; their groups may not be.
+        let (gx, gy) = if row.x_in_first { (ma, mb) } else { (mb, ma) };
+        let pair_travel = travel(&gx, row.lever_x) + travel(&gy, row.lever_y);
+        if *bound - pair_travel > CONTACT_TOLERANCE
+            || filter.allowed.get(i).copied().unwrap_or(false)
+        {
+            continue;
+        }
+        let (Some(bx), Some(by)) = (w.bodies.get(row.x), w.bodies.get(row.y)) else {
+            continue;
+        };
+        let (bx, by) = (&bx.shape, &by.shape);
+        let cx = center_of(w, model, data, (centers, centered), row.x);
+        let cy = center_of(w, model, data, (centers, centered), row.y);
+        let spheres = (cy - cx).norm() - bx.bound_radius - by.bound_radius;
+        // Bounding spheres apart: their gap is the bound carried (computing a tighter
+        // one with the closed forms costs more than it saves, measured).
+        if spheres > CONTACT_TOLERANCE {
+            *bound = spheres + pair_travel;
+            continue;
+        }
+        let px = pose_of(w, model, data, (poses, posed), row.x);
+        let py = pose_of(w, model, data, (poses, posed), row.y);
+        let (hit, lower) = narrow(bx, &px, by, &py, spheres, warm);
+        *bound = lower + pair_travel;
+        if hit {
+            *first = Some(pair);
         }
     }
 }

@@ -145,10 +145,6 @@ pub struct CollisionWorld {
     self_pairs: Vec<(usize, usize)>,
     /// Rigid groups (the bodies of one model body, or of the base) in bounding spheres.
     groups: Vec<Group>,
-    /// Per body: its group, and the farthest any point of its core is from the group's
-    /// centre (the lever arm of the group's turn).
-    group_of: Vec<usize>,
-    levers: Vec<Real>,
     /// Per pair of groups with candidate pairs: the groups and the range of `self_runs`
     /// between them.
     group_pairs: Vec<(usize, usize, std::ops::Range<usize>)>,
@@ -157,6 +153,8 @@ pub struct CollisionWorld {
     self_runs: Vec<(usize, usize, std::ops::Range<usize>)>,
     /// The field's passes over the moving bodies (see `field::sample`).
     field_rows: field::FieldRows,
+    /// Per candidate pair (as `self_pairs`): what its test in the run loop reads.
+    self_rows: Vec<field::SelfPairRow>,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -376,7 +374,7 @@ impl CollisionWorld {
             }
         }
         let (groups, group_of) = rigid_groups(&bodies);
-        let levers = bodies
+        let levers: Vec<Real> = bodies
             .iter()
             .zip(&group_of)
             .map(|(b, &g)| {
@@ -404,6 +402,17 @@ impl CollisionWorld {
                 _ => group_pairs.push((ga, gb, run..run + 1)),
             }
         }
+
+        let self_rows = self_pairs
+            .iter()
+            .map(|p| field::SelfPairRow {
+                x: p.0,
+                y: p.1,
+                lever_x: levers[p.0],
+                lever_y: levers[p.1],
+                x_in_first: group_of[p.0] == key(p).0,
+            })
+            .collect();
 
         let tcp_body = model.frames[model.tcp_frame].body;
         let tcp_link = model.links.iter().position(|l| l.frame == model.tcp_frame);
@@ -433,12 +442,11 @@ impl CollisionWorld {
             hand,
             fixed_poses,
             self_pairs,
-            levers,
             groups,
-            group_of,
             group_pairs,
             self_runs,
             field_rows,
+            self_rows,
         })
     }
 
