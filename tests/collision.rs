@@ -297,10 +297,7 @@ fn check_certified(
     );
     // Both points on (within round-off of) their shapes.
     let on_box = pb.inv_act_point(&r.point_b);
-    assert!(
-        (on_box.abs() - half).max() <= 1e-12,
-        "{kind}: {on_box:?}"
-    );
+    assert!((on_box.abs() - half).max() <= 1e-12, "{kind}: {on_box:?}");
     let local = pa.inv_act_point(&r.point_a);
     let off = match *kind {
         "capsule" => {

@@ -17,9 +17,9 @@ use super::distance_ball_capsule::point_segment;
 use super::distance_ball_cuboid::point_cuboid;
 use super::distance_ball_cylinder::point_cylinder;
 use super::distance_capsule_capsule::segment_segment;
+use super::distance_cuboid_cuboid::cuboid_cuboid;
 use super::distance_cylinder_cuboid::{cylinder_cuboid, Hint};
 use super::distance_segment_cuboid::segment_cuboid;
-use super::distance_cuboid_cuboid::cuboid_cuboid;
 use super::distance_support_map_support_map::gjk_distance;
 
 /// Two shapes closer than this (m) are in contact: their distance is reported as 0.

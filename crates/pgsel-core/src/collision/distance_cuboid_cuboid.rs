@@ -51,7 +51,11 @@ impl Edge {
         let k = self.axis as usize;
         let mut p = Vec3::zeros();
         for j in 0..3 {
-            p[j] = if j == k { -half[j] } else { self.sign(j) * half[j] };
+            p[j] = if j == k {
+                -half[j]
+            } else {
+                self.sign(j) * half[j]
+            };
         }
         let mut d = Vec3::zeros();
         d[k] = 2.0 * half[k];
@@ -188,7 +192,8 @@ impl Pair<'_> {
             self.face_of_a_pair(k, sign, &c_a)
                 .map(|l| (l, Hint::FaceOfA(k, sign)))
         } else {
-            self.face_of_b_pair(k, sign).map(|l| (l, Hint::Face(k, sign)))
+            self.face_of_b_pair(k, sign)
+                .map(|l| (l, Hint::Face(k, sign)))
         }
     }
 }

@@ -69,7 +69,13 @@ impl LocalCylinder {
 
     /// The cylinder centred at `centre` along the unit `axis` (world) in the frame `b`.
     #[inline]
-    pub(crate) fn from_world(centre: &Vec3, axis: &Vec3, radius: Real, half: Real, b: &Se3) -> Self {
+    pub(crate) fn from_world(
+        centre: &Vec3,
+        axis: &Vec3,
+        radius: Real,
+        half: Real,
+        b: &Se3,
+    ) -> Self {
         Self {
             centre: b.inv_act_point(centre),
             axis: b.rot.tr_mul(axis),
@@ -187,7 +193,10 @@ fn face(cyl: &LocalCylinder, half_box: &Vec3, k: usize, sign: Real) -> (Real, Ve
     // components of `a` (no cancellation when the axis is nearly normal to the face).
     let end = -cyl.half * (sign * ak).signum();
     let mut x = cyl.centre + cyl.axis * end;
-    let across2 = (0..3).filter(|&j| j != k).map(|j| cyl.axis[j] * cyl.axis[j]).sum::<Real>();
+    let across2 = (0..3)
+        .filter(|&j| j != k)
+        .map(|j| cyl.axis[j] * cyl.axis[j])
+        .sum::<Real>();
     if across2 > 0.0 {
         let across = across2.sqrt();
         let mut v = cyl.axis * (-ak);
@@ -465,5 +474,3 @@ where
     }
     None
 }
-
-

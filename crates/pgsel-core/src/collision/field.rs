@@ -21,8 +21,8 @@ use super::{
     CONTACT_TOLERANCE,
 };
 use crate::math::{Mat3, Real, Vec3};
-use crate::simd::F64x2;
 use crate::model::{Data, Model};
+use crate::simd::F64x2;
 use crate::spatial::Se3;
 
 /// A lower bound on the distance between a body (shape `shape` placed by `pose()`,
@@ -116,7 +116,10 @@ fn exact(
                 }
             }
             Core::Cuboid { half: ha } => {
-                let (a, b) = ((&body.shape.core, &ha, &pose()), (&o.shape.core, half, &o.pose));
+                let (a, b) = (
+                    (&body.shape.core, &ha, &pose()),
+                    (&o.shape.core, half, &o.pose),
+                );
                 return contact(cuboid_cuboid_distance(a, b, warm) - margin);
             }
             _ => {}
@@ -204,7 +207,9 @@ pub(crate) fn field_rows(
     let all_boxes = nh > 0 && boxes.len() == nh;
     let mut rows = FieldRows::default();
     for (j, b) in moving.iter().enumerate() {
-        let free = skip.get(j * nh..(j + 1) * nh).is_some_and(|s| !s.contains(&true));
+        let free = skip
+            .get(j * nh..(j + 1) * nh)
+            .is_some_and(|s| !s.contains(&true));
         match (b.body, &b.shape.core) {
             (Some(body), Core::Point) if all_boxes && free => rows.spheres.push(SphereRow {
                 j,
@@ -212,7 +217,9 @@ pub(crate) fn field_rows(
                 center: b.center,
                 radius: b.shape.radius,
             }),
-            (Some(body), &Core::Cylinder { radius, half }) if all_boxes && b.shape.radius == 0.0 => {
+            (Some(body), &Core::Cylinder { radius, half })
+                if all_boxes && b.shape.radius == 0.0 =>
+            {
                 rows.cylinders.push(CylinderRow {
                     j,
                     body,
@@ -299,8 +306,7 @@ where
         None => {
             let mut first = usize::MAX;
             let mut first_bound = Real::INFINITY;
-            for (h, ((o, &sk), p)) in obstacles.iter().zip(skip).zip(pairs.iter_mut()).enumerate()
-            {
+            for (h, ((o, &sk), p)) in obstacles.iter().zip(skip).zip(pairs.iter_mut()).enumerate() {
                 if sk {
                     p.carried = Real::INFINITY;
                     continue;
@@ -347,6 +353,33 @@ where
     (best, best_h)
 }
 
+/// Moving body `j`'s rows: the body, its allowed-contact flags and pair states (one per
+/// obstacle), its carried state and its result slot.
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn body_rows<'a>(
+    w: &'a CollisionWorld,
+    pairs: &'a mut [PairState],
+    states: &'a mut [BodyState],
+    best: &'a mut [(Real, usize)],
+    j: usize,
+) -> Option<(
+    &'a super::bodies::Body,
+    &'a [bool],
+    &'a mut [PairState],
+    &'a mut BodyState,
+    &'a mut (Real, usize),
+)> {
+    let nh = w.obstacles.len();
+    Some((
+        w.bodies.get(j)?,
+        w.skip.get(j * nh..(j + 1) * nh)?,
+        pairs.get_mut(j * nh..(j + 1) * nh)?,
+        states.get_mut(j)?,
+        best.get_mut(j)?,
+    ))
+}
+
 /// The cylinder pass: each cylinder's nearest box by [`nearest_obstacle`], the exact
 /// distances by the cylinder–box routes in the box frame, the cheap bounds computed
 /// there too: the bounding sphere against the box and the cylinder's separation along
@@ -355,22 +388,26 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
     let nh = w.obstacles.len();
     let obstacles = &w.obstacles[..nh];
     for row in &w.field_rows.cylinders {
-        let j = row.j;
-        let (Some(body), Some(omi), Some(skip), Some(pairs), Some(state), Some(out)) = (
-            w.bodies.get(j),
-            data.omi.get(row.body),
-            w.skip.get(j * nh..(j + 1) * nh),
-            scratch.pairs.get_mut(j * nh..(j + 1) * nh),
-            scratch.states.get_mut(j),
-            scratch.best.get_mut(j),
-        ) else {
+        let rows = body_rows(
+            w,
+            &mut scratch.pairs,
+            &mut scratch.states,
+            &mut scratch.best,
+            row.j,
+        );
+        let (Some((body, skip, pairs, state, out)), Some(omi)) = (rows, data.omi.get(row.body))
+        else {
             continue;
         };
         let c = omi.act_point(&row.center);
         let axis = omi.rot * row.axis;
         let bound_radius = body.shape.bound_radius;
         let moved = placed.then(|| {
-            let turn = scratch.turns.get(row.body).copied().unwrap_or(Real::INFINITY);
+            let turn = scratch
+                .turns
+                .get(row.body)
+                .copied()
+                .unwrap_or(Real::INFINITY);
             (c - state.prev_center).norm() + bound_radius * turn + CARRY_MARGIN
         });
         let query = |o: &Obstacle, warm: Option<&mut WarmStart>| -> Real {
@@ -513,17 +550,20 @@ pub(crate) fn sample(
     let turns = &scratch.turns;
     let obstacles = &w.obstacles[..nh];
     for &j in &w.field_rows.general {
-        let (Some(body), Some(skip), Some(pairs), Some(state), Some(out)) = (
-            w.bodies.get(j),
-            w.skip.get(j * nh..(j + 1) * nh),
-            scratch.pairs.get_mut(j * nh..(j + 1) * nh),
-            scratch.states.get_mut(j),
-            scratch.best.get_mut(j),
-        ) else {
+        let rows = body_rows(
+            w,
+            &mut scratch.pairs,
+            &mut scratch.states,
+            &mut scratch.best,
+            j,
+        );
+        let Some((body, skip, pairs, state, out)) = rows else {
             continue;
         };
         let Some(mb) = body.body else { continue };
-        let Some(omi) = data.omi.get(mb) else { continue };
+        let Some(omi) = data.omi.get(mb) else {
+            continue;
+        };
         // The bounding centre is the shape's origin for every core but a hull's.
         let c = omi.act_point(&body.center);
         let axis = if matches!(body.shape.core, Core::Cylinder { .. }) {
