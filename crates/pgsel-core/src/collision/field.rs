@@ -7,8 +7,18 @@
 //! far the body can have moved since (`|Δc| + ρ · turn`), or, when that is too weak or
 //! there is no last sample, the body's bounding sphere against the obstacle's box (with
 //! the box's separating axes), or bounding sphere. Every (body, obstacle) pair keeps its
-//! warm start (GJK direction, cylinder–box route) from the previous sample. Ties go to
-//! the lower obstacle index, as in the plain loop.
+//! warm start (GJK direction, cylinder–box or box–box route) from the previous sample.
+//! Ties go to the lower obstacle index, as in the plain loop.
+//!
+//! When every obstacle is a box the bodies go in three passes, each writing its bodies'
+//! nearest obstacle; the cost is then summed in body order, as the plain loop sums it:
+//! - spheres (without allowed contacts) two at a time in SSE2 lanes against every box,
+//!   with the operations of the point–box closed form (the same distances), no carried
+//!   state: three exact distances cost less than the bookkeeping that would skip two;
+//! - cylinders, with carried bounds and the cylinder–box routes in each box's frame;
+//! - the rest (boxes, capsules, hulls) through the general loop.
+//!
+//! Otherwise every body goes through the general loop.
 
 use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
 use super::distance_ball_cuboid::{clamp_box, point_cuboid_distance};
