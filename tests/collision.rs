@@ -1128,6 +1128,51 @@ fn object_overlap_exempts_the_hand() {
         .contains("object.shape"));
 }
 
+/// The object check (group spheres first) equals the plain loop over the arm's bodies
+/// with the pair query, on the bundled Panda at random configurations with the object
+/// placed near its links.
+#[test]
+fn object_overlap_equals_the_plain_loop() {
+    let model = Model::panda();
+    let world = CollisionWorld::new(&model, &[], &CollisionOptions::default()).unwrap();
+    let object = ObjectShape::new(&ShapeSpec::Cylinder {
+        radius: 0.04,
+        height: 0.2,
+    })
+    .unwrap();
+    let plain_shape = ConvexShape::cylinder(0.04, 0.2).unwrap();
+    let mut data = Data::new(&model);
+    let mut scratch = world.scratch();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let (mut hits, mut total) = (0, 0);
+    for q in path(&model, 400, 5) {
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        // Near a random body of the arm.
+        let b = rng.random_range(0..world.num_bodies());
+        let near = world.body_pose(&model, &data, b).trans;
+        let pose = Se3::new(
+            random_pose(&mut rng, 0.1).rot,
+            near + random_pose(&mut rng, 0.12).trans,
+        );
+        let fast = world.object_overlap(&model, &data, &mut scratch, &object, &pose);
+        let plain = (0..world.num_bodies()).find(|&j| {
+            !world.is_hand_body(j)
+                && distance(
+                    world.body_shape(j),
+                    &world.body_pose(&model, &data, j),
+                    &plain_shape,
+                    &pose,
+                )
+                .unwrap()
+                .penetrating
+        });
+        assert_eq!(fast, plain, "{q:?} {pose:?}");
+        hits += usize::from(fast.is_some());
+        total += 1;
+    }
+    assert!(hits > 50 && hits < total - 50, "{hits} of {total}");
+}
+
 // ------------------------------------------------------------------ coal references
 
 fn erd_dir() -> Option<PathBuf> {

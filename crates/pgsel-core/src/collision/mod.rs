@@ -143,8 +143,10 @@ pub struct CollisionWorld {
     /// not the same nor parent and child, minus `allowed_self_contacts`; ordered by
     /// their pair of rigid groups.
     self_pairs: Vec<(usize, usize)>,
-    /// Rigid groups (the bodies of one model body, or of the base) in bounding spheres.
+    /// Rigid groups (the bodies of one model body, or of the base) in bounding spheres,
+    /// and each body's group.
     groups: Vec<Group>,
+    group_of: Vec<usize>,
     /// Per pair of groups with candidate pairs: the groups and the range of `self_runs`
     /// between them.
     group_pairs: Vec<(usize, usize, std::ops::Range<usize>)>,
@@ -443,6 +445,7 @@ impl CollisionWorld {
             fixed_poses,
             self_pairs,
             groups,
+            group_of,
             group_pairs,
             self_runs,
             field_rows,
