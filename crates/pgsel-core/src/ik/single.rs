@@ -37,6 +37,9 @@ pub(crate) struct Attempt {
     pub best_err2: Real,
     pub best_pos: Real,
     pub best_ori: Real,
+    /// The pose error at `q` when converged (forward kinematics and joint axes in
+    /// `data` are then those of `q`: the convergence check is the last evaluation).
+    pub e: Vector6,
 }
 
 /// Tolerances and limits of one attempt.
@@ -140,26 +143,28 @@ impl IkSolver {
         }
         let w = s.orientation_weight;
         let lambda = nu * (weighted2(e, w) + s.damping);
-        // H = Jᵀ W J + λ I (upper and lower triangles), g = Jᵀ W e + λ z.
-        for a in 0..n {
-            let ca = self.jac.column(a);
+        // H = Jᵀ W J + λ I (upper and lower triangles), g = Jᵀ W e + λ z. The Jacobian
+        // and H are column-major: column a of J is jac[6 a .. 6 a + 6].
+        let wr = [1.0, 1.0, 1.0, w, w, w];
+        let jac = self.jac.as_slice();
+        let h = self.h.as_mut_slice();
+        for (a, ca) in jac.chunks_exact(6).enumerate() {
+            let mut wca = [0.0; 6];
             let mut ga = 0.0;
             for r in 0..6 {
-                let wr = if r < 3 { 1.0 } else { w };
-                ga += wr * ca[r] * e[r];
+                wca[r] = wr[r] * ca[r];
+                ga += wca[r] * e[r];
             }
             self.g[a] = ga;
-            for b in a..n {
-                let cb = self.jac.column(b);
+            for (b, cb) in jac.chunks_exact(6).enumerate().skip(a) {
                 let mut hab = 0.0;
                 for r in 0..6 {
-                    let wr = if r < 3 { 1.0 } else { w };
-                    hab += wr * ca[r] * cb[r];
+                    hab += wca[r] * cb[r];
                 }
-                self.h[(a, b)] = hab;
-                self.h[(b, a)] = hab;
+                h[a * n + b] = hab;
+                h[b * n + a] = hab;
             }
-            self.h[(a, a)] += lambda;
+            h[a * n + a] += lambda;
         }
         if centring && s.centring_weight > 0.0 {
             // z = c (q_mid − q) on finite-range joints: a preference, reached only along
@@ -194,7 +199,10 @@ impl IkSolver {
     }
 
     /// One attempt from `self.q`: iterate until forward kinematics of the current `q`
-    /// meets the tolerances, or the budget runs out, or it stalls.
+    /// meets the tolerances, or the budget runs out, or it stalls. `known` is the
+    /// evaluation of the starting `self.q` when `data` already holds it (the result of
+    /// [`Self::evaluate`] there: `(e, position error, orientation error)`), which saves
+    /// repeating it.
     pub(crate) fn attempt(
         &mut self,
         model: &Model,
@@ -202,6 +210,7 @@ impl IkSolver {
         tcp: &Tcp,
         target: &Se3,
         goal: &Goal,
+        known: Option<(Vector6, Real, Real)>,
     ) -> Attempt {
         let w = self.settings.orientation_weight;
         let mut out = Attempt {
@@ -210,7 +219,9 @@ impl IkSolver {
             best_err2: Real::INFINITY,
             best_pos: Real::INFINITY,
             best_ori: Real::INFINITY,
+            e: Vector6::zeros(),
         };
+        let mut known = known;
         let mut checkpoint = Real::INFINITY;
         // Levenberg–Marquardt trust control: a step that does not reduce the weighted
         // error is undone and retried with the damping raised; accepted steps lower it
@@ -218,13 +229,17 @@ impl IkSolver {
         let mut nu: Real = 1.0;
         let mut it = 0;
         loop {
-            let (mut e, pe, oe) = self.evaluate(model, data, tcp, target);
+            let (mut e, pe, oe) = match known.take() {
+                Some(k) => k,
+                None => self.evaluate(model, data, tcp, target),
+            };
             let err2 = weighted2(&e, w);
             if pe <= goal.pos_tol && oe <= goal.ori_tol {
                 out.converged = true;
                 out.best_err2 = err2;
                 out.best_pos = pe;
                 out.best_ori = oe;
+                out.e = e;
                 self.best_q.copy_from_slice(&self.q);
                 break;
             }
@@ -349,7 +364,7 @@ impl IkSolver {
                 }
                 self.draw_restart(model, &mut rng);
             }
-            let a = self.attempt(model, data, tcp, target, &goal);
+            let a = self.attempt(model, data, tcp, target, &goal, None);
             total += a.iterations;
             if a.converged {
                 return Ok((a, total));

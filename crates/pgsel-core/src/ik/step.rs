@@ -33,8 +33,11 @@ pub enum StepKind {
 /// Preallocated workspace for the box QP of size `n` (see the module docs).
 pub struct BoxQp {
     n: usize,
-    /// Cholesky factor scratch.
-    l: DMat,
+    /// Cholesky factor scratch: an `m×m` block stored row-major with stride `m`
+    /// (`m = n` for the full step, the number of free variables in the active set),
+    /// so that every inner product of the factorisation and of the forward solve
+    /// walks two contiguous rows.
+    l: Vec<Real>,
     /// Right-hand side scratch.
     rhs: DVec,
     /// Free-variable index scratch for the active-set re-solve.
@@ -90,7 +93,7 @@ impl BoxQp {
     pub fn new(n: usize) -> Self {
         Self {
             n,
-            l: DMat::zeros(n, n),
+            l: vec![0.0; n * n],
             rhs: DVec::zeros(n),
             free: Vec::with_capacity(n),
             trial: DVec::zeros(n),
@@ -114,12 +117,21 @@ impl BoxQp {
         if h.nrows() != n || h.ncols() != n || g.len() != n || x.len() != n {
             return false;
         }
-        self.l.copy_from(h);
+        if n == 0 {
+            return true;
+        }
+        // The lower triangle of `h` (all the factorisation reads), row-major.
+        let hs = h.as_slice();
+        for (i, row) in self.l.chunks_exact_mut(n).enumerate() {
+            for (j, l) in row[..=i].iter_mut().enumerate() {
+                *l = hs[j * n + i];
+            }
+        }
         if !cholesky_in_place(&mut self.l, n) {
             return false;
         }
         x.copy_from(g);
-        cholesky_solve(&self.l, n, x);
+        cholesky_solve(&self.l, n, x.as_mut_slice());
         true
     }
 
@@ -220,7 +232,9 @@ impl BoxQp {
                 _ => self.free.push(i),
             }
         }
-        // rhs_F = g_F − H_FA x_A, and the free block of H.
+        // rhs_F = g_F − H_FA x_A, and the free block of H (its lower triangle, row-major
+        // with stride nf).
+        let nf = self.free.len();
         for (a, &i) in self.free.iter().enumerate() {
             let mut r = g[i];
             for j in 0..n {
@@ -229,16 +243,15 @@ impl BoxQp {
                 }
             }
             self.rhs[a] = r;
-            for (b, &j) in self.free.iter().enumerate() {
-                self.l[(a, b)] = h[(i, j)];
+            for (b, &j) in self.free[..=a].iter().enumerate() {
+                self.l[a * nf + b] = h[(i, j)];
             }
         }
-        let nf = self.free.len();
         if nf > 0 {
             if !cholesky_in_place(&mut self.l, nf) {
                 return Round::Failed;
             }
-            cholesky_solve(&self.l, nf, &mut self.rhs);
+            cholesky_solve(&self.l, nf, self.rhs.as_mut_slice());
             for (a, &i) in self.free.iter().enumerate() {
                 self.trial[i] = self.rhs[a];
             }
@@ -364,45 +377,185 @@ impl ClarabelQp {
     }
 }
 
-/// In-place Cholesky `A = L Lᵀ` of the leading `n×n` block (lower triangle of `a`
-/// overwritten by `L`). `false` when not positive definite.
-pub(crate) fn cholesky_in_place(a: &mut DMat, n: usize) -> bool {
-    for j in 0..n {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
+/// In-place Cholesky `A = L Lᵀ` of the `m×m` matrix stored row-major with stride `m` in
+/// `a[..m * m]`: only the lower triangle is read, and it is overwritten by `L`
+/// (row by row; each entry is computed with the same operations, in the same order, as
+/// the column-by-column form). `false` when not positive definite.
+pub(crate) fn cholesky_in_place(a: &mut [Real], m: usize) -> bool {
+    // Fixed sizes (the usual arms) unroll completely and need no index checks.
+    match m {
+        6 => return fixed_rows::<6>(a).is_some_and(cholesky_fixed),
+        7 => return fixed_rows::<7>(a).is_some_and(cholesky_fixed),
+        _ => {}
+    }
+    cholesky_rows(a, m)
+}
+
+/// [`cholesky_in_place`] for any size.
+fn cholesky_rows(a: &mut [Real], m: usize) -> bool {
+    for i in 0..m {
+        let (done, rest) = a.split_at_mut(i * m);
+        let row_i = &mut rest[..m];
+        for (j, row_j) in done.chunks_exact(m).enumerate() {
+            // L_ij = (A_ij − Σ_{k<j} L_ik L_jk) / L_jj
+            let mut s = row_i[j];
+            for (x, y) in row_i[..j].iter().zip(&row_j[..j]) {
+                s -= x * y;
+            }
+            row_i[j] = s / row_j[j];
+        }
+        let mut d = row_i[i];
+        for x in &row_i[..i] {
+            d -= x * x;
         }
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
-        let d = d.sqrt();
-        a[(j, j)] = d;
-        for i in (j + 1)..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
-            }
-            a[(i, j)] = s / d;
-        }
+        row_i[i] = d.sqrt();
     }
     true
 }
 
-/// Solve `L Lᵀ x = b` in place on the leading `n` entries (the factor from
-/// [`cholesky_in_place`]).
-fn cholesky_solve(l: &DMat, n: usize, x: &mut DVec) {
-    for i in 0..n {
+/// Solve `L Lᵀ x = b` in place on `x[..m]` (the factor from [`cholesky_in_place`],
+/// stride `m`).
+fn cholesky_solve(l: &[Real], m: usize, x: &mut [Real]) {
+    match m {
+        0 => return,
+        6 => {
+            if let (Some(l), Some(x)) = (fixed_rows_ref::<6>(l), x.first_chunk_mut::<6>()) {
+                return cholesky_solve_fixed(l, x);
+            }
+        }
+        7 => {
+            if let (Some(l), Some(x)) = (fixed_rows_ref::<7>(l), x.first_chunk_mut::<7>()) {
+                return cholesky_solve_fixed(l, x);
+            }
+        }
+        _ => {}
+    }
+    cholesky_solve_rows(l, m, x);
+}
+
+/// [`cholesky_solve`] for any size `m > 0`.
+fn cholesky_solve_rows(l: &[Real], m: usize, x: &mut [Real]) {
+    let x = &mut x[..m];
+    for (i, row) in l.chunks_exact(m).take(m).enumerate() {
+        let (before, rest) = x.split_at_mut(i);
+        let mut s = rest[0];
+        for (a, b) in row[..i].iter().zip(before.iter()) {
+            s -= a * b;
+        }
+        rest[0] = s / row[i];
+    }
+    for i in (0..m).rev() {
+        let (head, after) = x.split_at_mut(i + 1);
+        let mut s = head[i];
+        // Column i of L below the diagonal: L_ki at k m + i for k > i.
+        if let Some(col) = l.get((i + 1) * m + i..) {
+            for (a, b) in col.iter().step_by(m).zip(after.iter()) {
+                s -= a * b;
+            }
+        }
+        head[i] = s / l[i * m + i];
+    }
+}
+
+/// The leading `M×M` block of a row-major buffer with stride `M`, as fixed-size rows.
+fn fixed_rows<const M: usize>(a: &mut [Real]) -> Option<&mut [[Real; M]; M]> {
+    let (rows, _) = a.as_chunks_mut::<M>();
+    rows.get_mut(..M)?.try_into().ok()
+}
+
+/// As [`fixed_rows`], shared.
+fn fixed_rows_ref<const M: usize>(a: &[Real]) -> Option<&[[Real; M]; M]> {
+    let (rows, _) = a.as_chunks::<M>();
+    rows.get(..M)?.try_into().ok()
+}
+
+/// [`cholesky_in_place`] for a fixed size (the same operations in the same order).
+#[inline]
+fn cholesky_fixed<const M: usize>(a: &mut [[Real; M]; M]) -> bool {
+    for i in 0..M {
+        for j in 0..i {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / a[j][j];
+        }
+        let mut d = a[i][i];
+        for k in 0..i {
+            d -= a[i][k] * a[i][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        a[i][i] = d.sqrt();
+    }
+    true
+}
+
+/// [`cholesky_solve`] for a fixed size (the same operations in the same order).
+#[inline]
+fn cholesky_solve_fixed<const M: usize>(l: &[[Real; M]; M], x: &mut [Real; M]) {
+    for i in 0..M {
         let mut s = x[i];
         for k in 0..i {
-            s -= l[(i, k)] * x[k];
+            s -= l[i][k] * x[k];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / l[i][i];
     }
-    for i in (0..n).rev() {
+    for i in (0..M).rev() {
         let mut s = x[i];
-        for k in (i + 1)..n {
-            s -= l[(k, i)] * x[k];
+        for k in (i + 1)..M {
+            s -= l[k][i] * x[k];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / l[i][i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fixed-size factorisation and solve give the same bits as the general ones.
+    #[test]
+    fn fixed_sizes_match_the_general_cholesky_bit_for_bit() {
+        for m in [6usize, 7] {
+            // A = B Bᵀ + I with an irregular B.
+            let b: Vec<Real> = (0..m * m)
+                .map(|k| ((k * 7919 % 101) as Real / 37.0).sin())
+                .collect();
+            let mut a = vec![0.0; m * m];
+            for i in 0..m {
+                for j in 0..m {
+                    let mut s = if i == j { 1.0 } else { 0.0 };
+                    for k in 0..m {
+                        s += b[i * m + k] * b[j * m + k];
+                    }
+                    a[i * m + j] = s;
+                }
+            }
+            let (mut fast, mut slow) = (a.clone(), a.clone());
+            assert!(cholesky_in_place(&mut fast, m));
+            assert!(cholesky_rows(&mut slow, m));
+            let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&slow), "factor, m = {m}");
+            let rhs: Vec<Real> = (0..m).map(|i| (i as Real * 1.3).cos()).collect();
+            let (mut x_fast, mut x_slow) = (rhs.clone(), rhs.clone());
+            cholesky_solve(&fast, m, &mut x_fast);
+            cholesky_solve_rows(&slow, m, &mut x_slow);
+            assert_eq!(bits(&x_fast), bits(&x_slow), "solve, m = {m}");
+            // And it solves the system.
+            for i in 0..m {
+                let ax: Real = (0..m).map(|j| a[i * m + j] * x_fast[j]).sum();
+                assert!((ax - rhs[i]).abs() < 1e-12, "m = {m}: {ax} vs {}", rhs[i]);
+            }
+            // Not positive definite: both refuse.
+            let mut bad = a.clone();
+            bad[(m - 1) * m + m - 1] = -1.0;
+            assert!(!cholesky_in_place(&mut bad.clone(), m));
+            assert!(!cholesky_rows(&mut bad, m));
+        }
     }
 }

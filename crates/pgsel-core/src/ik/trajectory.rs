@@ -6,7 +6,7 @@ use crate::model::{Data, JointKind, Model};
 use crate::spatial::Se3;
 
 use super::pose::checked_transform;
-use super::single::{check_common, load_seed, Goal};
+use super::single::{check_common, load_seed, Attempt, Goal};
 use super::{IkFailure, IkFailureReason, IkSolver, Tcp, TrajectoryFailure};
 
 impl IkSolver {
@@ -14,13 +14,16 @@ impl IkSolver {
     /// `refine_iterations` more steps (no centring, no step toward anything but the
     /// target). A refined iterate is kept only when it still meets the feasibility
     /// tolerances and has a smaller weighted error, so refinement never makes a sample
-    /// worse. Returns the iterations taken.
+    /// worse. `converged` is the attempt that left `self.q` (its final evaluation, of
+    /// this `q`, is still in `data`, so refinement starts without repeating it).
+    /// Returns the iterations taken.
     pub(crate) fn refine(
         &mut self,
         model: &Model,
         data: &mut Data,
         tcp: &Tcp,
         target: &Se3,
+        converged: &Attempt,
     ) -> usize {
         let s = &self.settings;
         let goal = Goal {
@@ -33,7 +36,8 @@ impl IkSolver {
         };
         let (pos_tol, ori_tol) = (s.position_tolerance, s.orientation_tolerance);
         self.best_all.copy_from_slice(&self.q);
-        let a = self.attempt(model, data, tcp, target, &goal);
+        let known = (converged.e, converged.best_pos, converged.best_ori);
+        let a = self.attempt(model, data, tcp, target, &goal, Some(known));
         // `attempt` leaves its best iterate in `best_q`; the starting point met the
         // feasibility tolerances, so the best one is at least as good in the weighted
         // error. Keep it only if it also meets both tolerances separately.
@@ -65,7 +69,7 @@ impl IkSolver {
             stall_check: true,
             centring: true,
         };
-        let a = self.attempt(model, data, tcp, target, &goal);
+        let a = self.attempt(model, data, tcp, target, &goal, None);
         if !a.converged {
             let best_q = self.best_q.clone();
             let reason = if self.is_singular(model, data, tcp, &best_q) {
@@ -81,7 +85,7 @@ impl IkSolver {
                 iterations: a.iterations,
             });
         }
-        self.refine(model, data, tcp, target);
+        self.refine(model, data, tcp, target, &a);
         Ok(())
     }
 
@@ -168,10 +172,10 @@ pub(crate) fn solve_trajectory(
         row.resize(n, 0.0);
     }
 
-    solver
+    let (a, _) = solver
         .solve_with_restarts(model, data, tcp, &first, rng_seed)
         .map_err(|f| ik_failure(0, f))?;
-    solver.refine(model, data, tcp, &first);
+    solver.refine(model, data, tcp, &first, &a);
     out[0].copy_from_slice(&solver.q);
 
     let (max_rev, max_pri) = (
