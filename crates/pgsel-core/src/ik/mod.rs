@@ -40,7 +40,7 @@ mod trajectory;
 pub use pose::{rotation_log, target_from_xyzw};
 pub use settings::IkSettings;
 
-use crate::math::{DMat, DVec, Jacobian, Real};
+use crate::math::{DMat, DVec, Jacobian, Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -188,6 +188,8 @@ pub struct IkSolver {
     best_all: Vec<Real>,
     /// The (clamped) seed of the current solve.
     seed: Vec<Real>,
+    /// World position of the TCP at the last evaluation (the Jacobian's point).
+    tcp_point: Vec3,
 }
 
 impl IkSolver {
@@ -208,6 +210,7 @@ impl IkSolver {
             best_q: vec![0.0; n],
             best_all: vec![0.0; n],
             seed: vec![0.0; n],
+            tcp_point: Vec3::zeros(),
         }
     }
 

@@ -6,9 +6,9 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::algorithm::{compute_joint_jacobians, point_jacobian};
-use crate::math::{Matrix6, Real, Vector6};
-use crate::model::{Data, JointKind, Model};
+use crate::algorithm::{compute_joint_jacobians, forward_kinematics, point_jacobian};
+use crate::math::{cross, Matrix6, Real, Vec3, Vector6};
+use crate::model::{AxisKind, Data, JointKind, Model};
 use crate::spatial::Se3;
 
 use super::pose::{checked_transform, pose_error, tcp_placement};
@@ -110,7 +110,8 @@ fn weighted2(e: &Vector6, w_ori: Real) -> Real {
 }
 
 impl IkSolver {
-    /// Forward kinematics and pose error at `self.q` (axes too, for the Jacobian).
+    /// Forward kinematics and pose error at `self.q` (and the TCP point, for
+    /// [`Self::tcp_jacobian`]).
     #[inline]
     pub(crate) fn evaluate(
         &mut self,
@@ -120,8 +121,49 @@ impl IkSolver {
         target: &Se3,
     ) -> (Vector6, Real, Real) {
         // Sizes were checked on entry, so this cannot fail.
-        let _ = compute_joint_jacobians(model, data, &self.q);
-        pose_error(target, &tcp_placement(model, data, tcp))
+        let _ = forward_kinematics(model, data, &self.q);
+        let t = tcp_placement(model, data, tcp);
+        self.tcp_point = t.trans;
+        pose_error(target, &t)
+    }
+
+    /// The world-aligned Jacobian of the TCP point at the last evaluation into
+    /// `self.jac`, straight from the body placements: the same arithmetic as
+    /// [`compute_joint_jacobians`] then [`point_jacobian`] (each joint's world axis at
+    /// the origin, `s = [o × a; a]` or `[a; 0]`, then `lin = s_lin + s_ang × p`), without
+    /// writing the axes and the joint Jacobian to `data`, and only for the iterations
+    /// that take a step (not for the evaluation that finds convergence). `false` for a
+    /// frame that does not exist (checked on entry).
+    #[inline]
+    fn tcp_jacobian(&mut self, model: &Model, data: &Data, tcp: &Tcp) -> bool {
+        let Some(f) = model.frames.get(tcp.frame) else {
+            return false;
+        };
+        let p = self.tcp_point;
+        let upto = f.body.map_or(0, |b| b + 1).min(model.nq());
+        let cols = self.jac.as_mut_slice();
+        for ((col, j), o) in cols
+            .chunks_exact_mut(6)
+            .zip(&model.joints)
+            .zip(&data.omi)
+            .take(upto)
+        {
+            let a = match j.axis_kind {
+                AxisKind::X => o.rot.column(0) * j.axis_sign,
+                AxisKind::Y => o.rot.column(1) * j.axis_sign,
+                AxisKind::Z => o.rot.column(2) * j.axis_sign,
+                AxisKind::General => o.rot * j.axis,
+            };
+            let (s_lin, s_ang) = if j.is_revolute() {
+                (o.trans.cross(&a), a)
+            } else {
+                (a, Vec3::zeros())
+            };
+            let lin = s_lin + cross(&s_ang, &p);
+            col.copy_from_slice(&[lin.x, lin.y, lin.z, s_ang.x, s_ang.y, s_ang.z]);
+        }
+        cols[6 * upto..].fill(0.0);
+        true
     }
 
     /// One iteration from `self.q` (FK already done, error `e`): build and solve the
@@ -137,10 +179,10 @@ impl IkSolver {
         nu: Real,
     ) -> bool {
         let n = self.n;
-        let s = &self.settings;
-        if point_jacobian(model, data, tcp.frame, &tcp.offset.trans, &mut self.jac).is_err() {
+        if !self.tcp_jacobian(model, data, tcp) {
             return false;
         }
+        let s = &self.settings;
         let w = s.orientation_weight;
         let lambda = nu * (weighted2(e, w) + s.damping);
         // H = Jᵀ W J + λ I (upper and lower triangles), g = Jᵀ W e + λ z. The Jacobian
@@ -416,4 +458,55 @@ pub(crate) fn solve(
         orientation_error: a.best_ori,
         iterations: total,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{Mat3, Vec3};
+    use crate::model::Model;
+
+    /// [`IkSolver::tcp_jacobian`] gives the same bits as `compute_joint_jacobians` then
+    /// `point_jacobian`: on the Panda (with some joints switched to the general-axis path
+    /// and a flipped axis) and on the gantry (prismatic joints), with a TCP offset.
+    #[test]
+    fn tcp_jacobian_matches_point_jacobian_bit_for_bit() {
+        let mut panda = Model::panda();
+        panda.joints[1].axis_kind = AxisKind::General;
+        panda.joints[4].axis_kind = AxisKind::General;
+        panda.joints[5].axis = -panda.joints[5].axis;
+        panda.joints[5].axis_sign = -panda.joints[5].axis_sign;
+        let gantry = crate::io::urdf::from_str(
+            include_str!("../../../../tests/data/gantry.urdf"),
+            "gantry",
+            &crate::io::ModelOptions::with_tcp("tool"),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        for model in [&panda, &gantry] {
+            let mut solver = IkSolver::new(model, &super::super::IkSettings::default());
+            let mut data = Data::new(model);
+            let tcp = Tcp {
+                frame: model.tcp_frame,
+                offset: Se3::new(Mat3::identity(), Vec3::new(0.01, -0.02, 0.1)),
+            };
+            let target = Se3::identity();
+            let mut reference = crate::math::Jacobian::zeros(model.nq());
+            let mut x: Real = 0.3;
+            for _ in 0..50 {
+                for (i, j) in model.joints.iter().enumerate() {
+                    x = (x * 7.31 + 0.29).fract();
+                    solver.q[i] = j.lower.max(-3.0) + x * (j.upper.min(3.0) - j.lower.max(-3.0));
+                }
+                solver.evaluate(model, &mut data, &tcp, &target);
+                assert!(solver.tcp_jacobian(model, &data, &tcp));
+                compute_joint_jacobians(model, &mut data, &solver.q)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                point_jacobian(model, &data, tcp.frame, &tcp.offset.trans, &mut reference)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                let bits =
+                    |m: &crate::math::Jacobian| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&solver.jac), bits(&reference), "q = {:?}", solver.q);
+            }
+        }
+    }
 }
