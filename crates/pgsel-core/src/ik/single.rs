@@ -109,6 +109,74 @@ fn weighted2(e: &Vector6, w_ori: Real) -> Real {
     e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + w_ori * (e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
 }
 
+/// `H = Jᵀ W J + λ I` (both triangles) and `g = Jᵀ W e` for the column-major 6×n `jac`
+/// and n×n `h` (`wr` the diagonal of `W`).
+fn normal_equations(
+    jac: &[Real],
+    n: usize,
+    e: &Vector6,
+    wr: &[Real; 6],
+    lambda: Real,
+    h: &mut [Real],
+    g: &mut [Real],
+) {
+    for (a, ca) in jac.chunks_exact(6).enumerate() {
+        let mut wca = [0.0; 6];
+        let mut ga = 0.0;
+        for r in 0..6 {
+            wca[r] = wr[r] * ca[r];
+            ga += wca[r] * e[r];
+        }
+        g[a] = ga;
+        for (b, cb) in jac.chunks_exact(6).enumerate().skip(a) {
+            let mut hab = 0.0;
+            for r in 0..6 {
+                hab += wca[r] * cb[r];
+            }
+            h[a * n + b] = hab;
+            h[b * n + a] = hab;
+        }
+        h[a * n + a] += lambda;
+    }
+}
+
+/// [`normal_equations`] for a fixed number of joints (unrolled; the same operations
+/// in the same order). Falls back to the general form for mis-sized buffers.
+#[inline]
+fn normal_equations_fixed<const N: usize>(
+    jac: &[Real],
+    e: &Vector6,
+    wr: &[Real; 6],
+    lambda: Real,
+    h: &mut [Real],
+    g: &mut [Real],
+) {
+    let cols: Option<&[[Real; 6]; N]> = jac.as_chunks::<6>().0.try_into().ok();
+    let hc: Option<&mut [[Real; N]; N]> = h.as_chunks_mut::<N>().0.try_into().ok();
+    let (Some(jac), Some(h), Some(g)) = (cols, hc, g.first_chunk_mut::<N>()) else {
+        return normal_equations(jac, N, e, wr, lambda, h, g);
+    };
+    for a in 0..N {
+        let mut wca = [0.0; 6];
+        let mut ga = 0.0;
+        for r in 0..6 {
+            wca[r] = wr[r] * jac[a][r];
+            ga += wca[r] * e[r];
+        }
+        g[a] = ga;
+        for b in a..N {
+            let mut hab = 0.0;
+            for r in 0..6 {
+                hab += wca[r] * jac[b][r];
+            }
+            // Column-major: h[col][row].
+            h[b][a] = hab;
+            h[a][b] = hab;
+        }
+        h[a][a] += lambda;
+    }
+}
+
 impl IkSolver {
     /// Forward kinematics and pose error at `self.q` (and the TCP point, for
     /// [`Self::tcp_jacobian`]).
@@ -185,28 +253,17 @@ impl IkSolver {
         let s = &self.settings;
         let w = s.orientation_weight;
         let lambda = nu * (weighted2(e, w) + s.damping);
-        // H = Jᵀ W J + λ I (upper and lower triangles), g = Jᵀ W e + λ z. The Jacobian
-        // and H are column-major: column a of J is jac[6 a .. 6 a + 6].
+        // H = Jᵀ W J + λ I (upper and lower triangles), g = Jᵀ W e + λ z.
         let wr = [1.0, 1.0, 1.0, w, w, w];
-        let jac = self.jac.as_slice();
-        let h = self.h.as_mut_slice();
-        for (a, ca) in jac.chunks_exact(6).enumerate() {
-            let mut wca = [0.0; 6];
-            let mut ga = 0.0;
-            for r in 0..6 {
-                wca[r] = wr[r] * ca[r];
-                ga += wca[r] * e[r];
-            }
-            self.g[a] = ga;
-            for (b, cb) in jac.chunks_exact(6).enumerate().skip(a) {
-                let mut hab = 0.0;
-                for r in 0..6 {
-                    hab += wca[r] * cb[r];
-                }
-                h[a * n + b] = hab;
-                h[b * n + a] = hab;
-            }
-            h[a * n + a] += lambda;
+        let (jac, h, g) = (
+            self.jac.as_slice(),
+            self.h.as_mut_slice(),
+            self.g.as_mut_slice(),
+        );
+        match n {
+            6 => normal_equations_fixed::<6>(jac, e, &wr, lambda, h, g),
+            7 => normal_equations_fixed::<7>(jac, e, &wr, lambda, h, g),
+            _ => normal_equations(jac, n, e, &wr, lambda, h, g),
         }
         if centring && s.centring_weight > 0.0 {
             // z = c (q_mid − q) on finite-range joints: a preference, reached only along
@@ -465,6 +522,27 @@ mod tests {
     use super::*;
     use crate::math::{Mat3, Vec3};
     use crate::model::Model;
+
+    /// The unrolled normal equations give the same bits as the general ones.
+    #[test]
+    fn fixed_normal_equations_match_the_general_ones_bit_for_bit() {
+        fn check<const N: usize>() {
+            let jac: Vec<Real> = (0..6 * N)
+                .map(|k| ((k * 7919 % 103) as Real / 29.0).sin())
+                .collect();
+            let e = Vector6::new(0.3, -0.2, 0.1, 0.05, -0.07, 0.02);
+            let wr = [1.0, 1.0, 1.0, 0.7, 0.7, 0.7];
+            let (mut h1, mut g1) = (vec![0.0; N * N], vec![0.0; N]);
+            let (mut h2, mut g2) = (vec![1.0; N * N], vec![1.0; N]);
+            normal_equations(&jac, N, &e, &wr, 1e-3, &mut h1, &mut g1);
+            normal_equations_fixed::<N>(&jac, &e, &wr, 1e-3, &mut h2, &mut g2);
+            let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&h1), bits(&h2), "H, n = {N}");
+            assert_eq!(bits(&g1), bits(&g2), "g, n = {N}");
+        }
+        check::<6>();
+        check::<7>();
+    }
 
     /// [`IkSolver::tcp_jacobian`] gives the same bits as `compute_joint_jacobians` then
     /// `point_jacobian`: on the Panda (with some joints switched to the general-axis path

@@ -122,9 +122,16 @@ impl BoxQp {
         }
         // The lower triangle of `h` (all the factorisation reads), row-major.
         let hs = h.as_slice();
-        for (i, row) in self.l.chunks_exact_mut(n).enumerate() {
-            for (j, l) in row[..=i].iter_mut().enumerate() {
-                *l = hs[j * n + i];
+        let copied = match n {
+            6 => copy_lower_fixed::<6>(hs, &mut self.l),
+            7 => copy_lower_fixed::<7>(hs, &mut self.l),
+            _ => false,
+        };
+        if !copied {
+            for (i, row) in self.l.chunks_exact_mut(n).enumerate() {
+                for (j, l) in row[..=i].iter_mut().enumerate() {
+                    *l = hs[j * n + i];
+                }
             }
         }
         if !cholesky_in_place(&mut self.l, n) {
@@ -464,6 +471,21 @@ fn cholesky_solve_rows(l: &[Real], m: usize, x: &mut [Real]) {
 fn fixed_rows<const M: usize>(a: &mut [Real]) -> Option<&mut [[Real; M]; M]> {
     let (rows, _) = a.as_chunks_mut::<M>();
     rows.get_mut(..M)?.try_into().ok()
+}
+
+/// The lower triangle of the column-major `M×M` matrix `h` into the row-major `l`
+/// (`false`, nothing written, for mis-sized buffers).
+fn copy_lower_fixed<const M: usize>(h: &[Real], l: &mut [Real]) -> bool {
+    let cols: Option<&[[Real; M]; M]> = h.as_chunks::<M>().0.try_into().ok();
+    let (Some(cols), Some(rows)) = (cols, fixed_rows::<M>(l)) else {
+        return false;
+    };
+    for i in 0..M {
+        for j in 0..=i {
+            rows[i][j] = cols[j][i];
+        }
+    }
+    true
 }
 
 /// As [`fixed_rows`], shared.
