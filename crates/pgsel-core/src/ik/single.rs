@@ -6,9 +6,9 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::algorithm::{compute_joint_jacobians, point_jacobian};
-use crate::math::{Matrix6, Real, Vector6};
-use crate::model::{Data, JointKind, Model};
+use crate::algorithm::{compute_joint_jacobians, forward_kinematics, point_jacobian};
+use crate::math::{cross, Matrix6, Real, Vec3, Vector6};
+use crate::model::{AxisKind, Data, JointKind, Model};
 use crate::spatial::Se3;
 
 use super::pose::{checked_transform, pose_error, tcp_placement};
@@ -37,6 +37,9 @@ pub(crate) struct Attempt {
     pub best_err2: Real,
     pub best_pos: Real,
     pub best_ori: Real,
+    /// The pose error at `q` when converged (forward kinematics and joint axes in
+    /// `data` are then those of `q`: the convergence check is the last evaluation).
+    pub e: Vector6,
 }
 
 /// Tolerances and limits of one attempt.
@@ -106,8 +109,77 @@ fn weighted2(e: &Vector6, w_ori: Real) -> Real {
     e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + w_ori * (e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
 }
 
+/// `H = Jᵀ W J + λ I` (both triangles) and `g = Jᵀ W e` for the column-major 6×n `jac`
+/// and n×n `h` (`wr` the diagonal of `W`).
+fn normal_equations(
+    jac: &[Real],
+    n: usize,
+    e: &Vector6,
+    wr: &[Real; 6],
+    lambda: Real,
+    h: &mut [Real],
+    g: &mut [Real],
+) {
+    for (a, ca) in jac.chunks_exact(6).enumerate() {
+        let mut wca = [0.0; 6];
+        let mut ga = 0.0;
+        for r in 0..6 {
+            wca[r] = wr[r] * ca[r];
+            ga += wca[r] * e[r];
+        }
+        g[a] = ga;
+        for (b, cb) in jac.chunks_exact(6).enumerate().skip(a) {
+            let mut hab = 0.0;
+            for r in 0..6 {
+                hab += wca[r] * cb[r];
+            }
+            h[a * n + b] = hab;
+            h[b * n + a] = hab;
+        }
+        h[a * n + a] += lambda;
+    }
+}
+
+/// [`normal_equations`] for a fixed number of joints (unrolled; the same operations
+/// in the same order). Falls back to the general form for mis-sized buffers.
+#[inline]
+fn normal_equations_fixed<const N: usize>(
+    jac: &[Real],
+    e: &Vector6,
+    wr: &[Real; 6],
+    lambda: Real,
+    h: &mut [Real],
+    g: &mut [Real],
+) {
+    let cols: Option<&[[Real; 6]; N]> = jac.as_chunks::<6>().0.try_into().ok();
+    let hc: Option<&mut [[Real; N]; N]> = h.as_chunks_mut::<N>().0.try_into().ok();
+    let (Some(jac), Some(h), Some(g)) = (cols, hc, g.first_chunk_mut::<N>()) else {
+        return normal_equations(jac, N, e, wr, lambda, h, g);
+    };
+    for a in 0..N {
+        let mut wca = [0.0; 6];
+        let mut ga = 0.0;
+        for r in 0..6 {
+            wca[r] = wr[r] * jac[a][r];
+            ga += wca[r] * e[r];
+        }
+        g[a] = ga;
+        for b in a..N {
+            let mut hab = 0.0;
+            for r in 0..6 {
+                hab += wca[r] * jac[b][r];
+            }
+            // Column-major: h[col][row].
+            h[b][a] = hab;
+            h[a][b] = hab;
+        }
+        h[a][a] += lambda;
+    }
+}
+
 impl IkSolver {
-    /// Forward kinematics and pose error at `self.q` (axes too, for the Jacobian).
+    /// Forward kinematics and pose error at `self.q` (and the TCP point, for
+    /// [`Self::tcp_jacobian`]).
     #[inline]
     pub(crate) fn evaluate(
         &mut self,
@@ -117,8 +189,49 @@ impl IkSolver {
         target: &Se3,
     ) -> (Vector6, Real, Real) {
         // Sizes were checked on entry, so this cannot fail.
-        let _ = compute_joint_jacobians(model, data, &self.q);
-        pose_error(target, &tcp_placement(model, data, tcp))
+        let _ = forward_kinematics(model, data, &self.q);
+        let t = tcp_placement(model, data, tcp);
+        self.tcp_point = t.trans;
+        pose_error(target, &t)
+    }
+
+    /// The world-aligned Jacobian of the TCP point at the last evaluation into
+    /// `self.jac`, straight from the body placements: the same arithmetic as
+    /// [`compute_joint_jacobians`] then [`point_jacobian`] (each joint's world axis at
+    /// the origin, `s = [o × a; a]` or `[a; 0]`, then `lin = s_lin + s_ang × p`), without
+    /// writing the axes and the joint Jacobian to `data`, and only for the iterations
+    /// that take a step (not for the evaluation that finds convergence). `false` for a
+    /// frame that does not exist (checked on entry).
+    #[inline]
+    fn tcp_jacobian(&mut self, model: &Model, data: &Data, tcp: &Tcp) -> bool {
+        let Some(f) = model.frames.get(tcp.frame) else {
+            return false;
+        };
+        let p = self.tcp_point;
+        let upto = f.body.map_or(0, |b| b + 1).min(model.nq());
+        let cols = self.jac.as_mut_slice();
+        for ((col, j), o) in cols
+            .chunks_exact_mut(6)
+            .zip(&model.joints)
+            .zip(&data.omi)
+            .take(upto)
+        {
+            let a = match j.axis_kind {
+                AxisKind::X => o.rot.column(0) * j.axis_sign,
+                AxisKind::Y => o.rot.column(1) * j.axis_sign,
+                AxisKind::Z => o.rot.column(2) * j.axis_sign,
+                AxisKind::General => o.rot * j.axis,
+            };
+            let (s_lin, s_ang) = if j.is_revolute() {
+                (o.trans.cross(&a), a)
+            } else {
+                (a, Vec3::zeros())
+            };
+            let lin = s_lin + cross(&s_ang, &p);
+            col.copy_from_slice(&[lin.x, lin.y, lin.z, s_ang.x, s_ang.y, s_ang.z]);
+        }
+        cols[6 * upto..].fill(0.0);
+        true
     }
 
     /// One iteration from `self.q` (FK already done, error `e`): build and solve the
@@ -134,32 +247,23 @@ impl IkSolver {
         nu: Real,
     ) -> bool {
         let n = self.n;
-        let s = &self.settings;
-        if point_jacobian(model, data, tcp.frame, &tcp.offset.trans, &mut self.jac).is_err() {
+        if !self.tcp_jacobian(model, data, tcp) {
             return false;
         }
+        let s = &self.settings;
         let w = s.orientation_weight;
         let lambda = nu * (weighted2(e, w) + s.damping);
         // H = Jᵀ W J + λ I (upper and lower triangles), g = Jᵀ W e + λ z.
-        for a in 0..n {
-            let ca = self.jac.column(a);
-            let mut ga = 0.0;
-            for r in 0..6 {
-                let wr = if r < 3 { 1.0 } else { w };
-                ga += wr * ca[r] * e[r];
-            }
-            self.g[a] = ga;
-            for b in a..n {
-                let cb = self.jac.column(b);
-                let mut hab = 0.0;
-                for r in 0..6 {
-                    let wr = if r < 3 { 1.0 } else { w };
-                    hab += wr * ca[r] * cb[r];
-                }
-                self.h[(a, b)] = hab;
-                self.h[(b, a)] = hab;
-            }
-            self.h[(a, a)] += lambda;
+        let wr = [1.0, 1.0, 1.0, w, w, w];
+        let (jac, h, g) = (
+            self.jac.as_slice(),
+            self.h.as_mut_slice(),
+            self.g.as_mut_slice(),
+        );
+        match n {
+            6 => normal_equations_fixed::<6>(jac, e, &wr, lambda, h, g),
+            7 => normal_equations_fixed::<7>(jac, e, &wr, lambda, h, g),
+            _ => normal_equations(jac, n, e, &wr, lambda, h, g),
         }
         if centring && s.centring_weight > 0.0 {
             // z = c (q_mid − q) on finite-range joints: a preference, reached only along
@@ -194,7 +298,10 @@ impl IkSolver {
     }
 
     /// One attempt from `self.q`: iterate until forward kinematics of the current `q`
-    /// meets the tolerances, or the budget runs out, or it stalls.
+    /// meets the tolerances, or the budget runs out, or it stalls. `known` is the
+    /// evaluation of the starting `self.q` when `data` already holds it (the result of
+    /// [`Self::evaluate`] there: `(e, position error, orientation error)`), which saves
+    /// repeating it.
     pub(crate) fn attempt(
         &mut self,
         model: &Model,
@@ -202,6 +309,7 @@ impl IkSolver {
         tcp: &Tcp,
         target: &Se3,
         goal: &Goal,
+        known: Option<(Vector6, Real, Real)>,
     ) -> Attempt {
         let w = self.settings.orientation_weight;
         let mut out = Attempt {
@@ -210,7 +318,9 @@ impl IkSolver {
             best_err2: Real::INFINITY,
             best_pos: Real::INFINITY,
             best_ori: Real::INFINITY,
+            e: Vector6::zeros(),
         };
+        let mut known = known;
         let mut checkpoint = Real::INFINITY;
         // Levenberg–Marquardt trust control: a step that does not reduce the weighted
         // error is undone and retried with the damping raised; accepted steps lower it
@@ -218,13 +328,17 @@ impl IkSolver {
         let mut nu: Real = 1.0;
         let mut it = 0;
         loop {
-            let (mut e, pe, oe) = self.evaluate(model, data, tcp, target);
+            let (mut e, pe, oe) = match known.take() {
+                Some(k) => k,
+                None => self.evaluate(model, data, tcp, target),
+            };
             let err2 = weighted2(&e, w);
             if pe <= goal.pos_tol && oe <= goal.ori_tol {
                 out.converged = true;
                 out.best_err2 = err2;
                 out.best_pos = pe;
                 out.best_ori = oe;
+                out.e = e;
                 self.best_q.copy_from_slice(&self.q);
                 break;
             }
@@ -349,7 +463,7 @@ impl IkSolver {
                 }
                 self.draw_restart(model, &mut rng);
             }
-            let a = self.attempt(model, data, tcp, target, &goal);
+            let a = self.attempt(model, data, tcp, target, &goal, None);
             total += a.iterations;
             if a.converged {
                 return Ok((a, total));
@@ -401,4 +515,76 @@ pub(crate) fn solve(
         orientation_error: a.best_ori,
         iterations: total,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{Mat3, Vec3};
+    use crate::model::Model;
+
+    /// The unrolled normal equations give the same bits as the general ones.
+    #[test]
+    fn fixed_normal_equations_match_the_general_ones_bit_for_bit() {
+        fn check<const N: usize>() {
+            let jac: Vec<Real> = (0..6 * N)
+                .map(|k| ((k * 7919 % 103) as Real / 29.0).sin())
+                .collect();
+            let e = Vector6::new(0.3, -0.2, 0.1, 0.05, -0.07, 0.02);
+            let wr = [1.0, 1.0, 1.0, 0.7, 0.7, 0.7];
+            let (mut h1, mut g1) = (vec![0.0; N * N], vec![0.0; N]);
+            let (mut h2, mut g2) = (vec![1.0; N * N], vec![1.0; N]);
+            normal_equations(&jac, N, &e, &wr, 1e-3, &mut h1, &mut g1);
+            normal_equations_fixed::<N>(&jac, &e, &wr, 1e-3, &mut h2, &mut g2);
+            let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&h1), bits(&h2), "H, n = {N}");
+            assert_eq!(bits(&g1), bits(&g2), "g, n = {N}");
+        }
+        check::<6>();
+        check::<7>();
+    }
+
+    /// [`IkSolver::tcp_jacobian`] gives the same bits as `compute_joint_jacobians` then
+    /// `point_jacobian`: on the Panda (with some joints switched to the general-axis path
+    /// and a flipped axis) and on the gantry (prismatic joints), with a TCP offset.
+    #[test]
+    fn tcp_jacobian_matches_point_jacobian_bit_for_bit() {
+        let mut panda = Model::panda();
+        panda.joints[1].axis_kind = AxisKind::General;
+        panda.joints[4].axis_kind = AxisKind::General;
+        panda.joints[5].axis = -panda.joints[5].axis;
+        panda.joints[5].axis_sign = -panda.joints[5].axis_sign;
+        let gantry = crate::io::urdf::from_str(
+            include_str!("../../../../tests/data/gantry.urdf"),
+            "gantry",
+            &crate::io::ModelOptions::with_tcp("tool"),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        for model in [&panda, &gantry] {
+            let mut solver = IkSolver::new(model, &super::super::IkSettings::default());
+            let mut data = Data::new(model);
+            let tcp = Tcp {
+                frame: model.tcp_frame,
+                offset: Se3::new(Mat3::identity(), Vec3::new(0.01, -0.02, 0.1)),
+            };
+            let target = Se3::identity();
+            let mut reference = crate::math::Jacobian::zeros(model.nq());
+            let mut x: Real = 0.3;
+            for _ in 0..50 {
+                for (i, j) in model.joints.iter().enumerate() {
+                    x = (x * 7.31 + 0.29).fract();
+                    solver.q[i] = j.lower.max(-3.0) + x * (j.upper.min(3.0) - j.lower.max(-3.0));
+                }
+                solver.evaluate(model, &mut data, &tcp, &target);
+                assert!(solver.tcp_jacobian(model, &data, &tcp));
+                compute_joint_jacobians(model, &mut data, &solver.q)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                point_jacobian(model, &data, tcp.frame, &tcp.offset.trans, &mut reference)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                let bits =
+                    |m: &crate::math::Jacobian| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&solver.jac), bits(&reference), "q = {:?}", solver.q);
+            }
+        }
+    }
 }
