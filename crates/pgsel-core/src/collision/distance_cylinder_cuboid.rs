@@ -125,14 +125,14 @@ impl LocalCylinder {
         )
     }
 
-    /// `min_{x in cylinder} n·x` for a unit `n`.
+    /// `min_{x in cylinder} v·x` for any `v` (`|v|` times the support value along
+    /// `v / |v|`). The rim term `|v| sqrt(1 − (n·a)²)` is taken as `|v × a|`: without the
+    /// cancellation of `1 − (n·a)²`, which near `n ∥ a` would cost `radius · 1e-8` m of
+    /// the bound.
     #[inline]
-    ///
-    /// The rim term `sqrt(1 − (n·a)²)` is taken as `|n × a|`: without the cancellation
-    /// of `1 − (n·a)²`, which near `n ∥ a` would cost `radius · 1e-8` m of the bound.
-    fn min_along(&self, n: &Vec3) -> Real {
-        let na = n.dot(&self.axis);
-        n.dot(&self.centre) - self.half * na.abs() - self.radius * n.cross(&self.axis).norm()
+    fn min_along_scaled(&self, v: &Vec3) -> Real {
+        let va = v.dot(&self.axis);
+        v.dot(&self.centre) - self.half * va.abs() - self.radius * v.cross(&self.axis).norm()
     }
 }
 
@@ -231,16 +231,19 @@ pub(crate) fn cylinder_cuboid_local(
 ) -> Option<LocalPair> {
     // A pair (x on the cylinder, y on the box) is the closest one, within GJK's
     // tolerance, when the support planes normal to x − y close the gap.
-    let certified = |x: &Vec3, y: &Vec3| -> Option<LocalPair> {
-        let v = x - y;
-        let dist = v.norm();
-        if dist == 0.0 {
-            return Some(LocalPair { dist, x: *x, y: *y });
-        }
-        let n = v / dist;
-        let lower = cyl.min_along(&n) - half_box.dot(&n.abs());
-        (dist - lower <= GJK_TOLERANCE + 1e-12 * dist).then_some(LocalPair { dist, x: *x, y: *y })
-    };
+    // (Scaled by the distance, `dist · lower` is linear in `v = x − y`, so the test needs
+    // no division and its two square roots are independent.)
+    let certified =
+        |x: &Vec3, y: &Vec3| -> Option<LocalPair> {
+            let v = x - y;
+            let dist = v.norm();
+            if dist == 0.0 {
+                return Some(LocalPair { dist, x: *x, y: *y });
+            }
+            let scaled_lower = cyl.min_along_scaled(&v) - half_box.dot(&v.abs());
+            (dist * dist - scaled_lower <= (GJK_TOLERANCE + 1e-12 * dist) * dist)
+                .then_some(LocalPair { dist, x: *x, y: *y })
+        };
     let lateral = || {
         let s = segment_cuboid_local(
             &(cyl.centre - cyl.axis * cyl.half),
