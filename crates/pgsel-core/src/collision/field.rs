@@ -68,6 +68,16 @@ fn lower_bound(
     }
 }
 
+/// A distance as the pair query reports it: 0 within [`CONTACT_TOLERANCE`].
+#[inline(always)]
+fn touching_is_zero(d: Real) -> Real {
+    if d <= CONTACT_TOLERANCE {
+        0.0
+    } else {
+        d
+    }
+}
+
 #[inline]
 fn accumulate(field: &mut SampleField, j: usize, best: Real, best_h: usize, delta: Real) {
     field.cost += 1.0 / (best + delta);
@@ -114,15 +124,16 @@ fn exact(
     o: &Obstacle,
     warm: &mut WarmStart,
 ) -> Real {
-    let contact = |d: Real| if d <= CONTACT_TOLERANCE { 0.0 } else { d };
     if let Core::Cuboid { half } = &o.shape.core {
         let margin = body.shape.radius + o.shape.radius;
         match body.shape.core {
-            Core::Point => return contact(point_cuboid_distance(c, &o.pose, half) - margin),
+            Core::Point => {
+                return touching_is_zero(point_cuboid_distance(c, &o.pose, half) - margin)
+            }
             Core::Cylinder { radius, half: h } => {
                 let cyl = LocalCylinder::from_world(c, axis, radius, h, &o.pose);
                 if let Some(p) = cylinder_cuboid_local(&cyl, half, &mut warm.hint) {
-                    return contact(p.dist - margin);
+                    return touching_is_zero(p.dist - margin);
                 }
             }
             Core::Cuboid { half: ha } => {
@@ -130,7 +141,7 @@ fn exact(
                     (&body.shape.core, &ha, &pose()),
                     (&o.shape.core, half, &o.pose),
                 );
-                return contact(cuboid_cuboid_distance(a, b, warm) - margin);
+                return touching_is_zero(cuboid_cuboid_distance(a, b, warm) - margin);
             }
             _ => {}
         }
@@ -420,42 +431,23 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
                 .unwrap_or(Real::INFINITY);
             (c - state.prev_center).norm() + bound_radius * turn + CARRY_MARGIN
         });
+        let mut pose = || omi.mul(&body.offset);
         let query = |o: &Obstacle, warm: Option<&mut WarmStart>| -> Real {
+            if let Some(wh) = warm {
+                return exact(body, &c, &axis, &mut pose, o, wh);
+            }
             let Core::Cuboid { half } = &o.shape.core else {
-                return match warm {
-                    Some(wh) => {
-                        let pose = omi.mul(&body.offset);
-                        distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, wh).distance
-                    }
-                    None => Real::NEG_INFINITY,
-                };
+                return Real::NEG_INFINITY; // (the pass runs only when all are boxes)
             };
             let cyl = LocalCylinder::from_world(&c, &axis, row.radius, row.half, &o.pose);
-            let Some(wh) = warm else {
-                let mut lb = (cyl.centre - clamp_box(&cyl.centre, half)).norm() - bound_radius;
-                for k in 0..3 {
-                    let mut e = Vec3::zeros();
-                    e[k] = 1.0;
-                    let extent =
-                        row.half * cyl.axis[k].abs() + row.radius * e.cross(&cyl.axis).norm();
-                    lb = lb.max(cyl.centre[k].abs() - half[k] - extent);
-                }
-                return lb - o.shape.radius;
-            };
-            match cylinder_cuboid_local(&cyl, half, &mut wh.hint) {
-                Some(p) => {
-                    let d = p.dist - o.shape.radius;
-                    if d <= CONTACT_TOLERANCE {
-                        0.0
-                    } else {
-                        d
-                    }
-                }
-                None => {
-                    let pose = omi.mul(&body.offset);
-                    distance_unchecked(&body.shape, &pose, &o.shape, &o.pose, wh).distance
-                }
+            let mut lb = (cyl.centre - clamp_box(&cyl.centre, half)).norm() - bound_radius;
+            for k in 0..3 {
+                let mut e = Vec3::zeros();
+                e[k] = 1.0;
+                let extent = row.half * cyl.axis[k].abs() + row.radius * e.cross(&cyl.axis).norm();
+                lb = lb.max(cyl.centre[k].abs() - half[k] - extent);
             }
+            lb - o.shape.radius
         };
         *out = nearest_obstacle(state, c, moved, obstacles, skip, pairs, true, query);
     }
@@ -472,7 +464,7 @@ fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
         for (h, o) in w.field_rows.boxes.iter().enumerate() {
             let d = point_cuboid_distance(&c, &Se3::new(o.rot, o.trans), &o.half)
                 - (s.radius + o.radius);
-            let d = if d <= CONTACT_TOLERANCE { 0.0 } else { d };
+            let d = touching_is_zero(d);
             if d < nearest.0 {
                 nearest = (d, h);
             }
@@ -501,7 +493,7 @@ fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
             let (ex, ey, ez) = (out(0), out(1), out(2));
             let dist = (ex * ex + ey * ey + ez * ez).sqrt() - (radius + o.lanes_radius);
             for (n, d) in [(&mut na, dist.lo()), (&mut nb, dist.hi())] {
-                let d = if d <= CONTACT_TOLERANCE { 0.0 } else { d };
+                let d = touching_is_zero(d);
                 if d < n.0 {
                     *n = (d, h);
                 }
