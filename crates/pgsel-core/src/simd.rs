@@ -15,8 +15,8 @@ mod imp {
     // memory. They are `unsafe` to call only because the calling function carries no
     // `#[target_feature]` attribute, which `#[inline(always)]` functions cannot have.
     use std::arch::x86_64::{
-        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_max_pd, _mm_min_pd, _mm_mul_pd, _mm_set1_pd,
-        _mm_set_pd, _mm_sqrt_pd, _mm_sub_pd, _mm_unpackhi_pd,
+        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_sub_pd,
+        _mm_unpackhi_pd,
     };
     pub(super) type V = __m128d;
     #[inline(always)]
@@ -38,20 +38,6 @@ mod imp {
     #[inline(always)]
     pub(super) fn mul(a: V, b: V) -> V {
         unsafe { _mm_mul_pd(a, b) }
-    }
-    /// Lane-wise `if a < b { a } else { b }` (`minpd`).
-    #[inline(always)]
-    pub(super) fn min(a: V, b: V) -> V {
-        unsafe { _mm_min_pd(a, b) }
-    }
-    /// Lane-wise `if a > b { a } else { b }` (`maxpd`).
-    #[inline(always)]
-    pub(super) fn max(a: V, b: V) -> V {
-        unsafe { _mm_max_pd(a, b) }
-    }
-    #[inline(always)]
-    pub(super) fn sqrt(a: V) -> V {
-        unsafe { _mm_sqrt_pd(a) }
     }
     #[inline(always)]
     pub(super) fn lo(a: V) -> f64 {
@@ -87,24 +73,6 @@ mod imp {
         [a[0] * b[0], a[1] * b[1]]
     }
     #[inline(always)]
-    pub(super) fn min(a: V, b: V) -> V {
-        [
-            if a[0] < b[0] { a[0] } else { b[0] },
-            if a[1] < b[1] { a[1] } else { b[1] },
-        ]
-    }
-    #[inline(always)]
-    pub(super) fn max(a: V, b: V) -> V {
-        [
-            if a[0] > b[0] { a[0] } else { b[0] },
-            if a[1] > b[1] { a[1] } else { b[1] },
-        ]
-    }
-    #[inline(always)]
-    pub(super) fn sqrt(a: V) -> V {
-        [a[0].sqrt(), a[1].sqrt()]
-    }
-    #[inline(always)]
     pub(super) fn lo(a: V) -> f64 {
         a[0]
     }
@@ -134,21 +102,6 @@ impl F64x2 {
     #[inline(always)]
     pub(crate) fn hi(self) -> f64 {
         imp::hi(self.0)
-    }
-    /// Lane-wise `if self < o { self } else { o }`.
-    #[inline(always)]
-    pub(crate) fn min(self, o: Self) -> Self {
-        Self(imp::min(self.0, o.0))
-    }
-    /// Lane-wise `if self > o { self } else { o }`.
-    #[inline(always)]
-    pub(crate) fn max(self, o: Self) -> Self {
-        Self(imp::max(self.0, o.0))
-    }
-    /// Lane-wise square root (correctly rounded, as `f64::sqrt`).
-    #[inline(always)]
-    pub(crate) fn sqrt(self) -> Self {
-        Self(imp::sqrt(self.0))
     }
 }
 

@@ -12,7 +12,8 @@
 //!
 //! When every obstacle is a box the bodies go in three passes, each writing its bodies'
 //! nearest obstacle; the cost is then summed in body order, as the plain loop sums it:
-//! - spheres (without allowed contacts) two at a time in SSE2 lanes against every box,
+//! - spheres (without allowed contacts) four at a time in SIMD lanes against every box
+//!   (one AVX register where the CPU has AVX, else two SSE2 ones, chosen at run time),
 //!   with the operations of the point–box closed form (the same distances), no carried
 //!   state: three exact distances cost less than the bookkeeping that would skip two;
 //! - cylinders, with carried bounds and the cylinder–box routes in each box's frame;
@@ -32,7 +33,6 @@ use super::{
 };
 use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, Model};
-use crate::simd::F64x2;
 use crate::spatial::Se3;
 
 /// A lower bound on the distance between a body (shape `shape` placed by `pose()`,
@@ -159,20 +159,13 @@ pub(crate) struct SphereRow {
     radius: Real,
 }
 
-/// A box obstacle, as the sphere pass reads it: its placement, half sizes and radius,
-/// and the same values in both lanes of a pair (loaded, not broadcast, in the pass).
+/// A box obstacle, as the sphere pass reads it: its placement, half sizes and radius.
 #[derive(Debug, Clone)]
 pub(crate) struct BoxRow {
     rot: Mat3,
     trans: Vec3,
     half: Vec3,
     radius: Real,
-    /// `rot`'s columns, `trans`, `half`, `-half` and `radius`, splat.
-    lanes_rot: [[F64x2; 3]; 3],
-    lanes_trans: [F64x2; 3],
-    lanes_half: [F64x2; 3],
-    lanes_neg_half: [F64x2; 3],
-    lanes_radius: F64x2,
 }
 
 /// A cylinder body of the field's cylinder pass: its index, model body, centre and
@@ -196,6 +189,8 @@ pub(crate) struct FieldRows {
     general: Vec<usize>,
     /// The obstacles, when they are all boxes (else empty).
     boxes: Vec<BoxRow>,
+    /// The sphere pass runs its AVX build (the CPU has AVX).
+    pub(super) avx: bool,
 }
 
 pub(crate) fn field_rows(
@@ -207,21 +202,12 @@ pub(crate) fn field_rows(
     let boxes: Vec<BoxRow> = obstacles
         .iter()
         .filter_map(|o| match &o.shape.core {
-            Core::Cuboid { half } => {
-                let splat3 = |v: &Vec3| [0, 1, 2].map(|i| F64x2::splat(v[i]));
-                let (rot, trans) = (o.pose.rot, o.pose.trans);
-                Some(BoxRow {
-                    rot,
-                    trans,
-                    half: *half,
-                    radius: o.shape.radius,
-                    lanes_rot: [0, 1, 2].map(|i| splat3(&rot.column(i).into_owned())),
-                    lanes_trans: splat3(&trans),
-                    lanes_half: splat3(half),
-                    lanes_neg_half: splat3(&-half),
-                    lanes_radius: F64x2::splat(o.shape.radius),
-                })
-            }
+            Core::Cuboid { half } => Some(BoxRow {
+                rot: o.pose.rot,
+                trans: o.pose.trans,
+                half: *half,
+                radius: o.shape.radius,
+            }),
             _ => None,
         })
         .collect();
@@ -255,6 +241,10 @@ pub(crate) fn field_rows(
     }
     if all_boxes {
         rows.boxes = boxes;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        rows.avx = std::arch::is_x86_feature_detected!("avx");
     }
     rows
 }
@@ -405,6 +395,7 @@ fn body_rows<'a>(
 /// distances by the cylinder–box routes in the box frame, the cheap bounds computed
 /// there too: the bounding sphere against the box and the cylinder's separation along
 /// each box axis (`|c_k| − h_k − (half |a_k| + r |e_k × a|)`).
+#[inline(never)]
 fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch, placed: bool) {
     let nh = w.obstacles.len();
     let obstacles = &w.obstacles[..nh];
@@ -453,62 +444,91 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
     }
 }
 
-/// The sphere pass: for each pair of sphere rows, the distance of each to every box,
-/// lane by lane the same IEEE operations as [`point_cuboid_distance`] (so the same
-/// values), nearest kept with ties to the lower obstacle index.
+/// Spheres per step of the sphere pass.
+const SPHERE_LANES: usize = 4;
+
+/// The sphere pass: the distance of each sphere row to every box, four spheres at a
+/// time, lane by lane the same IEEE operations as [`point_cuboid_distance`] (so the same
+/// values), nearest kept with ties to the lower obstacle index. Written once over
+/// `[f64; 4]`; compiled for the baseline (two SSE2 registers) and, where the CPU has it,
+/// for AVX (one register), chosen at run time: the same operations either way.
 fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
-    let lanes = |a: Real, b: Real| F64x2::new(a, b);
-    let mut pairs = w.field_rows.spheres.chunks_exact(2);
-    let one = |s: &SphereRow, c: Vec3| {
-        let mut nearest = (Real::INFINITY, usize::MAX);
-        for (h, o) in w.field_rows.boxes.iter().enumerate() {
-            let d = point_cuboid_distance(&c, &Se3::new(o.rot, o.trans), &o.half)
-                - (s.radius + o.radius);
-            let d = touching_is_zero(d);
-            if d < nearest.0 {
-                nearest = (d, h);
-            }
-        }
-        nearest
-    };
-    let centre = |s: &SphereRow| data.omi.get(s.body).map(|omi| omi.act_point(&s.center));
-    for pair in pairs.by_ref() {
-        let [a, b] = pair else { continue };
-        let (Some(ca), Some(cb)) = (centre(a), centre(b)) else {
-            continue;
+    #[cfg(target_arch = "x86_64")]
+    if w.field_rows.avx {
+        // SAFETY: `avx` is set only where `is_x86_feature_detected!("avx")` said so
+        // (`field_rows`), so the CPU running this has the feature the function is
+        // compiled for.
+        #[allow(unsafe_code)]
+        unsafe {
+            sphere_pass_avx(w, data, best)
         };
-        let (x, y, z) = (lanes(ca.x, cb.x), lanes(ca.y, cb.y), lanes(ca.z, cb.z));
-        let radius = lanes(a.radius, b.radius);
-        let mut na = (Real::INFINITY, usize::MAX);
-        let mut nb = na;
-        for (h, o) in w.field_rows.boxes.iter().enumerate() {
-            // `rot.tr_mul(p − trans)`: row i of Rᵀ is column i of R.
-            let [tx, ty, tz] = o.lanes_trans;
-            let (dx, dy, dz) = (x - tx, y - ty, z - tz);
-            let out = |i: usize| {
-                let [c0, c1, c2] = o.lanes_rot[i];
-                let v = dx * c0 + dy * c1 + dz * c2;
-                v - v.min(o.lanes_half[i]).max(o.lanes_neg_half[i])
+        return;
+    }
+    sphere_pass_lanes::<SPHERE_LANES>(w, data, best);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn sphere_pass_avx(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
+    sphere_pass_lanes::<SPHERE_LANES>(w, data, best);
+}
+
+#[inline(always)]
+fn sphere_pass_lanes<const L: usize>(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
+    let rows = &w.field_rows.spheres;
+    for chunk in rows.chunks(L) {
+        // A short last chunk repeats its last row in the spare lanes (results unused).
+        let Some(last) = chunk.last() else { continue };
+        let row = |i: usize| chunk.get(i).unwrap_or(last);
+        let mut c = [[0.0; L]; 3];
+        let mut radius = [0.0; L];
+        let mut placed = true;
+        for i in 0..L {
+            let s = row(i);
+            let Some(omi) = data.omi.get(s.body) else {
+                placed = false;
+                break;
             };
-            let (ex, ey, ez) = (out(0), out(1), out(2));
-            let dist = (ex * ex + ey * ey + ez * ez).sqrt() - (radius + o.lanes_radius);
-            for (n, d) in [(&mut na, dist.lo()), (&mut nb, dist.hi())] {
-                let d = touching_is_zero(d);
-                if d < n.0 {
-                    *n = (d, h);
+            let p = omi.act_point(&s.center);
+            (c[0][i], c[1][i], c[2][i]) = (p.x, p.y, p.z);
+            radius[i] = s.radius;
+        }
+        if !placed {
+            continue;
+        }
+        let mut near = [Real::INFINITY; L];
+        let mut near_h = [usize::MAX; L];
+        for (h, o) in w.field_rows.boxes.iter().enumerate() {
+            let mut dist = [0.0; L];
+            for i in 0..L {
+                // `rot.tr_mul(p − trans)`, then `(local − clamp_box(local)).norm()`.
+                let d = [
+                    c[0][i] - o.trans.x,
+                    c[1][i] - o.trans.y,
+                    c[2][i] - o.trans.z,
+                ];
+                let out = |k: usize| {
+                    let v = d[0] * o.rot[(0, k)] + d[1] * o.rot[(1, k)] + d[2] * o.rot[(2, k)];
+                    // `minpd` / `maxpd`: the clamp's values for finite `v`.
+                    let hi = if v < o.half[k] { v } else { o.half[k] };
+                    let clamped = if hi > -o.half[k] { hi } else { -o.half[k] };
+                    v - clamped
+                };
+                let (ex, ey, ez) = (out(0), out(1), out(2));
+                dist[i] = (ex * ex + ey * ey + ez * ez).sqrt() - (radius[i] + o.radius);
+            }
+            for i in 0..L {
+                let d = touching_is_zero(dist[i]);
+                if d < near[i] {
+                    near[i] = d;
+                    near_h[i] = h;
                 }
             }
         }
-        if let Some(x) = best.get_mut(a.j) {
-            *x = na;
-        }
-        if let Some(x) = best.get_mut(b.j) {
-            *x = nb;
-        }
-    }
-    for s in pairs.remainder() {
-        if let (Some(c), Some(b)) = (centre(s), best.get_mut(s.j)) {
-            *b = one(s, c);
+        for (i, s) in chunk.iter().enumerate() {
+            if let Some(b) = best.get_mut(s.j) {
+                *b = (near[i], near_h[i]);
+            }
         }
     }
 }
@@ -1016,4 +1036,120 @@ pub(crate) fn object_overlap(
             )
             .0
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithm::forward_kinematics;
+    use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
+
+    /// The sphere pass's builds (baseline, and AVX where the CPU has it) give the same
+    /// bits as each other and as the scalar point–box closed form, over boxes turned
+    /// about oblique axes and configurations across the joint ranges.
+    #[test]
+    fn sphere_pass_builds_agree_with_the_closed_form() {
+        let model = Model::panda();
+        let turned = |axis: [Real; 3], angle: Real| {
+            *nalgebra::Rotation3::from_axis_angle(
+                &nalgebra::Unit::new_normalize(Vec3::from(axis)),
+                angle,
+            )
+            .matrix()
+        };
+        let b = |id: &str, size: [Real; 3], p: [Real; 3], rot: Mat3| ObstacleSpec {
+            id: id.into(),
+            shape: ShapeSpec::Box { size },
+            pose: Se3::new(rot, Vec3::from(p)),
+        };
+        let boxes = [
+            b(
+                "table",
+                [1.2, 1.2, 0.04],
+                [0.45, 0.0, -0.02],
+                Mat3::identity(),
+            ),
+            b(
+                "wall",
+                [0.04, 1.0, 1.0],
+                [0.7, 0.0, 0.5],
+                turned([0.3, 1.0, 0.2], 0.4),
+            ),
+            b(
+                "shelf",
+                [0.3, 0.2, 0.02],
+                [0.45, 0.35, 0.55],
+                turned([1.0, 0.0, 0.0], 0.3),
+            ),
+            b(
+                "crate",
+                [0.2, 0.3, 0.25],
+                [0.3, -0.3, 0.4],
+                turned([0.2, 0.5, 1.0], 0.7),
+            ),
+        ];
+        // One body point more: a short last step of lanes.
+        let mut options = CollisionOptions::default();
+        options
+            .body_points
+            .insert("panda_link5".into(), vec![[0.0, 0.03, -0.1, 0.05]]);
+        let mut world = CollisionWorld::new(&model, &boxes, &options).expect("world");
+        let rows = world.field_rows.spheres.clone();
+        assert!(
+            rows.len() > 20 && !rows.len().is_multiple_of(SPHERE_LANES),
+            "{}",
+            rows.len()
+        );
+        let (lo, hi) = (model.lower_limits(), model.upper_limits());
+        let mut data = Data::new(&model);
+        let n = world.num_bodies();
+        let avx = world.field_rows.avx;
+        let mut compared = 0;
+        for k in 0..500 {
+            let q: Vec<Real> = (0..model.nq())
+                .map(|i| {
+                    let t = 0.5 + 0.5 * ((k * (i + 3)) as Real * 0.37 + i as Real).sin();
+                    lo[i] + t * (hi[i] - lo[i])
+                })
+                .collect();
+            forward_kinematics(&model, &mut data, &q).expect("fk");
+            let mut builds = Vec::new();
+            for use_avx in [false, true] {
+                if use_avx && !avx {
+                    continue;
+                }
+                world.field_rows.avx = use_avx;
+                let mut best = vec![(Real::INFINITY, usize::MAX); n];
+                sphere_pass(&world, &data, &mut best);
+                builds.push(best);
+            }
+            for best in &builds {
+                for s in &rows {
+                    let c = data.omi[s.body].act_point(&s.center);
+                    let mut near = (Real::INFINITY, usize::MAX);
+                    for (h, o) in world.obstacles.iter().enumerate() {
+                        let Core::Cuboid { half } = &o.shape.core else {
+                            unreachable!()
+                        };
+                        let d = touching_is_zero(
+                            point_cuboid_distance(&c, &o.pose, half) - (s.radius + o.shape.radius),
+                        );
+                        if d < near.0 {
+                            near = (d, h);
+                        }
+                    }
+                    let (d, h) = best[s.j];
+                    assert_eq!(
+                        (d.to_bits(), h),
+                        (near.0.to_bits(), near.1),
+                        "sphere {}",
+                        s.j
+                    );
+                    compared += 1;
+                }
+            }
+        }
+        world.field_rows.avx = avx;
+        assert!(compared >= 500 * rows.len());
+    }
 }
