@@ -823,8 +823,34 @@ fn path(model: &Model, n: usize, seed: u64) -> Vec<Vec<Real>> {
         .collect()
 }
 
+/// Boxes only (the field's passes: spheres in lanes, cylinders, the rest), some turned
+/// about oblique axes.
+fn turned_boxes() -> Vec<ObstacleSpec> {
+    let mut o = three_boxes();
+    o[1].pose = Se3::new(rot([0.3, 1.0, 0.2], 0.4), o[1].pose.trans);
+    o[2].pose = Se3::new(rot([1.0, 0.0, 0.0], 0.3), o[2].pose.trans);
+    o.push(ObstacleSpec {
+        id: "crate".into(),
+        shape: ShapeSpec::Box {
+            size: [0.2, 0.3, 0.25],
+        },
+        pose: Se3::new(rot([0.2, 0.5, 1.0], 0.7), Vec3::new(0.35, -0.3, 0.45)),
+    });
+    o
+}
+
 #[test]
 fn warm_pruned_field_equals_the_plain_query() {
+    let mixed = check_warm_pruned_field(&mixed_obstacles());
+    let boxes = check_warm_pruned_field(&three_boxes());
+    let turned = check_warm_pruned_field(&turned_boxes());
+    eprintln!("largest warm-vs-plain pair difference: mixed {mixed:e} m, boxes {boxes:e} m, turned boxes {turned:e} m");
+}
+
+/// The warm-started pruned field, the cold one, the plain reference and a plain loop
+/// over the public pair query along random smooth paths against `obstacles`; the
+/// largest warm-versus-plain pair difference.
+fn check_warm_pruned_field(obstacles: &[ObstacleSpec]) -> Real {
     let model = Model::panda();
     let mut options = CollisionOptions::default();
     options.body_points.insert(
@@ -835,12 +861,12 @@ fn warm_pruned_field_equals_the_plain_query() {
         .allowed_contacts
         .push(("panda_hand".into(), "wall".into()));
     // A link allowed to touch every obstacle: its bodies add nothing, warm or cold.
-    for o in mixed_obstacles() {
+    for o in obstacles {
         options
             .allowed_contacts
             .push(("panda_link3".into(), o.id.clone()));
     }
-    let world = CollisionWorld::new(&model, &mixed_obstacles(), &options).unwrap();
+    let world = CollisionWorld::new(&model, obstacles, &options).unwrap();
     assert_eq!(
         (0..world.num_bodies())
             .filter(|&b| world.body_link(b) == "panda_link5")
@@ -919,8 +945,8 @@ fn warm_pruned_field_equals_the_plain_query() {
             }
         }
     }
-    eprintln!("largest warm-vs-plain pair difference: {worst:e} m");
     assert!(contacts > 0, "the paths should touch something");
+    worst
 }
 
 #[test]
