@@ -158,8 +158,10 @@ pub(crate) enum Hint {
     ),
     /// Alternating projections from this box point (box frame): a vertex ends in one.
     Project(Vec3),
-    /// The search along the box edge through this point (box frame), free coordinate `k`.
-    Edge(usize, Vec3),
+    /// The search along the box edge through this point (box frame), free coordinate `k`,
+    /// and how far the root moved along it at the last query (the next guess goes on as
+    /// far again).
+    Edge(usize, Vec3, Real),
 }
 
 /// The distance between the cylinder (`radius`, `|z| <= half`) of frame `a` and the box
@@ -288,10 +290,19 @@ pub(crate) fn cylinder_cuboid_local(
         let (s, k, sign, x) = best;
         face_pair(half_box, k, sign, (s, x)).map(|p| (p, k, sign))
     };
+    // One round of the alternating projections from the box point `y`. When it comes
+    // back to `y` itself (a box vertex facing the cylinder), `(x, y)` is a fixed point of
+    // the two projections, which for convex sets is a closest pair: `x = P(y)` gives
+    // `(a − x)·v >= 0` on the cylinder and `y = clamp(x)` gives `(b − y)·v <= 0` on the
+    // box (`v = x − y`), so `|a − b| >= (a − b)·v / |v| >= |v|`. No certificate needed.
     let project = |y: &Vec3| {
         let x = cyl.project(y);
-        let y = clamp_box(&x, half_box);
-        (certified(&x, &y), y)
+        let next = clamp_box(&x, half_box);
+        if next == *y {
+            let dist = (x - next).norm();
+            return (Some(LocalPair { dist, x, y: next }), next);
+        }
+        (certified(&x, &next), next)
     };
     let edge = |k: usize, y: &Vec3, warm: bool| along_edge(cyl, half_box, y, k, warm, certified);
     // Projections from `y` until certified, or until the iterate reaches a box edge (it
@@ -316,7 +327,7 @@ pub(crate) fn cylinder_cuboid_local(
             }
         };
         let (c, y) = edge(k, &y, warm)?;
-        Some((c, Hint::Edge(k, y)))
+        Some((c, Hint::Edge(k, y, 0.0)))
     };
     // The last route first; a route that fails is not tried again below.
     let mut axis_start = None;
@@ -344,9 +355,11 @@ pub(crate) fn cylinder_cuboid_local(
                 return Some(c);
             }
         }
-        Hint::Edge(k, y) => {
-            if let Some((c, y)) = edge(k, &y, true) {
-                *hint = Hint::Edge(k, y);
+        Hint::Edge(k, y, step) => {
+            let mut guess = y;
+            guess[k] += step;
+            if let Some((c, root)) = edge(k, &guess, true) {
+                *hint = Hint::Edge(k, root, root[k] - y[k]);
                 return Some(c);
             }
         }
@@ -415,7 +428,7 @@ where
     let h = half_box[k];
     if warm {
         // From the last root: Newton steps (quadratic), each candidate certified.
-        let mut s = y[k];
+        let mut s = y[k].clamp(-h, h);
         for _ in 0..NEWTON_STEPS {
             let mut e = *y;
             e[k] = s;
