@@ -224,6 +224,43 @@ fn face_pair(half_box: &Vec3, k: usize, sign: Real, (s, x): (Real, Vec3)) -> Opt
     Some(LocalPair { dist: s, x, y })
 }
 
+/// A pair (`x` on the cylinder, `y` on the box, box frame) when it is the closest one
+/// within GJK's tolerance: the support planes normal to `x − y` close the gap. (Scaled
+/// by the distance, `dist · lower` is linear in `v = x − y`, so the test needs no
+/// division and its two square roots are independent.)
+#[inline(always)]
+fn certified(cyl: &LocalCylinder, half_box: &Vec3, x: &Vec3, y: &Vec3) -> Option<LocalPair> {
+    let v = x - y;
+    let dist = v.norm();
+    if dist == 0.0 {
+        return Some(LocalPair { dist, x: *x, y: *y });
+    }
+    let scaled_lower = cyl.min_along_scaled(&v) - half_box.dot(&v.abs());
+    (dist * dist - scaled_lower <= (GJK_TOLERANCE + 1e-12 * dist) * dist).then_some(LocalPair {
+        dist,
+        x: *x,
+        y: *y,
+    })
+}
+
+/// One round of the alternating projections from the box point `y`: the pair when
+/// certified, and the next box point. When the round comes back to `y` itself (a box
+/// vertex facing the cylinder), `(x, y)` is a fixed point of the two projections, which
+/// for convex sets is a closest pair: `x = P(y)` gives `(a − x)·v >= 0` on the cylinder
+/// and `y = clamp(x)` gives `(b − y)·v <= 0` on the box (`v = x − y`), so
+/// `|a − b| >= (a − b)·v / |v| >= |v|`. No certificate needed. (Inlined: returned
+/// through memory, the pair's reload stalled on store forwarding.)
+#[inline(always)]
+fn project_round(cyl: &LocalCylinder, half_box: &Vec3, y: &Vec3) -> (Option<LocalPair>, Vec3) {
+    let x = cyl.project(y);
+    let next = clamp_box(&x, half_box);
+    if next == *y {
+        let dist = (x - next).norm();
+        return (Some(LocalPair { dist, x, y: next }), next);
+    }
+    (certified(cyl, half_box, &x, &next), next)
+}
+
 /// [`cylinder_cuboid`] in the box frame.
 #[inline]
 pub(crate) fn cylinder_cuboid_local(
@@ -231,21 +268,7 @@ pub(crate) fn cylinder_cuboid_local(
     half_box: &Vec3,
     hint: &mut Hint,
 ) -> Option<LocalPair> {
-    // A pair (x on the cylinder, y on the box) is the closest one, within GJK's
-    // tolerance, when the support planes normal to x − y close the gap.
-    // (Scaled by the distance, `dist · lower` is linear in `v = x − y`, so the test needs
-    // no division and its two square roots are independent.)
-    let certified =
-        |x: &Vec3, y: &Vec3| -> Option<LocalPair> {
-            let v = x - y;
-            let dist = v.norm();
-            if dist == 0.0 {
-                return Some(LocalPair { dist, x: *x, y: *y });
-            }
-            let scaled_lower = cyl.min_along_scaled(&v) - half_box.dot(&v.abs());
-            (dist * dist - scaled_lower <= (GJK_TOLERANCE + 1e-12 * dist) * dist)
-                .then_some(LocalPair { dist, x: *x, y: *y })
-        };
+    let certified = |x: &Vec3, y: &Vec3| certified(cyl, half_box, x, y);
     let lateral = || {
         let s = segment_cuboid_local(
             &(cyl.centre - cyl.axis * cyl.half),
@@ -290,20 +313,7 @@ pub(crate) fn cylinder_cuboid_local(
         let (s, k, sign, x) = best;
         face_pair(half_box, k, sign, (s, x)).map(|p| (p, k, sign))
     };
-    // One round of the alternating projections from the box point `y`. When it comes
-    // back to `y` itself (a box vertex facing the cylinder), `(x, y)` is a fixed point of
-    // the two projections, which for convex sets is a closest pair: `x = P(y)` gives
-    // `(a − x)·v >= 0` on the cylinder and `y = clamp(x)` gives `(b − y)·v <= 0` on the
-    // box (`v = x − y`), so `|a − b| >= (a − b)·v / |v| >= |v|`. No certificate needed.
-    let project = |y: &Vec3| {
-        let x = cyl.project(y);
-        let next = clamp_box(&x, half_box);
-        if next == *y {
-            let dist = (x - next).norm();
-            return (Some(LocalPair { dist, x, y: next }), next);
-        }
-        (certified(&x, &next), next)
-    };
+    let project = |y: &Vec3| project_round(cyl, half_box, y);
     let edge = |k: usize, y: &Vec3, warm: bool| along_edge(cyl, half_box, y, k, warm, certified);
     // Projections from `y` until certified, or until the iterate reaches a box edge (it
     // slides over a face toward one when the rim faces that edge), then the search along
@@ -343,10 +353,14 @@ pub(crate) fn cylinder_cuboid_local(
                 return Some(c);
             }
         }
-        Hint::Project(y) => {
-            let (c, y) = project(&y);
+        // (The hint's payload is updated in place: a whole-enum write goes through a
+        // stack temporary whose overlapping copies defeat store forwarding.)
+        Hint::Project(ref mut y0) => {
+            let (c, y) = project_round(cyl, half_box, y0);
             if let Some(c) = c {
-                *hint = Hint::Project(y);
+                if y != *y0 {
+                    *y0 = y;
+                }
                 return Some(c);
             }
             // Off its vertex: on along the projections from there.
@@ -355,11 +369,12 @@ pub(crate) fn cylinder_cuboid_local(
                 return Some(c);
             }
         }
-        Hint::Edge(k, y, step) => {
-            let mut guess = y;
-            guess[k] += step;
+        Hint::Edge(k, ref mut y, ref mut step) => {
+            let mut guess = *y;
+            guess[k] += *step;
             if let Some((c, root)) = edge(k, &guess, true) {
-                *hint = Hint::Edge(k, root, root[k] - y[k]);
+                *step = root[k] - y[k];
+                *y = root;
                 return Some(c);
             }
         }
