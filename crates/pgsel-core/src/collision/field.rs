@@ -287,8 +287,8 @@ impl Default for PairState {
     }
 }
 
-/// The nearest obstacle of one body (bounding centre `c`) and its distance, `(inf,
-/// usize::MAX)` when every obstacle is allowed. `moved`: how far any point of the body
+/// The nearest obstacle of one body and its distance, `(inf, usize::MAX)` when every
+/// obstacle is allowed (the caller has stored the body's new bounding centre). `moved`: how far any point of the body
 /// can have moved since the last query (`None`: cold). `query(o, Some(warm))` is the
 /// exact distance to `o`, `query(o, None)` a cheap lower bound on it.
 ///
@@ -301,7 +301,6 @@ impl Default for PairState {
 #[inline(always)]
 fn nearest_obstacle<Q>(
     state: &mut BodyState,
-    c: Vec3,
     moved: Option<Real>,
     obstacles: &[Obstacle],
     skip: &[bool],
@@ -332,7 +331,6 @@ where
             (first, 0.0)
         }
     };
-    state.prev_center = c;
     state.travel = travel;
     let (Some(o), Some(p)) = (obstacles.get(first), pairs.get_mut(first)) else {
         state.nearest = usize::MAX;
@@ -422,6 +420,13 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
                 .unwrap_or(Real::INFINITY);
             (c - state.prev_center).norm() + bound_radius * turn + CARRY_MARGIN
         });
+        // Coordinate by coordinate: `c` is spilled in pieces for the query's capture,
+        // and a whole-vector copy of the spill stalls on store forwarding.
+        (
+            state.prev_center.x,
+            state.prev_center.y,
+            state.prev_center.z,
+        ) = (c.x, c.y, c.z);
         let mut pose = || omi.mul(&body.offset);
         let query = |o: &Obstacle, warm: Option<&mut WarmStart>| -> Real {
             if let Some(wh) = warm {
@@ -440,7 +445,7 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
             }
             lb - o.shape.radius
         };
-        *out = nearest_obstacle(state, c, moved, obstacles, skip, pairs, true, query);
+        *out = nearest_obstacle(state, moved, obstacles, skip, pairs, true, query);
     }
 }
 
@@ -605,12 +610,18 @@ pub(crate) fn sample(
             };
             (c - state.prev_center).norm() + t + CARRY_MARGIN
         });
+        // (Coordinate by coordinate, as in the cylinder pass.)
+        (
+            state.prev_center.x,
+            state.prev_center.y,
+            state.prev_center.z,
+        ) = (c.x, c.y, c.z);
         let point = matches!(body.shape.core, Core::Point);
         let query = |o: &Obstacle, warm: Option<&mut WarmStart>| match warm {
             Some(wh) => exact(body, &c, &axis, &mut pose, o, wh),
             None => lower_bound(&c, r, &body.shape, &mut pose, o),
         };
-        *out = nearest_obstacle(state, c, moved, obstacles, skip, pairs, !point, query);
+        *out = nearest_obstacle(state, moved, obstacles, skip, pairs, !point, query);
     }
     for (j, &(best, best_h)) in scratch.best.iter().enumerate() {
         if best_h != usize::MAX {
