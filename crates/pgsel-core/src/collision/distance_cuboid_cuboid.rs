@@ -101,7 +101,7 @@ impl Pair<'_> {
         (sign * x[k] - self.hb[k], x)
     }
 
-    #[inline]
+    #[inline(always)]
     fn face_of_b_pair(&self, k: usize, sign: Real) -> Option<Local> {
         let (s, x) = self.face_of_b(k, sign);
         if s <= 0.0 || (0..3).any(|j| j != k && x[j].abs() > self.hb[j]) {
@@ -131,7 +131,7 @@ impl Pair<'_> {
         (sign * y[k] - self.ha[k], vertex)
     }
 
-    #[inline]
+    #[inline(always)]
     fn face_of_a_pair(&self, k: usize, sign: Real, c_a: &Vec3) -> Option<Local> {
         let (s, vertex) = self.face_of_a(k, sign, c_a);
         if s <= 0.0 {
@@ -150,7 +150,7 @@ impl Pair<'_> {
     }
 
     /// The closest points of edge `ea` of `A` and edge `eb` of `B`, when certified.
-    #[inline]
+    #[inline(always)]
     fn edges(&self, ea: Edge, eb: Edge) -> Option<Local> {
         let (pa, da) = ea.segment(self.ha);
         let (p1, d1) = (self.r * pa + self.c, self.r * da);
