@@ -19,8 +19,9 @@
 //! The box QP is solved exactly in three tiers ([`step::BoxQp::solve`]): the closed
 //! form when no bound binds; a primal active-set iteration whose result is accepted only
 //! when it satisfies the KKT conditions (for a convex QP that makes it *the* solution);
-//! Clarabel only when that fails. Measured on a 7×7 step (`benches/ik.rs`): closed form
-//! 0.16 µs, active set 0.5 µs, Clarabel 27-40 µs with its workspace reused (values
+//! Clarabel only when that fails. Measured on a 7×7 step (`benches/ik.rs`, in a sitting
+//! where FK read about 80 ns, against 64 ns when the machine is quiet): closed form
+//! 0.14 µs, active set 0.63 µs, Clarabel 35 µs with its workspace reused (values
 //! overwritten, no re-setup). On the benchmark's 30 000 random solves the Clarabel tier
 //! was never needed.
 //!
