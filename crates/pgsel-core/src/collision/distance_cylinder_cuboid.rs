@@ -313,7 +313,6 @@ pub(crate) fn cylinder_cuboid_local(
         let (s, k, sign, x) = best;
         face_pair(half_box, k, sign, (s, x)).map(|p| (p, k, sign))
     };
-    let project = |y: &Vec3| project_round(cyl, half_box, y);
     let edge = |k: usize, y: &Vec3, warm: bool| along_edge(cyl, half_box, y, k, warm, certified);
     // Projections from `y` until certified, or until the iterate reaches a box edge (it
     // slides over a face toward one when the rim faces that edge), then the search along
@@ -321,7 +320,7 @@ pub(crate) fn cylinder_cuboid_local(
     let slide = |mut y: Vec3, warm: bool| -> Option<(LocalPair, Hint)> {
         let mut steps = 0;
         let k = loop {
-            let (c, next) = project(&y);
+            let (c, next) = project_round(cyl, half_box, &y);
             y = next;
             if let Some(c) = c {
                 return Some((c, Hint::Project(y)));

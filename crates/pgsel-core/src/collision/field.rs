@@ -259,6 +259,16 @@ pub(crate) struct BodyState {
     nearest: usize,
 }
 
+impl BodyState {
+    /// Stores the body's new bounding centre, coordinate by coordinate: the callers'
+    /// `c` is spilled in 8-byte pieces for their query closure's capture, and a
+    /// whole-vector copy of that spill stalls on store forwarding.
+    #[inline(always)]
+    fn set_center(&mut self, c: &Vec3) {
+        (self.prev_center.x, self.prev_center.y, self.prev_center.z) = (c.x, c.y, c.z);
+    }
+}
+
 impl Default for BodyState {
     fn default() -> Self {
         Self {
@@ -288,8 +298,9 @@ impl Default for PairState {
 }
 
 /// The nearest obstacle of one body and its distance, `(inf, usize::MAX)` when every
-/// obstacle is allowed (the caller has stored the body's new bounding centre). `moved`: how far any point of the body
-/// can have moved since the last query (`None`: cold). `query(o, Some(warm))` is the
+/// obstacle is allowed (the caller has stored the body's new bounding centre with
+/// [`BodyState::set_center`]). `moved`: how far any point of the body can have moved
+/// since the last query (`None`: cold). `query(o, Some(warm))` is the
 /// exact distance to `o`, `query(o, None)` a cheap lower bound on it.
 ///
 /// Warm, the bound on pair `h` is its carried value less the body's travel since, and
@@ -393,7 +404,6 @@ fn body_rows<'a>(
 /// distances by the cylinder–box routes in the box frame, the cheap bounds computed
 /// there too: the bounding sphere against the box and the cylinder's separation along
 /// each box axis (`|c_k| − h_k − (half |a_k| + r |e_k × a|)`).
-#[inline(never)]
 fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch, placed: bool) {
     let nh = w.obstacles.len();
     let obstacles = &w.obstacles[..nh];
@@ -420,13 +430,7 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
                 .unwrap_or(Real::INFINITY);
             (c - state.prev_center).norm() + bound_radius * turn + CARRY_MARGIN
         });
-        // Coordinate by coordinate: `c` is spilled in pieces for the query's capture,
-        // and a whole-vector copy of the spill stalls on store forwarding.
-        (
-            state.prev_center.x,
-            state.prev_center.y,
-            state.prev_center.z,
-        ) = (c.x, c.y, c.z);
+        state.set_center(&c);
         let mut pose = || omi.mul(&body.offset);
         let query = |o: &Obstacle, warm: Option<&mut WarmStart>| -> Real {
             if let Some(wh) = warm {
@@ -469,17 +473,18 @@ fn sphere_pass(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
         };
         return;
     }
-    sphere_pass_lanes::<SPHERE_LANES>(w, data, best);
+    sphere_pass_lanes(w, data, best);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn sphere_pass_avx(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
-    sphere_pass_lanes::<SPHERE_LANES>(w, data, best);
+    sphere_pass_lanes(w, data, best);
 }
 
 #[inline(always)]
-fn sphere_pass_lanes<const L: usize>(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
+fn sphere_pass_lanes(w: &CollisionWorld, data: &Data, best: &mut [(Real, usize)]) {
+    const L: usize = SPHERE_LANES;
     let rows = &w.field_rows.spheres;
     for chunk in rows.chunks(L) {
         // A short last chunk repeats its last row in the spare lanes (results unused).
@@ -487,18 +492,18 @@ fn sphere_pass_lanes<const L: usize>(w: &CollisionWorld, data: &Data, best: &mut
         let row = |i: usize| chunk.get(i).unwrap_or(last);
         let mut c = [[0.0; L]; 3];
         let mut radius = [0.0; L];
-        let mut placed = true;
+        let mut all_placed = true;
         for i in 0..L {
             let s = row(i);
             let Some(omi) = data.omi.get(s.body) else {
-                placed = false;
+                all_placed = false;
                 break;
             };
             let p = omi.act_point(&s.center);
             (c[0][i], c[1][i], c[2][i]) = (p.x, p.y, p.z);
             radius[i] = s.radius;
         }
-        if !placed {
+        if !all_placed {
             continue;
         }
         let mut near = [Real::INFINITY; L];
@@ -610,12 +615,7 @@ pub(crate) fn sample(
             };
             (c - state.prev_center).norm() + t + CARRY_MARGIN
         });
-        // (Coordinate by coordinate, as in the cylinder pass.)
-        (
-            state.prev_center.x,
-            state.prev_center.y,
-            state.prev_center.z,
-        ) = (c.x, c.y, c.z);
+        state.set_center(&c);
         let point = matches!(body.shape.core, Core::Point);
         let query = |o: &Obstacle, warm: Option<&mut WarmStart>| match warm {
             Some(wh) => exact(body, &c, &axis, &mut pose, o, wh),
