@@ -1,0 +1,142 @@
+// pgsel's timing peer: Pinocchio's C++ library on the same URDF as benches/dynamics.rs.
+//
+// What it measures: the mean wall time of one call, in nanoseconds, of four Pinocchio
+// algorithms:
+//   fk_ns         forwardKinematics(model, data, q)           joint placements in the world
+//   jacobians_ns  computeJointJacobians(model, data, q)       every joint's world Jacobian
+//   rnea_ns       rnea(model, data, q, v, a)                  inverse dynamics, with gravity
+//   crba_ns       crba(model, data, q)                        the joint-space mass matrix
+// These are the counterparts of pgsel's forward_kinematics, compute_joint_jacobians, rnea
+// and crba (benches/dynamics.rs), which times the same kind of states the same way.
+//
+// How: 2000 states are drawn once before any timing: q by pinocchio::randomConfiguration
+// (uniform within the URDF's joint limits), v and a uniform in [-1, 1] per joint, from a
+// fixed seed so every run times the same states. One round calls the algorithm on all
+// 2000 states in turn, 200 times over (400,000 calls; cycling through many states keeps
+// the branch predictor and the caches from specialising on one). Each algorithm runs 5
+// rounds and the fastest round's mean per call is printed: on a shared machine the
+// fastest round is the one least disturbed by other processes. The clock is
+// std::chrono::steady_clock, read once per round.
+//
+// Output, one `name value` pair a line (benches/compare_pinocchio.sh parses it):
+//   nq 7
+//   fk_ns 191.7
+//   ...
+//
+// usage: pin_bench URDF [LAST_CHAIN_JOINT_INDEX]
+// Pinocchio numbers its joints from 1 in URDF order (0 is the universe). Joints with an
+// index above LAST_CHAIN_JOINT_INDEX are locked at their neutral value (0 for revolute
+// and prismatic joints) and removed, so that for the bundled Panda `7` leaves the seven
+// arm joints and locks the two finger joints, as pgsel's model does. Without the index
+// every joint of the URDF stays movable.
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/parsers/urdf.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace pin = pinocchio;
+
+namespace {
+
+constexpr int kStates = 2000;  // distinct states, cycled through
+constexpr int kPasses = 200;   // passes over them per round: 400,000 calls
+constexpr int kRounds = 5;     // the fastest round is reported
+
+struct States {
+  std::vector<Eigen::VectorXd> q, v, a;
+};
+
+States draw_states(const pin::Model& model) {
+  std::srand(7);  // randomConfiguration draws from std::rand
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  States s;
+  for (int i = 0; i < kStates; ++i) {
+    s.q.push_back(pin::randomConfiguration(model));
+    Eigen::VectorXd v(model.nv), a(model.nv);
+    for (int j = 0; j < model.nv; ++j) {
+      v[j] = unit(gen);
+      a[j] = unit(gen);
+    }
+    s.v.push_back(v);
+    s.a.push_back(a);
+  }
+  return s;
+}
+
+// Best-of-kRounds mean nanoseconds per call of `call(i)`, i cycling over the states.
+template <typename Call>
+double best_ns_per_call(Call call) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int round = 0; round < kRounds; ++round) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int pass = 0; pass < kPasses; ++pass) {
+      for (int i = 0; i < kStates; ++i) call(i);
+    }
+    const auto stop = std::chrono::steady_clock::now();
+    const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
+    best = std::min(best, ns / (double(kStates) * kPasses));
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || argc > 3) {
+    std::cerr << "usage: " << argv[0] << " URDF [LAST_CHAIN_JOINT_INDEX]\n";
+    return 2;
+  }
+  pin::Model urdf_model;
+  try {
+    pin::urdf::buildModel(std::string(argv[1]), urdf_model);
+  } catch (const std::exception& e) {
+    std::cerr << argv[1] << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  pin::Model model = urdf_model;
+  if (argc == 3) {
+    char* end = nullptr;
+    const long last = std::strtol(argv[2], &end, 10);
+    if (*end != '\0' || last < 1 || last >= long(urdf_model.njoints)) {
+      std::cerr << "LAST_CHAIN_JOINT_INDEX must be in 1.." << urdf_model.njoints - 1 << "\n";
+      return 2;
+    }
+    std::vector<pin::JointIndex> locked;
+    for (long j = last + 1; j < long(urdf_model.njoints); ++j) locked.push_back(pin::JointIndex(j));
+    if (!locked.empty()) {
+      model = pin::buildReducedModel(urdf_model, locked, pin::neutral(urdf_model));
+    }
+  }
+
+  pin::Data data(model);
+  const States s = draw_states(model);
+
+  std::cout << "nq " << model.nq << std::endl;
+  std::cout << "fk_ns "
+            << best_ns_per_call([&](int i) { pin::forwardKinematics(model, data, s.q[i]); })
+            << std::endl;
+  std::cout << "jacobians_ns "
+            << best_ns_per_call([&](int i) { pin::computeJointJacobians(model, data, s.q[i]); })
+            << std::endl;
+  std::cout << "rnea_ns "
+            << best_ns_per_call([&](int i) { pin::rnea(model, data, s.q[i], s.v[i], s.a[i]); })
+            << std::endl;
+  std::cout << "crba_ns "
+            << best_ns_per_call([&](int i) { pin::crba(model, data, s.q[i]); })
+            << std::endl;
+  return 0;
+}
