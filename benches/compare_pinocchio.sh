@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Issue 2's benchmark table: pgsel (criterion) vs Pinocchio's C++ library
-# (../shared/peers/pin_bench.sh, same URDF, same sitting) and the `k` crate.
-# usage: benches/compare_pinocchio.sh      (from the repo root; takes ~2 minutes)
+# (benches/peers/pin_bench.sh, same URDF, same sitting) and the `k` crate.
+# usage: benches/compare_pinocchio.sh      (takes ~2 minutes; the first run also builds
+#        the Pinocchio peer, see benches/peers/pin_bench.sh)
+# PIN_BENCH=path overrides the peer script (same arguments and output format).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-peer=${PIN_BENCH:-$root/../shared/peers/pin_bench.sh}
+peer=${PIN_BENCH:-$root/benches/peers/pin_bench.sh}
+export CRITERION_DIR=${CARGO_TARGET_DIR:-$root/target}/criterion
 cargo bench -p pgsel-core --bench dynamics -- --noplot >/tmp/pgsel-bench-dynamics.log 2>&1
 "$peer" "$root/assets/robots/panda/panda.urdf" 7 >/tmp/pgsel-bench-pin.txt
 python3 - <<'PY'
 import json, os
 def med(group, name):
-    p = f"target/criterion/{group}/{name}/new/estimates.json"
+    p = os.path.join(os.environ["CRITERION_DIR"], group, name, "new", "estimates.json")
     return json.load(open(p))["median"]["point_estimate"] if os.path.exists(p) else None
 pin = dict(l.split() for l in open("/tmp/pgsel-bench-pin.txt") if l.strip())
 rows = [("FK", "fk", "fk_ns", "fk"), ("Jacobians (all joints)", "jacobians", "jacobians_ns", None),

@@ -33,5 +33,6 @@ obstacles:
   - {id: fixed_leaf, box: {size: [0.02, 0.6, 0.9]}, pose: {position: [0.65, -0.4, 0.55]}}
 params:
   # The capsule model of the bundled Panda makes links 5 and 7 overlap in many wrist
-  # poses that the real arm reaches (SPEC.md's own example allows this pair).
+  # poses that the real arm reaches (`allowed_self_contacts` exists for such
+  # pairs; see docs/method.md#feasibility).
   allowed_self_contacts: [[panda_link5, panda_link7]]
