@@ -51,11 +51,7 @@ fn time_split(scene: &pgsel_core::grasp::Scene) {
 
 fn bench_rank(c: &mut Criterion) {
     let scene = load_scene(&scene_path()).unwrap();
-    let samples = pgsel_core::grasp::trajectory::sample_count(
-        scene.keyframes[0].t,
-        scene.keyframes[scene.keyframes.len() - 1].t,
-        scene.spec.trajectory.dt,
-    );
+    let samples = scene.trajectory.sample_count();
     time_split(&scene);
     let cores = std::thread::available_parallelism()
         .map_or(1, |n| n.get())

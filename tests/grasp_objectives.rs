@@ -1,4 +1,4 @@
-//! Closed-form checks of the objectives (SPEC.md section 4) on a Cartesian gantry with a
+//! Closed-form checks of the objectives (`docs/method.md#objectives`) on a Cartesian gantry with a
 //! spherical wrist (`tests/data/gantry.urdf`): with the wrist at rest and every wrist CoM
 //! (and the payload's) at the wrist centre, `τ = [M_x ẍ, M_y ÿ, M_z (z̈ + g), 0, 0, 0]`,
 //! the effective mass along `u` is `1 / Σ u_i² / M_i`, the linear TCP Jacobian is

@@ -1,14 +1,15 @@
-//! The whole ranking (SPEC.md sections 3-6) on scenes whose answers are known: the gantry
+//! The whole ranking (`docs/method.md`) on scenes whose answers are known: the gantry
 //! of `tests/data/gantry.urdf` carrying an object along x (closed-form J_T, J_S, J_M,
 //! J_C), each objective moving the right way, every feasibility reason triggered by a
 //! purpose-built scene, bit-identical results on 1 and 2 threads, and the golden output
-//! of `assets/scenes/cylinder_pick_place.yaml`.
+//! outputs of every bundled scene (`assets/scenes/*.yaml`, recorded before issue 12's
+//! typed report and unchanged by it).
 #![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
 
 use pgsel_core::grasp::scene::{scene_from_text, Format};
-use pgsel_core::grasp::{output, rank, RankOptions, RankReport, ReasonCode, Scene};
+use pgsel_core::grasp::{rank, Objective, RankOptions, RankReport, ReasonCode, Scene};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -83,11 +84,12 @@ fn gantry_costs_match_closed_forms() {
     let mp = 0.8;
     let r = run(&gantry_scene("gantry.urdf", mp, "", LINE_X));
     let g = &r.grasps[0];
-    assert!(g.feasible(), "{:?}", g.reason);
-    let [_, j_t, j_s, j_m] = g.costs.unwrap();
+    assert!(g.feasible, "{:?}", g.reason);
+    let c = g.costs.unwrap();
+    let (j_t, j_s, j_m) = (c.torque, c.safety, c.manipulability);
     let n = 51;
     let dt = 0.02;
-    assert_eq!(r.object.len(), n);
+    assert_eq!(r.object_trajectory.len(), n);
     let x = line_x(n);
     let a = second_difference(&x, dt);
     // τ_k = [(M_x + m) ẍ_k, 0, (M_z + m) g, 0, 0, 0] (eq. 3 on it).
@@ -115,7 +117,7 @@ fn gantry_costs_match_closed_forms() {
         },
     )
     .unwrap();
-    let q = r.grasps[0].trajectory.as_ref().unwrap();
+    let q = &r.grasps[0].trajectory.as_ref().unwrap().as_ref().unwrap().q;
     for k in 0..n {
         assert!((q[k][0] - x[k]).abs() < 1e-9 && (q[k][2] - 0.5).abs() < 1e-9);
         assert!(q[k][3..].iter().all(|v| v.abs() < 1e-8), "{:?}", q[k]);
@@ -147,8 +149,8 @@ fn gantry_collision_cost_matches_closed_form_and_grows_when_closer() {
         let c = [0.5, y, 0.5];
         let rep = run(&gantry_scene("gantry.urdf", 0.5, &ball(c, 0.05), LINE_X));
         let g = &rep.grasps[0];
-        assert!(g.feasible(), "{:?}", g.reason);
-        let j_c = g.costs.unwrap()[0];
+        assert!(g.feasible, "{:?}", g.reason);
+        let j_c = g.costs.unwrap()[Objective::Collision];
         let mut expect = 0.0;
         let mut min_c = f64::INFINITY;
         for x in line_x(51) {
@@ -172,10 +174,12 @@ fn gantry_collision_cost_matches_closed_form_and_grows_when_closer() {
 fn heavier_object_raises_torque_cost() {
     let light = run(&gantry_scene("gantry.urdf", 0.2, "", LINE_X)).grasps[0]
         .costs
-        .unwrap()[1];
+        .unwrap()
+        .torque;
     let heavy = run(&gantry_scene("gantry.urdf", 2.0, "", LINE_X)).grasps[0]
         .costs
-        .unwrap()[1];
+        .unwrap()
+        .torque;
     assert!(heavy > light, "{heavy} <= {light}");
 }
 
@@ -197,7 +201,7 @@ fn reason_of(text: &str) -> (ReasonCode, pgsel_core::grasp::Reason) {
         .reason
         .clone()
         .unwrap_or_else(|| panic!("feasible: {:?}", g.costs));
-    assert!(g.costs.is_none() && r.ranking.scores[0].is_none() && r.ranking.best.is_none());
+    assert!(g.costs.is_none() && g.score.is_none() && r.best.is_none());
     (reason.code, reason)
 }
 
@@ -224,7 +228,7 @@ fn every_feasibility_reason_is_triggered() {
     assert_eq!(r.joint.as_deref(), Some("x"));
     // ... and off when the check is off.
     let off = "params: {checks: {velocity_limit: false}}\n";
-    assert!(run(&gantry_scene(&slow, 0.5, off, LINE_X)).grasps[0].feasible());
+    assert!(run(&gantry_scene(&slow, 0.5, off, LINE_X)).grasps[0].feasible);
 
     // effort_limit: 5 N cannot hold (M_z + m) g = 26.5 N.
     let weak = variant("weak.urdf", "effort=\"1000\"", "effort=\"5\"");
@@ -249,13 +253,13 @@ fn every_feasibility_reason_is_triggered() {
         "{}params: {{allow_collision: true}}\n",
         ball([0.5, 0.0, 0.5], 0.05)
     );
-    assert!(run(&gantry_scene("gantry.urdf", 0.5, &allowed, LINE_X)).grasps[0].feasible());
+    assert!(run(&gantry_scene("gantry.urdf", 0.5, &allowed, LINE_X)).grasps[0].feasible);
     // allowed_contacts removes the pair.
     let allowed = format!(
         "{}params: {{allowed_contacts: [{{link: tool, obstacle: ball}}]}}\n",
         ball([0.5, 0.0, 0.5], 0.05)
     );
-    assert!(run(&gantry_scene("gantry.urdf", 0.5, &allowed, LINE_X)).grasps[0].feasible());
+    assert!(run(&gantry_scene("gantry.urdf", 0.5, &allowed, LINE_X)).grasps[0].feasible);
 
     // object_collision: a held object tall enough to reach the x-carriage box.
     let tall = gantry_scene("gantry.urdf", 0.5, "", LINE_X).replace(
@@ -267,7 +271,7 @@ fn every_feasibility_reason_is_triggered() {
     assert_eq!(r.link.as_deref(), Some("cx"));
     // The hand (the tool sphere, inside the object) is exempt: a small object is fine.
     let small = tall.replace("size: [0.2, 0.2, 2.0]", "size: [0.2, 0.2, 0.2]");
-    assert!(run(&small).grasps[0].feasible());
+    assert!(run(&small).grasps[0].feasible);
 
     // self_collision: the tool lowered onto the x-carriage box (not at the seed).
     let down = "  dt: 0.02
@@ -282,7 +286,7 @@ fn every_feasibility_reason_is_triggered() {
         "{pair:?}"
     );
     let allowed = "params: {allowed_self_contacts: [[cx, tool]]}\n";
-    assert!(run(&gantry_scene("gantry.urdf", 0.5, allowed, down)).grasps[0].feasible());
+    assert!(run(&gantry_scene("gantry.urdf", 0.5, allowed, down)).grasps[0].feasible);
 
     // degenerate: a TCP on the only joint's axis has a zero linear Jacobian.
     let spin = "robot:
@@ -315,7 +319,7 @@ fn json_with_threads(scene: &Scene, threads: usize) -> String {
         ..RankOptions::default()
     };
     let r = pool.install(|| rank(scene, &opts)).unwrap();
-    serde_json::to_string(&output::to_json(scene, &r, true)).unwrap()
+    serde_json::to_string(&r.to_json(true)).unwrap()
 }
 
 #[test]
@@ -332,36 +336,57 @@ fn one_and_two_threads_give_identical_output() {
     );
 }
 
+/// Every bundled scene against its golden output (`tests/data/golden_<scene>.json`,
+/// written by `pgsel rank SCENE --format json`; `PGSEL_BLESS=1` rewrites them).
 #[test]
-fn golden_cylinder_pick_place() {
-    let scene =
-        pgsel_core::grasp::load_scene(&root().join("assets/scenes/cylinder_pick_place.yaml"))
-            .unwrap();
-    let r = rank(&scene, &RankOptions::default()).unwrap();
-    let got = output::to_json(&scene, &r, false);
-    let path = data().join("golden_cylinder_pick_place.json");
-    if std::env::var_os("PGSEL_BLESS").is_some() {
-        std::fs::write(&path, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap();
+fn golden_outputs_of_every_bundled_scene() {
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(root().join("assets/scenes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    scenes.sort();
+    assert!(scenes.len() >= 3, "{scenes:?}");
+    for path in scenes {
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        let scene = pgsel_core::grasp::load_scene(&path).unwrap();
+        let r = rank(&scene, &RankOptions::default()).unwrap();
+        let got = r.to_json(false);
+        let golden = data().join(format!("golden_{stem}.json"));
+        if std::env::var_os("PGSEL_BLESS").is_some() {
+            std::fs::write(&golden, r.to_json_string(false)).unwrap();
+        }
+        let want: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&golden).unwrap()).unwrap();
+        compare_golden(&stem, &got, &want);
     }
-    let want: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(got["best"], want["best"]);
-    assert_eq!(got["winners"], want["winners"]);
+}
+
+fn compare_golden(stem: &str, got: &serde_json::Value, want: &serde_json::Value) {
+    for k in ["best", "winners", "joint_names", "scene_sha256", "settings"] {
+        assert_eq!(got[k], want[k], "{stem}: {k}");
+    }
+    close(&got["dt"], &want["dt"], &format!("{stem} dt"));
     let (gg, wg) = (
         got["grasps"].as_array().unwrap(),
         want["grasps"].as_array().unwrap(),
     );
-    assert_eq!(gg.len(), 25);
-    assert_eq!(gg.len(), wg.len());
+    assert_eq!(gg.len(), wg.len(), "{stem}");
     for (a, b) in gg.iter().zip(wg) {
-        let id = &a["id"];
-        for k in ["index", "id", "feasible", "rank", "pareto"] {
+        let id = format!("{stem} {}", a["id"]);
+        for k in ["index", "id", "feasible", "rank", "pareto", "closest"] {
             assert_eq!(a[k], b[k], "{id}: {k}");
         }
-        assert_eq!(a["reason"]["code"], b["reason"]["code"], "{id}");
+        for k in ["code", "sample", "joint", "link", "obstacle"] {
+            assert_eq!(a["reason"][k], b["reason"][k], "{id}: reason.{k}");
+        }
         for group in ["costs", "zscores"] {
-            for o in ["collision", "torque", "safety", "manipulability"] {
-                close(&a[group][o], &b[group][o], &format!("{id} {group}.{o}"));
+            for o in Objective::ALL {
+                close(
+                    &a[group][o.name()],
+                    &b[group][o.name()],
+                    &format!("{id} {group}.{o}"),
+                );
             }
         }
         close(&a["score"], &b["score"], &format!("{id} score"));

@@ -1,28 +1,41 @@
-//! Ranking arithmetic (SPEC.md section 6), checked against hand computations.
+//! Ranking arithmetic (`docs/method.md#ranking`), checked against hand computations.
 #![allow(clippy::unwrap_used)]
 
 use pgsel_core::grasp::ranking::{dominates, rank_costs};
+use pgsel_core::grasp::{Costs, Objective, PerObjective, Weights};
+
+/// Costs in output order.
+fn c(a: [f64; 4]) -> Option<Costs> {
+    Some(Costs::from_array(a))
+}
+
+const ONES: Weights = Weights {
+    collision: 1.0,
+    torque: 1.0,
+    safety: 1.0,
+    manipulability: 1.0,
+};
 
 #[test]
 fn zscores_sum_to_zero_and_score_is_weighted_sum() {
     let costs = vec![
-        Some([1.0, 10.0, 3.0, 0.5]),
+        c([1.0, 10.0, 3.0, 0.5]),
         None,
-        Some([2.0, 30.0, 1.0, 0.7]),
-        Some([6.0, 20.0, 2.0, 0.9]),
+        c([2.0, 30.0, 1.0, 0.7]),
+        c([6.0, 20.0, 2.0, 0.9]),
     ];
-    let w = [1.0, 2.0, 0.5, 3.0];
+    let w = Weights::from_array([1.0, 2.0, 0.5, 3.0]);
     let r = rank_costs(&costs, &w);
     // Collision: μ = 3, σ = sqrt((4 + 1 + 9)/3).
     let s = (14.0f64 / 3.0).sqrt();
-    assert!((r.zscores[0].unwrap()[0] - (-2.0 / s)).abs() < 1e-15);
-    for i in 0..4 {
+    assert!((r.zscores[0].unwrap().collision - (-2.0 / s)).abs() < 1e-15);
+    for i in Objective::ALL {
         let sum: f64 = [0, 2, 3].iter().map(|&g| r.zscores[g].unwrap()[i]).sum();
         assert!(sum.abs() < 1e-12, "objective {i}: {sum}");
     }
     for g in [0, 2, 3] {
         let z = r.zscores[g].unwrap();
-        let sc: f64 = (0..4).map(|i| w[i] * z[i]).sum();
+        let sc: f64 = Objective::ALL.iter().map(|&i| w[i] * z[i]).sum();
         assert!((r.scores[g].unwrap() - sc).abs() < 1e-15);
     }
     assert_eq!(r.zscores[1], None);
@@ -38,7 +51,10 @@ fn zscores_sum_to_zero_and_score_is_weighted_sum() {
     assert_eq!(r.best, Some(by[0]));
     assert_eq!(r.order, by);
     // Winners: the smallest raw cost of each objective.
-    assert_eq!(r.winners, [Some(0), Some(0), Some(2), Some(0)]);
+    assert_eq!(
+        r.winners,
+        PerObjective::from_array([Some(0), Some(0), Some(2), Some(0)])
+    );
     // 0 dominates nothing entirely (2 has a lower safety); 3 is dominated by nobody?
     // 3 = (6, 20, 2, 0.9) vs 0 = (1, 10, 3, 0.5): 0 is worse in safety, so no.
     assert_eq!(r.pareto, vec![true, false, true, true]);
@@ -46,42 +62,43 @@ fn zscores_sum_to_zero_and_score_is_weighted_sum() {
 
 #[test]
 fn zero_spread_gives_zero_and_ties_go_to_the_lower_index() {
-    let costs = vec![Some([5.0, 1.0, 1.0, 1.0]); 3];
-    let r = rank_costs(&costs, &[1.0; 4]);
+    let costs = vec![c([5.0, 1.0, 1.0, 1.0]); 3];
+    let r = rank_costs(&costs, &ONES);
     for g in 0..3 {
-        assert_eq!(r.zscores[g].unwrap(), [0.0; 4]);
+        assert_eq!(r.zscores[g].unwrap(), PerObjective::splat(0.0));
         assert_eq!(r.scores[g].unwrap(), 0.0);
     }
     assert_eq!(r.best, Some(0));
     assert_eq!(r.ranks, vec![Some(1), Some(2), Some(3)]);
-    assert_eq!(r.winners, [Some(0); 4]);
+    assert_eq!(r.winners, PerObjective::splat(Some(0)));
     assert_eq!(r.pareto, vec![true; 3]);
     // A spread below 1e-12 · |μ| counts as zero.
     let big = 1e6;
     let costs = vec![
-        Some([big, 0.0, 0.0, 0.0]),
-        Some([big * (1.0 + 1e-16), 0.0, 0.0, 0.0]),
+        c([big, 0.0, 0.0, 0.0]),
+        c([big * (1.0 + 1e-16), 0.0, 0.0, 0.0]),
     ];
-    let r = rank_costs(&costs, &[1.0; 4]);
-    assert_eq!(r.zscores[1].unwrap()[0], 0.0);
+    let r = rank_costs(&costs, &ONES);
+    assert_eq!(r.zscores[1].unwrap().collision, 0.0);
     // Two grasps with mirrored z-scores tie: the lower index wins.
-    let costs = vec![Some([1.0, 2.0, 0.0, 0.0]), Some([2.0, 1.0, 0.0, 0.0])];
-    let r = rank_costs(&costs, &[1.0; 4]);
+    let costs = vec![c([1.0, 2.0, 0.0, 0.0]), c([2.0, 1.0, 0.0, 0.0])];
+    let r = rank_costs(&costs, &ONES);
     assert_eq!(r.scores[0], r.scores[1]);
     assert_eq!(r.best, Some(0));
 }
 
 #[test]
 fn no_feasible_grasp_means_no_best() {
-    let r = rank_costs(&[None, None], &[1.0; 4]);
+    let r = rank_costs(&[None, None], &ONES);
     assert_eq!(r.best, None);
-    assert_eq!(r.winners, [None; 4]);
+    assert_eq!(r.winners, PerObjective::splat(None));
     assert_eq!(r.pareto, vec![false, false]);
 }
 
 #[test]
 fn dominance_needs_one_strict() {
-    assert!(dominates(&[1.0, 1.0, 1.0, 1.0], &[1.0, 1.0, 1.0, 2.0]));
-    assert!(!dominates(&[1.0; 4], &[1.0; 4]));
-    assert!(!dominates(&[0.0, 2.0, 0.0, 0.0], &[1.0, 1.0, 1.0, 1.0]));
+    let d = |a, b| dominates(&Costs::from_array(a), &Costs::from_array(b));
+    assert!(d([1.0, 1.0, 1.0, 1.0], [1.0, 1.0, 1.0, 2.0]));
+    assert!(!d([1.0; 4], [1.0; 4]));
+    assert!(!d([0.0, 2.0, 0.0, 0.0], [1.0, 1.0, 1.0, 1.0]));
 }

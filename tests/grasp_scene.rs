@@ -1,4 +1,4 @@
-//! Scene files (SPEC.md section 7): the bundled scenes load, the committed JSON Schema is
+//! Scene files (`docs/scene-format.md`): the bundled scenes load, the committed JSON Schema is
 //! the generated one, and every bad input names its field path and line.
 #![allow(clippy::unwrap_used)]
 
@@ -71,6 +71,17 @@ fn committed_schema_is_the_generated_one() {
 }
 
 #[test]
+fn committed_output_schema_is_the_generated_one() {
+    let committed = std::fs::read_to_string(root().join("schema/output.schema.json")).unwrap();
+    let committed: serde_json::Value = serde_json::from_str(&committed).unwrap();
+    assert_eq!(
+        committed,
+        pgsel_core::grasp::output_schema(),
+        "run `pgsel schema --output > schema/output.schema.json`"
+    );
+}
+
+#[test]
 fn defaults_and_normalisation() {
     let s = load(BASE).unwrap();
     // [1, 0, 0, 0] is x-rotation by π; normalised [0, 0, 0, 2] is identity.
@@ -84,8 +95,8 @@ fn defaults_and_normalisation() {
             .max()
             < 1e-15
     );
-    assert_eq!(s.seed, pgsel_core::grasp::scene::PANDA_SEED.to_vec());
-    assert_eq!(s.weights, [1.0; 4]);
+    assert_eq!(s.seed, pgsel_core::io::PANDA_SEED.to_vec());
+    assert_eq!(s.weights, pgsel_core::grasp::Weights::splat(1.0));
     assert_eq!(s.spec.params.delta, 0.01);
     // JSON is read the same way.
     let json = r#"{"robot": {"urdf": "builtin:panda"},

@@ -22,8 +22,12 @@ pub enum Command {
         /// Scene file (YAML or JSON).
         scene: PathBuf,
     },
-    /// Print the JSON Schema of scene files.
-    Schema,
+    /// Print the JSON Schema of scene files (or, with --output, of the output document).
+    Schema {
+        /// The schema of `pgsel rank --format json`'s document instead.
+        #[arg(long)]
+        output: bool,
+    },
     /// Show a robot model: chain, joints, limits, masses, TCP.
     Inspect {
         /// A URDF path or `builtin:panda`.
@@ -39,7 +43,7 @@ pub enum Command {
 pub enum OutputFormat {
     /// A table for humans.
     Table,
-    /// The JSON document of SPEC.md section 8.
+    /// The JSON document of `docs/output.md`.
     Json,
     /// One CSV row per grasp.
     Csv,

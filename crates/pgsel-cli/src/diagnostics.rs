@@ -23,8 +23,12 @@ struct SceneDiagnostic {
     labels: Vec<LabeledSpan>,
 }
 
-/// Turn a core error into a failure (input errors are exit 2).
+/// Turn a core error into a failure by its [`pgsel_core::ErrorKind`]: the input kinds
+/// are exit 2, [`pgsel_core::ErrorKind::Internal`] exit 1.
 pub fn from_core(e: pgsel_core::Error) -> Failure {
+    if !e.kind().is_input() {
+        return Failure::Internal(e.to_string());
+    }
     match e {
         pgsel_core::Error::Scene { error } => Failure::BadInput(scene_report(*error)),
         other => Failure::BadInput(Report::msg(format!("pgsel: {other}"))),

@@ -1,6 +1,7 @@
 //! `pgsel`: rank candidate grasps by the motion they force on the arm.
 //!
-//! Parse, run, map to an exit code: 0 success, 2 bad input, 1 internal error.
+//! Parse, run, map to an exit status ([`ExitStatus`]): 0 success, 2 bad input (including
+//! unreadable input files and numerical failures on the input), 1 internal error.
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -11,29 +12,55 @@ mod diagnostics;
 
 use diagnostics::Failure;
 
+/// The exit status of `pgsel` (documented in `docs/output.md#exit-status`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+enum ExitStatus {
+    /// The command did what it was asked.
+    Success = 0,
+    /// A bug in pgsel, or the environment failed it (e.g. standard output closed with an
+    /// error other than a broken pipe).
+    Internal = 1,
+    /// The input is wrong: a bad argument, scene, URDF or mesh, an input file that
+    /// cannot be read, an output file that cannot be written, or a numerical failure
+    /// caused by the input (e.g. a mass matrix that is not positive definite).
+    BadInput = 2,
+}
+
+impl From<ExitStatus> for ExitCode {
+    fn from(s: ExitStatus) -> ExitCode {
+        ExitCode::from(s as u8)
+    }
+}
+
 fn main() -> ExitCode {
     let cli = match args::Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+            let status = if e.use_stderr() {
+                ExitStatus::BadInput
+            } else {
+                ExitStatus::Success
+            };
             let _ = e.print();
-            return ExitCode::from(code);
+            return status.into();
         }
     };
     let outcome = std::panic::catch_unwind(|| commands::run(cli));
-    match outcome {
-        Ok(Ok(())) => ExitCode::SUCCESS,
+    let status = match outcome {
+        Ok(Ok(())) => ExitStatus::Success,
         Ok(Err(Failure::BadInput(report))) => {
             eprintln!("{report:?}");
-            ExitCode::from(2)
+            ExitStatus::BadInput
         }
         Ok(Err(Failure::Internal(msg))) => {
             eprintln!("pgsel: internal error: {msg}");
-            ExitCode::from(1)
+            ExitStatus::Internal
         }
         Err(_) => {
             eprintln!("pgsel: internal error (panic); please report it with the scene file");
-            ExitCode::from(1)
+            ExitStatus::Internal
         }
-    }
+    };
+    status.into()
 }

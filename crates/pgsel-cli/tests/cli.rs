@@ -44,7 +44,7 @@ grasps:
   - {id: down, position: [0, 0, 0], quaternion: [1, 0, 0, 0]}
 ";
 
-/// Every bad-input case of SPEC.md: exit 2, and stderr names the file, field and problem.
+/// Every bad-input case of `docs/output.md#exit-status`: exit 2, and stderr names the file, field and problem.
 #[test]
 fn bad_input_exits_2_with_a_message() {
     let cases: Vec<(&str, String, Vec<&str>)> = vec![
@@ -178,6 +178,18 @@ fn schema_validate_and_inspect() {
     )
     .unwrap();
     assert_eq!(printed, committed);
+    let o = pgsel(&["schema", "--output"]);
+    assert_eq!(o.status.code(), Some(0));
+    let printed: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let committed: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root().join("schema/output.schema.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        printed, committed,
+        "run `pgsel schema --output > schema/output.schema.json`"
+    );
+    assert_eq!(printed["title"], "pgsel ranking");
     for s in ["cylinder_pick_place", "mug_line_obstacle", "sliding_door"] {
         let o = pgsel(&["validate", &format!("assets/scenes/{s}.yaml")]);
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));

@@ -25,7 +25,7 @@ fn main() {
         let r = pool
             .install(|| rank(&scene, &RankOptions::default()))
             .unwrap();
-        feasible = r.grasps.iter().filter(|g| g.feasible()).count();
+        feasible = r.grasps.iter().filter(|g| g.feasible).count();
     }
     println!("{feasible}");
 }

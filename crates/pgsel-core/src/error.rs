@@ -1,4 +1,6 @@
-//! The error type of pgsel-core.
+//! The error type of pgsel-core, and the one classification of its variants
+//! ([`ErrorKind`]) from which the CLI's exit status and the Python exception class are
+//! derived.
 use std::path::PathBuf;
 
 /// Result alias for pgsel-core.
@@ -84,4 +86,59 @@ pub enum Error {
         /// The issues.
         error: Box<crate::grasp::SceneError>,
     },
+}
+
+/// What kind of failure an [`Error`] is. Every front end derives its reaction from this
+/// alone: the CLI's exit status (2 for the input kinds, 1 for [`ErrorKind::Internal`])
+/// and the Python exception class.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// A URDF that cannot be parsed, an invalid element, a mesh URI that cannot be
+    /// resolved.
+    Urdf,
+    /// An invalid scene file or scene value.
+    Scene,
+    /// An input file that cannot be read (missing, unreadable, not a file).
+    Io,
+    /// An argument of the wrong size, with non-finite numbers, or outside its domain.
+    Argument,
+    /// A frame (link) name the robot does not have.
+    Frame,
+    /// A numerical failure on the given input, e.g. a mass matrix that is not positive
+    /// definite because of the model's inertias.
+    Numerical,
+    /// A bug in pgsel.
+    Internal,
+}
+
+impl ErrorKind {
+    /// True for failures caused by the input (everything but [`ErrorKind::Internal`]):
+    /// unreadable input files and numerical failures on the input included.
+    pub fn is_input(self) -> bool {
+        !matches!(self, ErrorKind::Internal)
+    }
+}
+
+impl Error {
+    /// The kind of this error.
+    ///
+    /// ```
+    /// use pgsel_core::{Error, ErrorKind};
+    /// let e = Error::UnknownFrame { name: "tool".into() };
+    /// assert_eq!(e.kind(), ErrorKind::Frame);
+    /// assert!(e.kind().is_input());
+    /// ```
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::UrdfParse { .. } | Error::Urdf { .. } | Error::Resolve { .. } => ErrorKind::Urdf,
+            Error::Io { .. } => ErrorKind::Io,
+            Error::Dimension { .. } | Error::NonFinite { .. } | Error::InvalidArgument { .. } => {
+                ErrorKind::Argument
+            }
+            Error::UnknownFrame { .. } => ErrorKind::Frame,
+            Error::NotPositiveDefinite { .. } => ErrorKind::Numerical,
+            Error::Scene { .. } => ErrorKind::Scene,
+        }
+    }
 }

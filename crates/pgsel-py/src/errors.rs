@@ -15,7 +15,7 @@
 //! subclass `ValueError` (PyO3's `create_exception!` takes one base only).
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use pgsel_core::Error;
+use pgsel_core::{Error, ErrorKind};
 use pyo3::exceptions::{PyException, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -145,18 +145,16 @@ pub fn new_err(kind: Kind, message: impl Into<String>) -> PyErr {
     })
 }
 
-/// The Python class a core error maps to.
+/// The Python class a core error maps to: derived from its [`ErrorKind`] alone.
 pub fn kind_of(e: &Error) -> Kind {
-    match e {
-        Error::UrdfParse { .. } | Error::Urdf { .. } | Error::Resolve { .. } => Kind::Urdf,
-        Error::Io { .. } => Kind::Io,
-        Error::Dimension { .. } | Error::NonFinite { .. } | Error::InvalidArgument { .. } => {
-            Kind::Argument
-        }
-        Error::UnknownFrame { .. } => Kind::Frame,
-        Error::NotPositiveDefinite { .. } => Kind::Numerical,
-        Error::Scene { .. } => Kind::Scene,
-        #[allow(unreachable_patterns)]
+    match e.kind() {
+        ErrorKind::Urdf => Kind::Urdf,
+        ErrorKind::Scene => Kind::Scene,
+        ErrorKind::Io => Kind::Io,
+        ErrorKind::Argument => Kind::Argument,
+        ErrorKind::Frame => Kind::Frame,
+        ErrorKind::Numerical => Kind::Numerical,
+        ErrorKind::Internal => Kind::Internal,
         _ => Kind::Base,
     }
 }

@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod result;
 mod robot;
 mod scene;
 
@@ -34,9 +35,9 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot::_ik_result, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<scene::PyScene>()?;
-    m.add_class::<scene::PyRankResult>()?;
-    m.add_function(wrap_pyfunction!(scene::rank, m)?)?;
+    m.add_class::<result::PyRankResult>()?;
+    m.add_function(wrap_pyfunction!(result::rank, m)?)?;
     m.add_function(wrap_pyfunction!(scene::_scene_from_state, m)?)?;
-    m.add_function(wrap_pyfunction!(scene::_rank_result_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(result::_rank_result_from_json, m)?)?;
     Ok(())
 }

@@ -2,7 +2,7 @@
 
 Pinocchio builds every robot from the same URDF and is reduced to the chain from the
 root to the TCP with ``pin.buildReducedModel``, every other joint locked as pgsel locks
-it (SPEC.md section 2): at the given value, a mimic follower at
+it (docs/method.md#robot-model): at the given value, a mimic follower at
 ``multiplier * leader + offset``, any other at 0 clamped into its limits.
 
 example-robot-data is found through ``EXAMPLE_ROBOT_DATA_DIR`` or ``PGSEL_ERD_DIR``, its

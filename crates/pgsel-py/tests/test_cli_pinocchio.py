@@ -2,7 +2,7 @@
 
 The CLI ranks a pick-and-place scene with `--trajectories`; from the joint trajectories
 and the resampled `object_trajectory` of its JSON output, Pinocchio recomputes the
-torque, safety and manipulability costs (SPEC.md sections 3-4: finite differences on the
+torque, safety and manipulability costs (docs/method.md#finite-differences and #objectives: finite differences on the
 uniform grid, RNEA of the robot plus the object as a payload at T_LC = T_CG^-1, the
 effective mass at the object's CoM along its velocity, the mean singular value of the
 TCP's linear Jacobian). They must agree to 1e-8 relative.
@@ -91,7 +91,7 @@ def reduced_panda():
 
 
 def differences(x: np.ndarray, dt: float):
-    """SPEC.md section 3: central first/second differences, one-sided / copied ends."""
+    """docs/method.md#finite-differences: central first/second differences, one-sided / copied ends."""
     v = np.empty_like(x)
     v[1:-1] = (x[2:] - x[:-2]) / (2 * dt)
     v[0] = (x[1] - x[0]) / dt

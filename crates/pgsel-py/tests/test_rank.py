@@ -97,6 +97,24 @@ def test_trajectories_equal_cli(scene_path, ranked):
         assert q.shape == (len(t), len(want["joint_names"])) and q.flags.c_contiguous
 
 
+def test_output_validates_against_its_published_schema(scene_path, ranked):
+    """The document (with trajectories) against ``pgsel schema --output``, checked by an
+    independent validator (the ``jsonschema`` package), and its ``schema_version``."""
+    jsonschema = pytest.importorskip("jsonschema")
+    exe = cli()
+    if exe is None:
+        pytest.skip("the pgsel CLI binary was not found")
+    out = subprocess.run([exe, "schema", "--output"], capture_output=True, text=True, check=True)
+    schema = json.loads(out.stdout)
+    _, res = ranked
+    doc = res.to_dict(trajectories=True)
+    jsonschema.validate(doc, schema)
+    assert doc["schema_version"] == 1
+    broken = dict(doc, best="first")
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(broken, schema)
+
+
 # ----------------------------------------------------------------------------- arrays
 def test_arrays_mirror_the_json(ranked):
     _, res = ranked
@@ -124,7 +142,7 @@ def test_arrays_mirror_the_json(ranked):
 
 def test_ranking_math_against_numpy(ranked):
     """z-scores, scores, ordinal ranks, winners and the Pareto front recomputed from the
-    raw costs (SPEC.md section 6)."""
+    raw costs (docs/method.md#pareto-front)."""
     _, res = ranked
     feas = res.feasible
     if not feas.any():
@@ -183,7 +201,7 @@ def inertia_matrix(d: dict) -> np.ndarray:
 
 
 def differences(x, dt):
-    """SPEC.md section 3: central differences inside, one-sided at the ends; qdd copied at
+    """docs/method.md#finite-differences: central differences inside, one-sided at the ends; qdd copied at
     the ends."""
     v = np.empty_like(x)
     v[1:-1] = (x[2:] - x[:-2]) / (2 * dt)

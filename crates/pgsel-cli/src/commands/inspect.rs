@@ -1,13 +1,12 @@
 //! `pgsel inspect URDF|builtin:panda [--tcp LINK]`: the chain, joints, limits, masses.
 use std::path::Path;
 
-use pgsel_core::io::ModelOptions;
+use pgsel_core::io::{ModelOptions, RobotSource};
 use pgsel_core::model::JointKind;
-use pgsel_core::Model;
 
 use std::fmt::Write as _;
 
-use crate::diagnostics::{bad_input, emit, from_core, Failure};
+use crate::diagnostics::{emit, from_core, Failure};
 
 /// Print a model summary.
 pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
@@ -15,16 +14,9 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         tcp: tcp.map(str::to_string),
         ..ModelOptions::default()
     };
-    let model = if urdf == "builtin:panda" {
-        Model::panda_with(&options)
-    } else if urdf.starts_with("builtin:") {
-        return Err(bad_input(format!(
-            "unknown builtin robot '{urdf}' (the bundled one is builtin:panda)"
-        )));
-    } else {
-        pgsel_core::io::urdf::from_file(Path::new(urdf), &options)
-    }
-    .map_err(from_core)?;
+    let model = RobotSource::parse(urdf, Path::new(""))
+        .and_then(|source| source.load(&options))
+        .map_err(from_core)?;
     let mut text = String::new();
     macro_rules! o {
         ($($t:tt)*) => {{

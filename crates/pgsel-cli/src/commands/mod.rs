@@ -12,7 +12,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Rank(a) => rank::run(&a),
         Command::Validate { scene } => validate::run(&scene),
-        Command::Schema => schema::run(),
+        Command::Schema { output } => schema::run(output),
         Command::Inspect { urdf, tcp } => inspect::run(&urdf, tcp.as_deref()),
     }
 }

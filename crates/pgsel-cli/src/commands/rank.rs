@@ -2,13 +2,13 @@
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
-use pgsel_core::grasp::{load_scene, output, rank_with_progress, RankOptions};
+use pgsel_core::grasp::{load_scene, output, rank_with_progress, RankOptions, Weights};
 
 use crate::args::{OutputFormat, RankArgs};
 use crate::diagnostics::{bad_input, emit, from_core, Failure};
 
 /// Parse `C,T,S,M`.
-fn parse_weights(s: &str) -> Result<[f64; 4], Failure> {
+fn parse_weights(s: &str) -> Result<Weights, Failure> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 4 {
         return Err(bad_input(format!(
@@ -21,8 +21,8 @@ fn parse_weights(s: &str) -> Result<[f64; 4], Failure> {
             .parse::<f64>()
             .map_err(|_| bad_input(format!("--weights: '{p}' is not a number")))?;
     }
-    pgsel_core::grasp::scene::validate_weights(&w)
-        .map_err(|e| bad_input(format!("--weights: {e}")))?;
+    let w = Weights::from_array(w);
+    w.validate("--weights").map_err(from_core)?;
     Ok(w)
 }
 
@@ -38,9 +38,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         trajectories: a.trajectories,
     };
     let n = scene.grasps.len();
-    let samples = scene.spec.trajectory.keyframes.last().map_or(0.0, |k| k.t)
-        - scene.spec.trajectory.keyframes.first().map_or(0.0, |k| k.t);
-    let work = n as f64 * samples / scene.spec.trajectory.dt;
+    let work = n as f64 * scene.trajectory.sample_count() as f64;
     let bar = (std::io::stderr().is_terminal() && work > 50_000.0).then(|| {
         let b = indicatif::ProgressBar::new(n as u64);
         b.set_style(
@@ -60,13 +58,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
     }
     let text = match a.format {
         OutputFormat::Table => output::to_table(&report),
-        OutputFormat::Json => {
-            let v = output::to_json(&scene, &report, a.trajectories);
-            let mut s =
-                serde_json::to_string_pretty(&v).map_err(|e| Failure::Internal(e.to_string()))?;
-            s.push('\n');
-            s
-        }
+        OutputFormat::Json => report.to_json_string(a.trajectories),
         OutputFormat::Csv => output::to_csv(&report),
     };
     match &a.out {
@@ -78,10 +70,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
 /// Write `text` to a temporary file beside `path`, then rename it over `path`: a reader
 /// never sees a partial file, and a failure leaves nothing behind.
 fn write_atomically(path: &Path, text: &str) -> Result<(), Failure> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
+    let dir = pgsel_core::io::file_dir(path);
     let name = path
         .file_name()
         .ok_or_else(|| bad_input(format!("--out: '{}' is not a file name", path.display())))?;

@@ -1,9 +1,13 @@
-//! `pgsel schema`: the JSON Schema of scene files.
+//! `pgsel schema [--output]`: the JSON Schema of scene files, or of the output document.
 use crate::diagnostics::{emit, Failure};
 
 /// Print the schema.
-pub fn run() -> Result<(), Failure> {
-    let s = serde_json::to_string_pretty(&pgsel_core::grasp::scene::scene_schema())
-        .map_err(|e| Failure::Internal(e.to_string()))?;
+pub fn run(output: bool) -> Result<(), Failure> {
+    let schema = if output {
+        pgsel_core::grasp::output_schema()
+    } else {
+        pgsel_core::grasp::scene_schema()
+    };
+    let s = serde_json::to_string_pretty(&schema).map_err(|e| Failure::Internal(e.to_string()))?;
     emit(&(s + "\n"))
 }

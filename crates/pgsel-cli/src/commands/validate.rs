@@ -6,12 +6,7 @@ use crate::diagnostics::{emit, from_core, Failure};
 /// Validate a scene file.
 pub fn run(path: &Path) -> Result<(), Failure> {
     let scene = pgsel_core::grasp::load_scene(path).map_err(from_core)?;
-    let spec = &scene.spec;
-    let n = pgsel_core::grasp::trajectory::sample_count(
-        scene.keyframes[0].t,
-        scene.keyframes[scene.keyframes.len() - 1].t,
-        spec.trajectory.dt,
-    );
+    let n = scene.trajectory.sample_count();
     emit(&format!(
         "{}: ok: robot '{}' ({} joints, TCP '{}'), {} grasps, {} samples, {} obstacles\n",
         path.display(),

@@ -1,13 +1,23 @@
-//! Feasibility (SPEC.md section 5): the reasons a grasp is rejected, in the order the
+//! Feasibility (`docs/method.md#feasibility`): the reasons a grasp is rejected, in the order the
 //! checks run, and the limit checks on a sampled trajectory.
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 use crate::model::Model;
 
 /// Why a grasp is infeasible, in check order.
 #[derive(
-    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, schemars::JsonSchema,
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    schemars::JsonSchema,
 )]
 #[serde(rename_all = "snake_case")]
 pub enum ReasonCode {
@@ -49,7 +59,7 @@ impl ReasonCode {
 }
 
 /// The first failed check of a grasp.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Reason {
     /// Which check.
     pub code: ReasonCode,

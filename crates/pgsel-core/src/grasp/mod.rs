@@ -1,23 +1,32 @@
-//! Grasp ranking (SPEC.md sections 3-8): scene files, trajectories, the four objectives,
-//! feasibility, ranking and output.
+//! Grasp ranking (`docs/method.md`): scene files, trajectories, the four objectives,
+//! feasibility, ranking and the typed report.
 //!
 //! ```no_run
-//! use pgsel_core::grasp::{load_scene, rank, RankOptions};
+//! use pgsel_core::prelude::*;
 //! let scene = load_scene("assets/scenes/cylinder_pick_place.yaml".as_ref()).unwrap();
 //! let report = rank(&scene, &RankOptions::default()).unwrap();
-//! println!("best: {:?}", report.ranking.best);
+//! println!("best: {:?}", report.best);
 //! ```
 pub mod feasibility;
+pub mod objective;
 pub mod objectives;
 pub mod output;
 pub mod pipeline;
 pub mod ranking;
+pub mod report;
 pub mod scene;
 pub mod trajectory;
 
 pub use feasibility::{Reason, ReasonCode};
-pub use pipeline::{rank, rank_with_progress, GraspResult, RankOptions, RankReport, Timings};
+pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights};
+pub use pipeline::{rank, rank_with_progress, RankOptions};
 pub use ranking::{rank_costs, Ranking};
-pub use scene::{
-    load_scene, scene_from_spec, scene_from_text, Scene, SceneError, SceneFile, SceneIssue,
+pub use report::{
+    output_schema, Closest, GraspReport, JointTrajectory, RankReport, SampledPoses, Timings,
+    SCHEMA_VERSION,
 };
+pub use scene::{
+    load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, Scene, SceneError,
+    SceneFile, SceneIssue, SceneSource,
+};
+pub use trajectory::{Keyframe, ObjectTrajectory, Profile, Trajectory};

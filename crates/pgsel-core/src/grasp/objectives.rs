@@ -1,4 +1,5 @@
-//! The four objectives of SPEC.md section 4, from a sampled joint trajectory.
+//! The four objectives (`docs/method.md#objectives`), from a sampled joint
+//! trajectory.
 //!
 //! The per-sample quantities (`τ_k`, `m_k`, `a_k`, the collision field) are computed by
 //! the pipeline with one [`crate::Data`] per thread; these functions turn them into costs
@@ -7,9 +8,6 @@ use super::scene::ManipulabilityJacobian;
 use crate::ik::Tcp;
 use crate::math::{Jacobian, Mat3, Matrix6, Real};
 use crate::model::{Data, Model};
-
-/// Objective names in output order.
-pub const OBJECTIVES: [&str; 4] = ["collision", "torque", "safety", "manipulability"];
 
 /// Eq. (3): `J_T = 1/(N-1) · Σ_{k=0}^{N-2} ‖½ (τ_k + τ_{k+1}) dt‖²`.
 ///

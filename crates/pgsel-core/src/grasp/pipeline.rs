@@ -3,106 +3,41 @@
 //! parallel (rayon, one [`Data`], [`IkSolver`] and [`CollisionScratch`] per thread); the
 //! result does not depend on the thread count.
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use rayon::prelude::*;
 
 use super::feasibility::{effort_violation, velocity_violation, Reason, ReasonCode};
+use super::objective::{Costs, Weights};
 use super::objectives::{manipulability_cost, manipulability_index, safety_cost, torque_cost};
-use super::ranking::{rank_costs, Ranking};
-use super::scene::{validate_weights, Scene};
-use super::trajectory::{hand_targets, joint_differences, resample, ObjectTrajectory};
+use super::ranking::rank_costs;
+use super::report::{
+    Closest, GraspReport, JointTrajectory, RankReport, SampledPoses, Timings, SCHEMA_VERSION,
+};
+use super::scene::Scene;
+use super::trajectory::{hand_targets, joint_differences, ObjectTrajectory};
 use crate::algorithm::{
     compute_joint_jacobians, effective_mass, forward_kinematics, rnea, Payload,
 };
-use crate::collision::{
-    CollisionOptions, CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter,
-};
+use crate::collision::{CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter};
 use crate::ik::{IkSolver, TrajectoryFailure};
 use crate::math::{Jacobian, Real, Vec3};
-use crate::model::Data;
+use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
 /// Options of one ranking run.
 #[derive(Clone, Debug, Default)]
 pub struct RankOptions {
-    /// Weights overriding the scene's (`[collision, torque, safety, manipulability]`).
-    pub weights: Option<[Real; 4]>,
-    /// Keep each grasp's joint trajectory in the result.
+    /// Weights overriding the scene's.
+    pub weights: Option<Weights>,
+    /// Keep each grasp's joint trajectory in the report.
     pub trajectories: bool,
-}
-
-/// Where the arm came closest to an obstacle.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Closest {
-    /// Sample index.
-    pub sample: usize,
-    /// Link name.
-    pub link: String,
-    /// Obstacle id.
-    pub obstacle: String,
-}
-
-/// The evaluation of one grasp.
-#[derive(Clone, Debug, PartialEq)]
-pub struct GraspResult {
-    /// Input order.
-    pub index: usize,
-    /// Name.
-    pub id: String,
-    /// The first failed check, `None` when feasible.
-    pub reason: Option<Reason>,
-    /// `[J_C, J_T, J_S, J_M]` (`None` when infeasible).
-    pub costs: Option<[Real; 4]>,
-    /// Smallest arm-obstacle distance over the trajectory (`None` without obstacles or
-    /// when the collision stage was not reached).
-    pub min_clearance: Option<Real>,
-    /// Where that was.
-    pub closest: Option<Closest>,
-    /// The joint trajectory (rows = samples), when asked for and IK succeeded.
-    pub trajectory: Option<Vec<Vec<Real>>>,
-}
-
-impl GraspResult {
-    /// True when every check passed.
-    pub fn feasible(&self) -> bool {
-        self.reason.is_none()
-    }
-}
-
-/// Wall time spent per stage, summed over grasps (and threads).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Timings {
-    /// Trajectory IK.
-    pub ik: Duration,
-    /// Finite differences, RNEA, effective mass, manipulability.
-    pub dynamics: Duration,
-    /// Collision field and overlap checks.
-    pub collision: Duration,
-    /// The ranking itself.
-    pub ranking: Duration,
-}
-
-/// The result of ranking a scene.
-#[derive(Clone, Debug)]
-pub struct RankReport {
-    /// Per grasp, input order.
-    pub grasps: Vec<GraspResult>,
-    /// z-scores, scores, ranks, best, winners, Pareto front.
-    pub ranking: Ranking,
-    /// Weights in force.
-    pub weights: [Real; 4],
-    /// The resampled object trajectory.
-    pub object: ObjectTrajectory,
-    /// Active joint names.
-    pub joint_names: Vec<String>,
-    /// Stage times (not part of the deterministic output).
-    pub timings: Timings,
 }
 
 /// Everything shared by the grasps of one scene.
 struct Prepared<'s> {
     scene: &'s Scene,
+    model: Model,
     object: ObjectTrajectory,
     pd: Vec<Vec3>,
     world: CollisionWorld,
@@ -127,12 +62,12 @@ struct Worker {
 
 impl Worker {
     fn new(p: &Prepared) -> Self {
-        let model = &p.scene.model;
+        let model = &p.model;
         let n = p.object.len();
         let nq = model.nq();
         Self {
             data: Data::new(model),
-            ik: IkSolver::new(model, &p.scene.spec.params.ik),
+            ik: IkSolver::new(model, &p.scene.params.ik),
             coll: p.world.scratch(),
             targets: Vec::with_capacity(n),
             q: vec![vec![0.0; nq]; n],
@@ -147,7 +82,7 @@ impl Worker {
     }
 }
 
-/// Rank every grasp of `scene` (SPEC.md sections 3-6) on the current rayon pool.
+/// Rank every grasp of `scene` (`docs/method.md`) on the current rayon pool.
 ///
 /// # Errors
 /// Bad weights in `options`, or a collision world that cannot be built (a mesh that
@@ -166,10 +101,10 @@ pub fn rank_with_progress(
     progress: &(dyn Fn(usize) + Sync),
 ) -> crate::Result<RankReport> {
     let weights = options.weights.unwrap_or(scene.weights);
-    validate_weights(&weights)?;
+    weights.validate("weights")?;
     let p = prepare(scene)?;
     let done = AtomicUsize::new(0);
-    let results: Vec<(GraspResult, Timings)> = scene
+    let results: Vec<(Evaluation, Timings)> = scene
         .grasps
         .par_iter()
         .enumerate()
@@ -184,60 +119,96 @@ pub fn rank_with_progress(
         )
         .collect();
     let mut timings = Timings::default();
-    let mut grasps = Vec::with_capacity(results.len());
+    let mut evaluations = Vec::with_capacity(results.len());
     for (r, t) in results {
         timings.ik += t.ik;
         timings.dynamics += t.dynamics;
         timings.collision += t.collision;
-        grasps.push(r);
+        evaluations.push(r);
     }
     let t0 = Instant::now();
-    let costs: Vec<Option<[Real; 4]>> = grasps.iter().map(|g| g.costs).collect();
+    let costs: Vec<Option<Costs>> = evaluations.iter().map(|e| e.costs).collect();
     let ranking = rank_costs(&costs, &weights);
     timings.ranking = t0.elapsed();
+    let object = &p.object;
+    let grasps = evaluations
+        .into_iter()
+        .enumerate()
+        .map(|(i, e)| GraspReport {
+            index: i,
+            id: scene.grasps[i].id.clone(),
+            feasible: e.reason.is_none(),
+            reason: e.reason,
+            costs: e.costs,
+            zscores: ranking.zscores[i],
+            score: ranking.scores[i],
+            rank: ranking.ranks[i],
+            pareto: ranking.pareto[i],
+            min_clearance: e.min_clearance,
+            closest: e.closest,
+            trajectory: options.trajectories.then(|| {
+                e.trajectory.map(|q| JointTrajectory {
+                    t: object.t.clone(),
+                    q,
+                })
+            }),
+        })
+        .collect();
     Ok(RankReport {
-        grasps,
-        ranking,
+        schema_version: SCHEMA_VERSION,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        scene_sha256: scene.sha256.clone(),
+        best: ranking.best,
+        winners: ranking.winners,
         weights,
-        joint_names: scene.model.joint_names(),
-        object: p.object,
+        dt: object.dt,
+        joint_names: p.model.joint_names(),
+        object_trajectory: SampledPoses {
+            t: object.t.clone(),
+            position: object
+                .poses
+                .iter()
+                .map(|x| [x.trans.x, x.trans.y, x.trans.z])
+                .collect(),
+            quaternion: object
+                .poses
+                .iter()
+                .map(|x| {
+                    let q = x.quaternion();
+                    [q.i, q.j, q.k, q.w]
+                })
+                .collect(),
+        },
+        settings: scene.params.clone(),
+        grasps,
         timings,
     })
 }
 
+/// What the evaluation of one grasp gives, before the ranking.
+struct Evaluation {
+    reason: Option<Reason>,
+    costs: Option<Costs>,
+    min_clearance: Option<Real>,
+    closest: Option<Closest>,
+    trajectory: Option<Vec<Vec<Real>>>,
+}
+
 fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
-    let spec = &scene.spec;
-    let object = resample(
-        &scene.keyframes,
-        spec.trajectory.dt,
-        spec.trajectory.profile,
-    )?;
+    let object = scene.trajectory.resample();
     let pd = object.com_velocities();
-    let params = &spec.params;
-    let options = CollisionOptions {
-        body_points: spec.robot.body_points.clone(),
-        allowed_contacts: params
-            .allowed_contacts
-            .iter()
-            .map(|a| (a.link.clone(), a.obstacle.clone()))
-            .collect(),
-        allowed_self_contacts: params
-            .allowed_self_contacts
-            .iter()
-            .map(|[a, b]| (a.clone(), b.clone()))
-            .collect(),
-    };
-    let model = &scene.model;
-    let world = CollisionWorld::new(model, &scene.obstacles, &options)?;
-    let mut data = Data::new(model);
-    forward_kinematics(model, &mut data, &scene.seed)?;
-    let filter = world.self_collision_filter(model, &data);
-    let object_shape = match (&spec.object.shape, params.checks.object_collision) {
+    let model = scene.placed_model();
+    let world = CollisionWorld::new(&model, &scene.obstacles, &scene.collision)?;
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &scene.seed)?;
+    let filter = world.self_collision_filter(&model, &data);
+    let object_shape = match (&scene.object.shape, scene.params.checks.object_collision) {
         (Some(s), true) => Some(ObjectShape::new(s)?),
         _ => None,
     };
     Ok(Prepared {
         scene,
+        model,
         object,
         pd,
         world,
@@ -246,12 +217,8 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
     })
 }
 
-fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> GraspResult {
-    let scene = p.scene;
-    let grasp = &scene.grasps[g];
-    let mut out = GraspResult {
-        index: g,
-        id: grasp.id.clone(),
+fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Evaluation {
+    let mut out = Evaluation {
         reason: None,
         costs: None,
         min_clearance: None,
@@ -260,12 +227,13 @@ fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Gr
     };
     match evaluate_inner(p, w, g, &mut out) {
         Ok(costs) => {
-            if costs.iter().all(|c| c.is_finite()) {
+            if costs.iter().all(|(_, c)| c.is_finite()) {
                 out.costs = Some(costs);
             } else {
-                let bad: Vec<&str> = (0..4)
-                    .filter(|&i| !costs[i].is_finite())
-                    .map(|i| super::objectives::OBJECTIVES[i])
+                let bad: Vec<&str> = costs
+                    .iter()
+                    .filter(|(_, c)| !c.is_finite())
+                    .map(|(o, _)| o.name())
                     .collect();
                 out.reason = Some(Reason::new(
                     ReasonCode::NonFinite,
@@ -295,11 +263,11 @@ fn evaluate_inner(
     p: &Prepared,
     w: &mut Worker,
     g: usize,
-    out: &mut GraspResult,
-) -> Result<[Real; 4], Reason> {
+    out: &mut Evaluation,
+) -> Result<Costs, Reason> {
     let scene = p.scene;
-    let model = &scene.model;
-    let params = &scene.spec.params;
+    let model = &p.model;
+    let params = &scene.params;
     let grasp = &scene.grasps[g];
     let n = p.object.len();
     let dt = p.object.dt;
@@ -360,8 +328,14 @@ fn evaluate_inner(
     }
     // T_LC = T_LG · T_CG⁻¹: the object rides on the TCP link.
     let t_lc = scene.tcp.offset.mul(&grasp.t_cg.inverse());
-    let payload = Payload::new(model, scene.tcp.frame, scene.mass, &t_lc, &scene.inertia)
-        .map_err(|e| Reason::new(ReasonCode::NonFinite, format!("payload: {e}"), None))?;
+    let payload = Payload::new(
+        model,
+        scene.tcp.frame,
+        scene.object.mass,
+        &t_lc,
+        &scene.object.inertia,
+    )
+    .map_err(|e| Reason::new(ReasonCode::NonFinite, format!("payload: {e}"), None))?;
     for k in 0..n {
         let tau = rnea(
             model,
@@ -519,5 +493,10 @@ fn evaluate_inner(
     }
     let j_s = safety_cost(&w.m);
     w.time.dynamics += t0.elapsed();
-    Ok([j_c, j_t, j_s, j_m])
+    Ok(Costs {
+        collision: j_c,
+        torque: j_t,
+        safety: j_s,
+        manipulability: j_m,
+    })
 }

@@ -1,12 +1,13 @@
-//! Ranking over the feasible grasps (SPEC.md section 6, eqs. 8-11): z-scores, weighted
-//! score, ordinal rank, single-objective winners and the Pareto front.
+//! Ranking over the feasible grasps (`docs/method.md#ranking`, eqs. 8-11): z-scores,
+//! weighted score, ordinal rank, single-objective winners and the Pareto front.
+use super::objective::{Costs, Objective, PerObjective, Weights};
 use crate::math::Real;
 
 /// The ranking of a set of grasps (index-aligned with the input).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ranking {
     /// Per-grasp z-scores (`None` for infeasible grasps).
-    pub zscores: Vec<Option<[Real; 4]>>,
+    pub zscores: Vec<Option<PerObjective<Real>>>,
     /// Per-grasp score `Σ_i w_i z_ig`.
     pub scores: Vec<Option<Real>>,
     /// Ordinal rank, 1 = best.
@@ -14,7 +15,7 @@ pub struct Ranking {
     /// The best grasp (smallest score, ties to the lower index).
     pub best: Option<usize>,
     /// The winner of each single objective (smallest raw cost, ties to the lower index).
-    pub winners: [Option<usize>; 4],
+    pub winners: PerObjective<Option<usize>>,
     /// Pareto-front membership over the raw costs.
     pub pareto: Vec<bool>,
     /// Feasible grasps, best first.
@@ -27,20 +28,21 @@ pub struct Ranking {
 /// `σ_i ≤ 1e-12 · max(1, |μ_i|)`.
 ///
 /// ```
-/// use pgsel_core::grasp::ranking::rank_costs;
-/// let r = rank_costs(&[Some([1.0, 0.0, 0.0, 0.0]), None, Some([3.0, 0.0, 0.0, 0.0])], &[1.0; 4]);
-/// assert_eq!(r.zscores[0].unwrap()[0], -1.0);
+/// use pgsel_core::grasp::{rank_costs, Costs, Weights};
+/// let c = |x| Some(Costs { collision: x, ..Costs::default() });
+/// let r = rank_costs(&[c(1.0), None, c(3.0)], &Weights::splat(1.0));
+/// assert_eq!(r.zscores[0].unwrap().collision, -1.0);
 /// assert_eq!(r.best, Some(0));
 /// assert_eq!(r.ranks, vec![Some(1), None, Some(2)]);
 /// ```
-pub fn rank_costs(costs: &[Option<[Real; 4]>], weights: &[Real; 4]) -> Ranking {
+pub fn rank_costs(costs: &[Option<Costs>], weights: &Weights) -> Ranking {
     let n = costs.len();
     let feasible: Vec<usize> = (0..n).filter(|&g| costs[g].is_some()).collect();
     let m = feasible.len() as Real;
-    let mut mu = [0.0; 4];
-    let mut sigma = [0.0; 4];
+    let mut mu = PerObjective::splat(0.0);
+    let mut sigma = PerObjective::splat(0.0);
     if !feasible.is_empty() {
-        for i in 0..4 {
+        for i in Objective::ALL {
             let s: Real = feasible
                 .iter()
                 .filter_map(|&g| costs[g])
@@ -55,25 +57,23 @@ pub fn rank_costs(costs: &[Option<[Real; 4]>], weights: &[Real; 4]) -> Ranking {
             sigma[i] = (v / m).sqrt();
         }
     }
-    let zscores: Vec<Option<[Real; 4]>> = costs
+    let zscores: Vec<Option<PerObjective<Real>>> = costs
         .iter()
         .map(|c| {
             c.map(|c| {
-                let mut z = [0.0; 4];
-                for i in 0..4 {
-                    z[i] = if sigma[i] <= 1e-12 * mu[i].abs().max(1.0) {
+                PerObjective::from_fn(|i| {
+                    if sigma[i] <= 1e-12 * mu[i].abs().max(1.0) {
                         0.0
                     } else {
                         (c[i] - mu[i]) / sigma[i]
-                    };
-                }
-                z
+                    }
+                })
             })
         })
         .collect();
     let scores: Vec<Option<Real>> = zscores
         .iter()
-        .map(|z| z.map(|z| (0..4).map(|i| weights[i] * z[i]).sum()))
+        .map(|z| z.map(|z| Objective::ALL.iter().map(|&i| weights[i] * z[i]).sum()))
         .collect();
     let mut order = feasible.clone();
     // Stable sort: equal scores keep the lower index first.
@@ -88,8 +88,9 @@ pub fn rank_costs(costs: &[Option<[Real; 4]>], weights: &[Real; 4]) -> Ranking {
     for (r, &g) in order.iter().enumerate() {
         ranks[g] = Some(r + 1);
     }
-    let mut winners = [None; 4];
-    for (i, w) in winners.iter_mut().enumerate() {
+    let mut winners = PerObjective::splat(None);
+    for i in Objective::ALL {
+        let w = &mut winners[i];
         for &g in &feasible {
             let c = costs[g].map_or(Real::INFINITY, |c| c[i]);
             match *w {
@@ -119,6 +120,6 @@ pub fn rank_costs(costs: &[Option<[Real; 4]>], weights: &[Real; 4]) -> Ranking {
 }
 
 /// `a` dominates `b`: no worse in every objective and better in one.
-pub fn dominates(a: &[Real; 4], b: &[Real; 4]) -> bool {
-    a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+pub fn dominates(a: &Costs, b: &Costs) -> bool {
+    Objective::ALL.iter().all(|&i| a[i] <= b[i]) && Objective::ALL.iter().any(|&i| a[i] < b[i])
 }

@@ -1,11 +1,112 @@
-//! From keyframes to the sampled object and hand trajectories (SPEC.md section 3): uniform
-//! resampling with the `linear` or `min_jerk` time law, eq. (1) `T_WG = T_WC · T_CG`, and
-//! the finite differences used for joint velocities and accelerations.
-use super::scene::{Keyframe, Profile};
+//! The object's trajectory (`docs/method.md#trajectory-resampling`): keyframes, the validated
+//! [`Trajectory`], uniform resampling with the `linear` or `min_jerk` time law, eq. (1)
+//! `T_WG = T_WC · T_CG`, and the finite differences used for joint velocities and
+//! accelerations.
+use serde::{Deserialize, Serialize};
+
 use crate::math::{Real, UnitQuat, Vec3};
 use crate::spatial::Se3;
 
-/// `N = floor((t_last - t_0)/dt + 0.5) + 1` (SPEC.md section 3).
+/// Time law inside each keyframe segment.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Profile {
+    /// Linear in the segment's normalised time.
+    #[default]
+    Linear,
+    /// `10s³ - 15s⁴ + 6s⁵`: at rest at every keyframe.
+    MinJerk,
+}
+
+/// A keyframe `T_WC(t)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Keyframe {
+    /// Time (s).
+    pub t: Real,
+    /// `T_WC(t)`.
+    pub pose: Se3,
+}
+
+/// A validated object trajectory: at least two keyframes with strictly increasing finite
+/// times, a step `dt > 0` that gives at least 3 samples, and a time law. A [`crate::grasp::Scene`]
+/// carries one; [`Trajectory::resample`] cannot fail.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    keyframes: Vec<Keyframe>,
+    dt: Real,
+    profile: Profile,
+}
+
+impl Trajectory {
+    /// Validate keyframes, the resampling step and the time law.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidArgument`] when fewer than 2 keyframes, times not finite or
+    /// not strictly increasing, a non-positive `dt` or fewer than 3 samples.
+    pub fn new(keyframes: Vec<Keyframe>, dt: Real, profile: Profile) -> crate::Result<Self> {
+        let bad = |m: String| crate::Error::InvalidArgument {
+            what: "trajectory".into(),
+            message: m,
+        };
+        if keyframes.len() < 2 {
+            return Err(bad("needs at least 2 keyframes".into()));
+        }
+        if keyframes.iter().any(|k| !k.t.is_finite())
+            || keyframes
+                .windows(2)
+                .any(|w| w[1].t.partial_cmp(&w[0].t) != Some(std::cmp::Ordering::Greater))
+        {
+            return Err(bad(
+                "keyframe times must be finite and strictly increasing".into()
+            ));
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(bad(format!("dt must be finite and > 0, got {dt}")));
+        }
+        let n = sample_count(keyframes[0].t, keyframes[keyframes.len() - 1].t, dt);
+        if n < 3 {
+            return Err(bad(format!("{n} samples; at least 3 are needed")));
+        }
+        Ok(Self {
+            keyframes,
+            dt,
+            profile,
+        })
+    }
+
+    /// The keyframes.
+    pub fn keyframes(&self) -> &[Keyframe] {
+        &self.keyframes
+    }
+
+    /// The resampling step asked for (the effective one is [`ObjectTrajectory::dt`]).
+    pub fn dt(&self) -> Real {
+        self.dt
+    }
+
+    /// The time law.
+    pub fn profile(&self) -> Profile {
+        self.profile
+    }
+
+    /// The number of samples `N` of the uniform grid.
+    pub fn sample_count(&self) -> usize {
+        sample_count(
+            self.keyframes[0].t,
+            self.keyframes[self.keyframes.len() - 1].t,
+            self.dt,
+        )
+    }
+
+    /// Resample on the uniform grid (`docs/method.md#trajectory-resampling`).
+    pub fn resample(&self) -> ObjectTrajectory {
+        resample_valid(&self.keyframes, self.dt, self.profile)
+    }
+}
+
+/// `N = floor((t_last - t_0)/dt + 0.5) + 1` (`docs/method.md#trajectory-resampling`).
 ///
 /// ```
 /// assert_eq!(pgsel_core::grasp::trajectory::sample_count(0.0, 2.0, 0.02), 101);
@@ -67,38 +168,23 @@ pub fn slerp(a: &UnitQuat, b: &UnitQuat, s: Real) -> UnitQuat {
     UnitQuat::new_normalize(nalgebra::Quaternion::from(v))
 }
 
-/// Resample keyframes on the uniform grid (SPEC.md section 3).
+/// Resample keyframes on the uniform grid: [`Trajectory::new`] then
+/// [`Trajectory::resample`].
 ///
 /// # Errors
-/// [`crate::Error::InvalidArgument`] when fewer than 2 keyframes, times not strictly
-/// increasing, a non-positive `dt` or fewer than 3 samples.
+/// As [`Trajectory::new`].
 pub fn resample(
     keyframes: &[Keyframe],
     dt: Real,
     profile: Profile,
 ) -> crate::Result<ObjectTrajectory> {
-    let bad = |m: String| crate::Error::InvalidArgument {
-        what: "trajectory".into(),
-        message: m,
-    };
-    if keyframes.len() < 2 {
-        return Err(bad("needs at least 2 keyframes".into()));
-    }
-    if keyframes
-        .windows(2)
-        .any(|w| w[1].t.partial_cmp(&w[0].t) != Some(std::cmp::Ordering::Greater))
-    {
-        return Err(bad("keyframe times must be strictly increasing".into()));
-    }
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(bad(format!("dt must be finite and > 0, got {dt}")));
-    }
+    Ok(Trajectory::new(keyframes.to_vec(), dt, profile)?.resample())
+}
+
+fn resample_valid(keyframes: &[Keyframe], dt: Real, profile: Profile) -> ObjectTrajectory {
     let t0 = keyframes[0].t;
     let t1 = keyframes[keyframes.len() - 1].t;
     let n = sample_count(t0, t1, dt);
-    if n < 3 {
-        return Err(bad(format!("{n} samples; at least 3 are needed")));
-    }
     let dte = (t1 - t0) / (n - 1) as Real;
     let quats: Vec<UnitQuat> = keyframes.iter().map(|k| k.pose.quaternion()).collect();
     let mut t = Vec::with_capacity(n);
@@ -120,7 +206,7 @@ pub fn resample(
         t.push(tk);
         poses.push(Se3::from_quaternion(p, &r));
     }
-    Ok(ObjectTrajectory { t, poses, dt: dte })
+    ObjectTrajectory { t, poses, dt: dte }
 }
 
 /// Eq. (1): `T_WG(t_k) = T_WC(t_k) · T_CG`, into `out` (resized to the trajectory).
@@ -140,7 +226,8 @@ pub trait FdValue:
 impl FdValue for Real {}
 impl FdValue for Vec3 {}
 
-/// `x'_k = (x_{k+1} - x_{k-1}) / (2 dt)`, one-sided at both ends (SPEC.md section 3).
+/// `x'_k = (x_{k+1} - x_{k-1}) / (2 dt)`, one-sided at both ends
+/// (`docs/method.md#finite-differences`).
 pub fn central_first_difference<T: FdValue>(x: &[T], dt: Real, out: &mut [T]) {
     let n = x.len();
     if n < 2 {

@@ -14,9 +14,6 @@ use crate::io::PackageResolver;
 use crate::math::{Real, Vec3};
 use crate::spatial::{Inertia, OriginInertia, Se3};
 
-/// The public name of a loaded robot: a [`Model`].
-pub type Robot = Model;
-
 /// Kind of an active joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {

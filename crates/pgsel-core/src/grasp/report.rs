@@ -1,0 +1,197 @@
+//! The typed result of a ranking, [`RankReport`]: the document `pgsel rank --format json`
+//! writes (serde, field by field in `docs/output.md`), what the Python `RankResult`
+//! wraps, and what the table and CSV are made from.
+use std::time::Duration;
+
+use serde::{Deserialize, Deserializer, Serialize};
+
+use super::feasibility::Reason;
+use super::objective::{Costs, PerObjective, Weights};
+use super::scene::ParamsSpec;
+use crate::math::Real;
+
+/// The version of the output document's layout, written as `schema_version`. It changes
+/// only when a field is removed, renamed or changes its meaning.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Where the arm came closest to an obstacle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Closest {
+    /// Sample index.
+    pub sample: usize,
+    /// Link name.
+    pub link: String,
+    /// Obstacle id.
+    pub obstacle: String,
+}
+
+/// A joint trajectory on the sample grid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct JointTrajectory {
+    /// Sample times (s).
+    pub t: Vec<Real>,
+    /// Joint values, one row per sample, one column per active joint (rad or m).
+    pub q: Vec<Vec<Real>>,
+}
+
+/// The resampled object trajectory `T_WC(t_k)`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct SampledPoses {
+    /// Sample times (s).
+    pub t: Vec<Real>,
+    /// CoM positions in `W` (m).
+    pub position: Vec<[Real; 3]>,
+    /// Orientations `[x, y, z, w]`.
+    pub quaternion: Vec<[Real; 4]>,
+}
+
+impl SampledPoses {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// True when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+}
+
+/// The evaluation of one grasp.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct GraspReport {
+    /// Input order.
+    pub index: usize,
+    /// Name.
+    pub id: String,
+    /// True when every check passed.
+    pub feasible: bool,
+    /// The first failed check, `null` when feasible.
+    pub reason: Option<Reason>,
+    /// Raw costs (`null` when infeasible).
+    pub costs: Option<Costs>,
+    /// z-scores over the feasible grasps (`null` when infeasible).
+    pub zscores: Option<PerObjective<Real>>,
+    /// Weighted score `Σ_i w_i z_i`, lower is better (`null` when infeasible).
+    pub score: Option<Real>,
+    /// Ordinal rank, 1 = best (`null` when infeasible).
+    pub rank: Option<usize>,
+    /// On the Pareto front of the raw costs.
+    pub pareto: bool,
+    /// Smallest arm-obstacle distance over the trajectory (m); `null` without obstacles
+    /// or when the collision stage was not reached.
+    pub min_clearance: Option<Real>,
+    /// Where that was.
+    pub closest: Option<Closest>,
+    /// The joint trajectory: absent unless asked for (`--trajectories`), `null` when IK
+    /// did not give one.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "present"
+    )]
+    #[schemars(with = "Option<JointTrajectory>")]
+    pub trajectory: Option<Option<JointTrajectory>>,
+}
+
+/// A field that is present deserialises to `Some`, even when it is `null`.
+fn present<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
+/// Wall time spent per stage, summed over grasps (and threads).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Trajectory IK.
+    pub ik: Duration,
+    /// Finite differences, RNEA, effective mass, manipulability.
+    pub dynamics: Duration,
+    /// Collision field and overlap checks.
+    pub collision: Duration,
+    /// The ranking itself.
+    pub ranking: Duration,
+}
+
+/// The result of ranking a scene, as `pgsel rank --format json` writes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[schemars(title = "pgsel ranking")]
+pub struct RankReport {
+    /// The layout version of this document ([`SCHEMA_VERSION`]).
+    pub schema_version: u32,
+    /// The pgsel version that wrote it.
+    pub version: String,
+    /// SHA-256 of the scene text, hex.
+    pub scene_sha256: String,
+    /// Index of the best grasp, `null` when none is feasible.
+    pub best: Option<usize>,
+    /// The winner of each single objective (smallest raw cost, ties to the lower index).
+    pub winners: PerObjective<Option<usize>>,
+    /// Weights in force.
+    pub weights: Weights,
+    /// The effective sample period `dt'` (s).
+    pub dt: Real,
+    /// Active joint names (the columns of every `trajectory.q`).
+    pub joint_names: Vec<String>,
+    /// The resampled object trajectory `T_WC(t_k)`.
+    pub object_trajectory: SampledPoses,
+    /// The parameters in force (IK and checks).
+    pub settings: ParamsSpec,
+    /// Per grasp, input order.
+    pub grasps: Vec<GraspReport>,
+    /// Stage times (not part of the document).
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub timings: Timings,
+}
+
+impl RankReport {
+    /// The feasible grasps best first, then the infeasible ones in input order.
+    pub fn order(&self) -> Vec<usize> {
+        let mut order: Vec<usize> = self
+            .grasps
+            .iter()
+            .filter(|g| g.rank.is_some())
+            .map(|g| g.index)
+            .collect();
+        order.sort_by_key(|&i| self.grasps[i].rank);
+        order.extend(self.grasps.iter().filter(|g| !g.feasible).map(|g| g.index));
+        order
+    }
+
+    /// Number of feasible grasps.
+    pub fn feasible_count(&self) -> usize {
+        self.grasps.iter().filter(|g| g.feasible).count()
+    }
+
+    /// Number of samples of the trajectory.
+    pub fn samples(&self) -> usize {
+        self.object_trajectory.len()
+    }
+
+    /// The document as JSON; without `trajectories`, the grasps' `trajectory` fields are
+    /// left out (as `pgsel rank` without `--trajectories`).
+    pub fn to_json(&self, trajectories: bool) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
+        if !trajectories {
+            if let Some(gs) = v.get_mut("grasps").and_then(|g| g.as_array_mut()) {
+                for g in gs.iter_mut().filter_map(|g| g.as_object_mut()) {
+                    g.remove("trajectory");
+                }
+            }
+        }
+        v
+    }
+
+    /// The document as pretty-printed JSON text with a final newline.
+    pub fn to_json_string(&self, trajectories: bool) -> String {
+        let mut s = serde_json::to_string_pretty(&self.to_json(trajectories)).unwrap_or_default();
+        s.push('\n');
+        s
+    }
+}
+
+/// The JSON Schema of the output document (`pgsel schema --output`).
+pub fn output_schema() -> serde_json::Value {
+    let schema = schemars::schema_for!(RankReport);
+    serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
+}

@@ -1,0 +1,425 @@
+//! The scene file format: the serde types a scene file is read into, exactly as written
+//! (defaults filled in, nothing validated), and their JSON Schema. Field by field in
+//! `docs/scene-format.md`.
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::collision::ShapeSpec;
+use crate::grasp::objective::Weights;
+use crate::grasp::trajectory::Profile;
+use crate::ik::IkSettings;
+use crate::math::{Mat3, Real};
+
+/// A scene file exactly as written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+#[schemars(title = "pgsel scene")]
+pub struct SceneFile {
+    /// The robot.
+    pub robot: RobotSpec,
+    /// Gravity in the world frame (m/s²).
+    #[serde(default = "default_gravity")]
+    pub gravity: [Real; 3],
+    /// The held object.
+    pub object: ObjectSpec,
+    /// The object's trajectory `T_WC(t)`.
+    pub trajectory: TrajectorySpec,
+    /// Candidate grasps `T_CG`.
+    #[serde(default)]
+    pub grasps: Vec<GraspSpec>,
+    /// Obstacles in the world.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleEntry>,
+    /// Objective weights.
+    #[serde(default)]
+    pub weights: WeightsSpec,
+    /// Parameters.
+    #[serde(default)]
+    pub params: ParamsSpec,
+}
+
+fn default_gravity() -> [Real; 3] {
+    crate::io::urdf::DEFAULT_GRAVITY
+}
+
+/// A pose `{position, quaternion}` (quaternion `[x, y, z, w]`, identity by default).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSpec {
+    /// Translation (m).
+    #[serde(default)]
+    pub position: [Real; 3],
+    /// Rotation as `[x, y, z, w]`; normalised on load.
+    #[serde(default = "identity_quaternion")]
+    pub quaternion: [Real; 4],
+}
+
+impl Default for PoseSpec {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            quaternion: identity_quaternion(),
+        }
+    }
+}
+
+fn identity_quaternion() -> [Real; 4] {
+    [0.0, 0.0, 0.0, 1.0]
+}
+
+/// The `robot` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// `builtin:panda`, or a URDF path relative to the scene file.
+    pub urdf: String,
+    /// The TCP link (`panda_hand_tcp` by default for `builtin:panda`; the only leaf link
+    /// otherwise).
+    #[serde(default)]
+    pub tcp: Option<String>,
+    /// `T_LG`: the tool centre point in the TCP link.
+    #[serde(default)]
+    pub tcp_offset: PoseSpec,
+    /// `T_WB`: the URDF root in the world.
+    #[serde(default)]
+    pub base: PoseSpec,
+    /// IK seed for the first sample (one value per active joint).
+    #[serde(default)]
+    pub seed: Option<Vec<Real>>,
+    /// Values of joints off the chain.
+    #[serde(default)]
+    pub locked: BTreeMap<String, Real>,
+    /// `package://NAME` look-up, directories relative to the scene file.
+    #[serde(default)]
+    pub package_dirs: BTreeMap<String, String>,
+    /// The paper's body points: spheres `[x, y, z, r]` in a link frame.
+    #[serde(default)]
+    pub body_points: BTreeMap<String, Vec<[Real; 4]>>,
+}
+
+/// Rotational inertia about the CoM in the object frame `C` (kg m²).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InertiaSpec {
+    /// `I_xx`.
+    pub ixx: Real,
+    /// `I_yy`.
+    pub iyy: Real,
+    /// `I_zz`.
+    pub izz: Real,
+    /// `I_xy`.
+    #[serde(default)]
+    pub ixy: Real,
+    /// `I_xz`.
+    #[serde(default)]
+    pub ixz: Real,
+    /// `I_yz`.
+    #[serde(default)]
+    pub iyz: Real,
+}
+
+impl InertiaSpec {
+    /// The 3×3 symmetric matrix.
+    pub fn matrix(&self) -> Mat3 {
+        Mat3::new(
+            self.ixx, self.ixy, self.ixz, self.ixy, self.iyy, self.iyz, self.ixz, self.iyz,
+            self.izz,
+        )
+    }
+}
+
+/// The held object (frame `C` at its centre of mass).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Mass (kg).
+    pub mass: Real,
+    /// Inertia about the CoM, in `C`.
+    pub inertia: InertiaSpec,
+    /// Optional shape in `C`, for the `object_collision` check.
+    #[serde(default)]
+    pub shape: Option<ShapeSpec>,
+}
+
+/// One keyframe `T_WC(t)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct KeyframeSpec {
+    /// Time (s).
+    pub t: Real,
+    /// CoM position in `W`.
+    #[serde(default)]
+    pub position: [Real; 3],
+    /// Orientation `[x, y, z, w]` (identity when omitted).
+    #[serde(default = "identity_quaternion")]
+    pub quaternion: [Real; 4],
+}
+
+/// The object trajectory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// Resampling step (s).
+    pub dt: Real,
+    /// Time law.
+    #[serde(default)]
+    pub profile: Profile,
+    /// At least two keyframes with strictly increasing times.
+    pub keyframes: Vec<KeyframeSpec>,
+}
+
+/// A candidate grasp `T_CG`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSpec {
+    /// Name (default `g<index>`).
+    #[serde(default)]
+    pub id: Option<String>,
+    /// TCP position in `C`.
+    #[serde(default)]
+    pub position: [Real; 3],
+    /// TCP orientation in `C`, `[x, y, z, w]`.
+    #[serde(default = "identity_quaternion")]
+    pub quaternion: [Real; 4],
+}
+
+/// A box (full edge lengths).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// Edge lengths.
+    pub size: [Real; 3],
+}
+/// A sphere.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    /// Radius.
+    pub radius: Real,
+}
+/// A cylinder along local z.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSpec {
+    /// Radius.
+    pub radius: Real,
+    /// Length.
+    pub height: Real,
+}
+/// A capsule along local z.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CapsuleSpec {
+    /// Radius.
+    pub radius: Real,
+    /// Length of the straight part.
+    pub length: Real,
+}
+/// The convex hull of points.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ConvexSpec {
+    /// Points in the obstacle frame.
+    pub points: Vec<[Real; 3]>,
+}
+/// The bounded polytope `{x : A x <= b}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct HalfspacesSpec {
+    /// Rows of `A`.
+    #[serde(rename = "A")]
+    pub a: Vec<[Real; 3]>,
+    /// `b`.
+    pub b: Vec<Real>,
+}
+
+/// An obstacle: an id, exactly one shape key, a pose in `W`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleEntry {
+    /// Name (default `obstacle<index>`).
+    #[serde(default)]
+    pub id: Option<String>,
+    /// Placement in `W`.
+    #[serde(default)]
+    pub pose: PoseSpec,
+    /// Box shape.
+    #[serde(default, rename = "box", skip_serializing_if = "Option::is_none")]
+    pub box_: Option<BoxSpec>,
+    /// Sphere shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sphere: Option<SphereSpec>,
+    /// Cylinder shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cylinder: Option<CylinderSpec>,
+    /// Capsule shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capsule: Option<CapsuleSpec>,
+    /// Convex hull shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convex: Option<ConvexSpec>,
+    /// Half-space polytope shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub halfspaces: Option<HalfspacesSpec>,
+}
+
+impl ObstacleEntry {
+    pub(crate) fn shapes(&self) -> Vec<ShapeSpec> {
+        let mut v = Vec::new();
+        if let Some(s) = &self.box_ {
+            v.push(ShapeSpec::Box { size: s.size });
+        }
+        if let Some(s) = &self.sphere {
+            v.push(ShapeSpec::Sphere { radius: s.radius });
+        }
+        if let Some(s) = &self.cylinder {
+            v.push(ShapeSpec::Cylinder {
+                radius: s.radius,
+                height: s.height,
+            });
+        }
+        if let Some(s) = &self.capsule {
+            v.push(ShapeSpec::Capsule {
+                radius: s.radius,
+                length: s.length,
+            });
+        }
+        if let Some(s) = &self.convex {
+            v.push(ShapeSpec::Convex {
+                points: s.points.clone(),
+            });
+        }
+        if let Some(s) = &self.halfspaces {
+            v.push(ShapeSpec::Halfspaces {
+                a: s.a.clone(),
+                b: s.b.clone(),
+            });
+        }
+        v
+    }
+}
+
+/// Objective weights (each 1 by default).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct WeightsSpec {
+    /// `w_C`.
+    pub collision: Real,
+    /// `w_T`.
+    pub torque: Real,
+    /// `w_S`.
+    pub safety: Real,
+    /// `w_M`.
+    pub manipulability: Real,
+}
+
+impl Default for WeightsSpec {
+    fn default() -> Self {
+        Self {
+            collision: 1.0,
+            torque: 1.0,
+            safety: 1.0,
+            manipulability: 1.0,
+        }
+    }
+}
+
+impl From<WeightsSpec> for Weights {
+    fn from(w: WeightsSpec) -> Weights {
+        Weights {
+            collision: w.collision,
+            torque: w.torque,
+            safety: w.safety,
+            manipulability: w.manipulability,
+        }
+    }
+}
+
+/// Which Jacobian the manipulability objective uses.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum ManipulabilityJacobian {
+    /// The 3×n linear part.
+    #[default]
+    Linear,
+    /// The full 6×n Jacobian.
+    Full,
+}
+
+/// A `(link, obstacle)` pair left out of `J_C` and the penetration check.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AllowedContact {
+    /// Link name.
+    pub link: String,
+    /// Obstacle id.
+    pub obstacle: String,
+}
+
+/// Switches for the limit checks (`docs/method.md#feasibility`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct ChecksSpec {
+    /// `|qd| <= velocity limit`.
+    pub velocity_limit: bool,
+    /// `|τ| <= effort limit`.
+    pub effort_limit: bool,
+    /// Arm against held object.
+    pub object_collision: bool,
+    /// Arm against itself.
+    pub self_collision: bool,
+}
+
+impl Default for ChecksSpec {
+    fn default() -> Self {
+        Self {
+            velocity_limit: true,
+            effort_limit: true,
+            object_collision: true,
+            self_collision: true,
+        }
+    }
+}
+
+/// The `params` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct ParamsSpec {
+    /// `δ` of the collision cost (m).
+    pub delta: Real,
+    /// `linear` or `full`.
+    pub manipulability_jacobian: ManipulabilityJacobian,
+    /// Do not reject grasps whose arm touches an obstacle.
+    pub allow_collision: bool,
+    /// `(link, obstacle)` pairs left out.
+    pub allowed_contacts: Vec<AllowedContact>,
+    /// Link pairs allowed to touch.
+    pub allowed_self_contacts: Vec<[String; 2]>,
+    /// Limit check switches.
+    pub checks: ChecksSpec,
+    /// IK parameters.
+    pub ik: IkSettings,
+}
+
+impl Default for ParamsSpec {
+    fn default() -> Self {
+        Self {
+            delta: 0.01,
+            manipulability_jacobian: ManipulabilityJacobian::Linear,
+            allow_collision: false,
+            allowed_contacts: Vec::new(),
+            allowed_self_contacts: Vec::new(),
+            checks: ChecksSpec::default(),
+            ik: IkSettings::default(),
+        }
+    }
+}
+
+/// The JSON Schema of scene files, generated from [`SceneFile`].
+pub fn scene_schema() -> serde_json::Value {
+    let schema = schemars::schema_for!(SceneFile);
+    serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
+}

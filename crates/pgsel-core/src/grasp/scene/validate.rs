@@ -1,0 +1,547 @@
+//! Validation of a parsed [`SceneFile`] into a [`Scene`]: one function per section, each
+//! pushing every problem it finds (with its field path) before the scene is given up, so
+//! a user sees them all at once.
+use std::collections::BTreeSet;
+use std::path::Path;
+use std::sync::Arc;
+
+use super::error::{SceneError, SceneIssue};
+use super::file::{ObjectSpec, ParamsSpec, RobotSpec, SceneFile, TrajectorySpec};
+use super::parse::PathIndex;
+use super::{Grasp, Object, Scene, SceneSource};
+use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
+use crate::grasp::objective::{WeightIssue, Weights};
+use crate::grasp::trajectory::{Keyframe, Trajectory};
+use crate::ik::Tcp;
+use crate::io::{ModelOptions, RobotSource};
+use crate::math::{Real, UnitQuat, Vec3};
+use crate::model::Model;
+use crate::spatial::Se3;
+
+/// The issues found so far, and the text's path index to place them.
+struct Collector {
+    issues: Vec<SceneIssue>,
+    index: Option<PathIndex>,
+}
+
+impl Collector {
+    fn push(&mut self, path: &str, message: impl Into<String>) {
+        let pos = self.index.as_ref().and_then(|ix| {
+            // The nearest enclosing path that the text has (defaults are not written).
+            let mut p = path.to_string();
+            loop {
+                if let Some(pos) = ix.find(&p) {
+                    return Some(pos);
+                }
+                let cut = p.rfind(['.', '['])?;
+                p.truncate(cut);
+            }
+        });
+        self.issues.push(SceneIssue {
+            path: path.to_string(),
+            message: message.into(),
+            line: pos.map(|p| p.line),
+            column: pos.map(|p| p.column),
+            span: pos.and_then(|p| p.span),
+        });
+    }
+
+    fn has_issue_under(&self, prefix: &str) -> bool {
+        self.issues.iter().any(|i| i.path.starts_with(prefix))
+    }
+}
+
+/// The robot section, validated.
+struct Robot {
+    model: Model,
+    base: Se3,
+    gravity: Vec3,
+    tcp: Tcp,
+    seed: Vec<Real>,
+}
+
+/// Validate `spec` (read from `source`) into a scene.
+pub(super) fn build_scene(
+    spec: SceneFile,
+    source: SceneSource,
+    sha256: String,
+) -> crate::Result<Scene> {
+    let mut c = Collector {
+        issues: Vec::new(),
+        index: if source.text.is_empty() {
+            None
+        } else {
+            PathIndex::build(&source.text)
+        },
+    };
+    let robot = robot(
+        &mut c,
+        &spec.robot,
+        &spec.gravity,
+        &spec.params,
+        &source.dir,
+    );
+    let object = object(&mut c, &spec.object);
+    let trajectory = trajectory(&mut c, &spec.trajectory);
+    let grasps = grasps(&mut c, &spec);
+    let obstacles = obstacles(&mut c, &spec);
+    let weights = weights(&mut c, "weights", &Weights::from(spec.weights));
+    params(&mut c, &spec.params);
+
+    let (Some(robot), Some(trajectory), true) = (robot, trajectory, c.issues.is_empty()) else {
+        let mut issues = c.issues;
+        issues.sort_by_key(|i| (i.line.unwrap_or(usize::MAX), i.column.unwrap_or(usize::MAX)));
+        return Err(SceneError {
+            file: source.file,
+            text: source.text,
+            issues,
+        }
+        .into());
+    };
+    let collision = CollisionOptions {
+        body_points: spec.robot.body_points.clone(),
+        allowed_contacts: spec
+            .params
+            .allowed_contacts
+            .iter()
+            .map(|a| (a.link.clone(), a.obstacle.clone()))
+            .collect(),
+        allowed_self_contacts: spec
+            .params
+            .allowed_self_contacts
+            .iter()
+            .map(|[a, b]| (a.clone(), b.clone()))
+            .collect(),
+    };
+    Ok(Scene {
+        model: Arc::new(robot.model),
+        base: robot.base,
+        gravity: robot.gravity,
+        tcp: robot.tcp,
+        seed: robot.seed,
+        object,
+        trajectory,
+        grasps,
+        obstacles,
+        weights,
+        params: spec.params.clone(),
+        collision,
+        sha256,
+        source,
+        spec,
+    })
+}
+
+fn quaternion(c: &mut Collector, path: &str, q: &[Real; 4]) -> UnitQuat {
+    let v = nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]);
+    if !q.iter().all(|x| x.is_finite()) {
+        c.push(path, "quaternion has a non-finite entry");
+        return UnitQuat::identity();
+    }
+    let n = v.norm();
+    if n < 1e-6 {
+        c.push(
+            path,
+            format!("quaternion norm {n:e} is below 1e-6 (it must be [x, y, z, w])"),
+        );
+        return UnitQuat::identity();
+    }
+    UnitQuat::from_quaternion(v)
+}
+
+fn vec3(c: &mut Collector, path: &str, p: &[Real; 3]) -> Vec3 {
+    if !p.iter().all(|x| x.is_finite()) {
+        c.push(path, "has a non-finite entry");
+        return Vec3::zeros();
+    }
+    Vec3::from(*p)
+}
+
+fn pose(c: &mut Collector, path: &str, p: &[Real; 3], q: &[Real; 4]) -> Se3 {
+    let t = vec3(c, &format!("{path}.position"), p);
+    let r = quaternion(c, &format!("{path}.quaternion"), q);
+    Se3::from_quaternion(t, &r)
+}
+
+fn positive(c: &mut Collector, path: &str, x: Real) {
+    if !(x.is_finite() && x > 0.0) {
+        c.push(path, format!("must be a finite number > 0, got {x}"));
+    }
+}
+
+/// `robot` (and `gravity`, and the link names that `params` refers to): the model as
+/// loaded (identity base, default gravity: the scene's are kept beside it), the TCP, the
+/// seed.
+fn robot(
+    c: &mut Collector,
+    r: &RobotSpec,
+    gravity: &[Real; 3],
+    params: &ParamsSpec,
+    dir: &Path,
+) -> Option<Robot> {
+    let base = pose(c, "robot.base", &r.base.position, &r.base.quaternion);
+    let tcp_offset = pose(
+        c,
+        "robot.tcp_offset",
+        &r.tcp_offset.position,
+        &r.tcp_offset.quaternion,
+    );
+    let gravity = vec3(c, "gravity", gravity);
+    for (k, v) in &r.locked {
+        if !v.is_finite() {
+            c.push(&format!("robot.locked.{k}"), "must be finite");
+        }
+    }
+    let source = match RobotSource::parse(&r.urdf, dir) {
+        Ok(s) => s,
+        Err(crate::Error::InvalidArgument { message, .. }) => {
+            c.push("robot.urdf", message);
+            return None;
+        }
+        Err(e) => {
+            c.push("robot.urdf", e.to_string());
+            return None;
+        }
+    };
+    let options = ModelOptions {
+        tcp: r.tcp.clone(),
+        locked: r.locked.clone(),
+        package_dirs: r
+            .package_dirs
+            .iter()
+            .map(|(k, v)| (k.clone(), dir.join(v)))
+            .collect(),
+        use_ros_package_path: true,
+        ..ModelOptions::default()
+    };
+    let model = match source.load(&options) {
+        Ok(m) => m,
+        Err(e) => {
+            let path = match &e {
+                crate::Error::UnknownFrame { .. } => "robot.tcp",
+                crate::Error::Urdf { element, .. } if element.starts_with("tcp") => "robot.tcp",
+                crate::Error::Urdf {
+                    element, message, ..
+                } if !r.locked.is_empty()
+                    && (element.contains("lock") || message.contains("lock")) =>
+                {
+                    "robot.locked"
+                }
+                _ => "robot.urdf",
+            };
+            c.push(path, e.to_string());
+            return None;
+        }
+    };
+    let seed = r
+        .seed
+        .clone()
+        .unwrap_or_else(|| source.default_seed(&model));
+    if seed.len() != model.nq() {
+        c.push(
+            "robot.seed",
+            format!(
+                "has {} values but the robot has {} active joints",
+                seed.len(),
+                model.nq()
+            ),
+        );
+    } else {
+        for (i, (q, j)) in seed.iter().zip(&model.joints).enumerate() {
+            if !q.is_finite() || *q < j.lower || *q > j.upper {
+                c.push(
+                    &format!("robot.seed[{i}]"),
+                    format!(
+                        "{q} is outside the limits [{}, {}] of joint '{}'",
+                        j.lower, j.upper, j.name
+                    ),
+                );
+            }
+        }
+    }
+    for link in r.body_points.keys() {
+        if model.frame_id(link).is_none() {
+            c.push(
+                &format!("robot.body_points.{link}"),
+                format!("the robot has no link '{link}'"),
+            );
+        }
+    }
+    for (link, pts) in &r.body_points {
+        for (i, p) in pts.iter().enumerate() {
+            if !p.iter().all(|x| x.is_finite()) || p[3] < 0.0 {
+                c.push(
+                    &format!("robot.body_points.{link}[{i}]"),
+                    "must be [x, y, z, radius] with finite values and radius >= 0",
+                );
+            }
+        }
+    }
+    for (i, a) in params.allowed_contacts.iter().enumerate() {
+        if model.frame_id(&a.link).is_none() {
+            c.push(
+                &format!("params.allowed_contacts[{i}].link"),
+                format!("the robot has no link '{}'", a.link),
+            );
+        }
+    }
+    for (i, a) in params.allowed_self_contacts.iter().enumerate() {
+        for (k, l) in a.iter().enumerate() {
+            if model.frame_id(l).is_none() {
+                c.push(
+                    &format!("params.allowed_self_contacts[{i}][{k}]"),
+                    format!("the robot has no link '{l}'"),
+                );
+            }
+        }
+    }
+    let tcp = Tcp {
+        frame: model.tcp_frame,
+        offset: tcp_offset,
+    };
+    Some(Robot {
+        model,
+        base,
+        gravity,
+        tcp,
+        seed,
+    })
+}
+
+/// `object`.
+fn object(c: &mut Collector, o: &ObjectSpec) -> Object {
+    if !(o.mass.is_finite() && o.mass >= 0.0) {
+        c.push(
+            "object.mass",
+            format!("must be a finite number >= 0, got {}", o.mass),
+        );
+    }
+    let inertia = o.inertia.matrix();
+    if let Err(e) = crate::algorithm::validate_inertia(&inertia) {
+        c.push("object.inertia", e.to_string());
+    }
+    if let Some(s) = &o.shape {
+        shape(c, "object.shape", s);
+    }
+    Object {
+        mass: o.mass,
+        inertia,
+        shape: o.shape.clone(),
+    }
+}
+
+/// `trajectory`: `None` when it has a problem.
+fn trajectory(c: &mut Collector, t: &TrajectorySpec) -> Option<Trajectory> {
+    positive(c, "trajectory.dt", t.dt);
+    let mut keyframes = Vec::with_capacity(t.keyframes.len());
+    if t.keyframes.len() < 2 {
+        c.push(
+            "trajectory.keyframes",
+            format!("needs at least 2 keyframes, got {}", t.keyframes.len()),
+        );
+    }
+    for (i, k) in t.keyframes.iter().enumerate() {
+        let path = format!("trajectory.keyframes[{i}]");
+        if !k.t.is_finite() {
+            c.push(&format!("{path}.t"), "must be finite");
+        } else if i > 0 && k.t <= t.keyframes[i - 1].t {
+            c.push(
+                &format!("{path}.t"),
+                format!(
+                    "times must be strictly increasing ({} after {})",
+                    k.t,
+                    t.keyframes[i - 1].t
+                ),
+            );
+        }
+        keyframes.push(Keyframe {
+            t: k.t,
+            pose: pose(c, &path, &k.position, &k.quaternion),
+        });
+    }
+    if c.has_issue_under("trajectory") {
+        return None;
+    }
+    let (t0, t1) = (keyframes[0].t, keyframes[keyframes.len() - 1].t);
+    let n = crate::grasp::trajectory::sample_count(t0, t1, t.dt);
+    if n < 3 {
+        c.push(
+            "trajectory.dt",
+            format!(
+                "gives {n} samples over [{t0}, {t1}]; at least 3 are needed (use a smaller dt)"
+            ),
+        );
+        return None;
+    }
+    // Every rule of `Trajectory::new` was checked above, with its field path.
+    match Trajectory::new(keyframes, t.dt, t.profile) {
+        Ok(tr) => Some(tr),
+        Err(e) => {
+            c.push("trajectory", e.to_string());
+            None
+        }
+    }
+}
+
+/// `grasps`: ids (default `g<index>`, unique) and `T_CG`.
+fn grasps(c: &mut Collector, spec: &SceneFile) -> Vec<Grasp> {
+    if spec.grasps.is_empty() {
+        c.push("grasps", "the scene has no grasps");
+    }
+    let mut grasps = Vec::with_capacity(spec.grasps.len());
+    let mut seen = BTreeSet::new();
+    for (i, g) in spec.grasps.iter().enumerate() {
+        let path = format!("grasps[{i}]");
+        let id = g.id.clone().unwrap_or_else(|| format!("g{i}"));
+        if !seen.insert(id.clone()) {
+            c.push(&format!("{path}.id"), format!("duplicate grasp id '{id}'"));
+        }
+        grasps.push(Grasp {
+            id,
+            t_cg: pose(c, &path, &g.position, &g.quaternion),
+        });
+    }
+    grasps
+}
+
+/// `obstacles` (ids default `obstacle<index>`, unique; exactly one shape each), and the
+/// obstacle ids that `params.allowed_contacts` names.
+fn obstacles(c: &mut Collector, spec: &SceneFile) -> Vec<ObstacleSpec> {
+    let mut obstacles = Vec::with_capacity(spec.obstacles.len());
+    let mut seen = BTreeSet::new();
+    for (i, ob) in spec.obstacles.iter().enumerate() {
+        let path = format!("obstacles[{i}]");
+        let id = ob.id.clone().unwrap_or_else(|| format!("obstacle{i}"));
+        if !seen.insert(id.clone()) {
+            c.push(
+                &format!("{path}.id"),
+                format!("duplicate obstacle id '{id}'"),
+            );
+        }
+        let mut shapes = ob.shapes();
+        if shapes.len() != 1 {
+            c.push(
+                &path,
+                format!(
+                    "needs exactly one shape (box, sphere, cylinder, capsule, convex or halfspaces), got {}",
+                    shapes.len()
+                ),
+            );
+            continue;
+        }
+        let s = shapes.remove(0);
+        shape(c, &path, &s);
+        let p = pose(
+            c,
+            &format!("{path}.pose"),
+            &ob.pose.position,
+            &ob.pose.quaternion,
+        );
+        obstacles.push(ObstacleSpec {
+            id,
+            shape: s,
+            pose: p,
+        });
+    }
+    for (i, a) in spec.params.allowed_contacts.iter().enumerate() {
+        if !obstacles.iter().any(|o| o.id == a.obstacle) {
+            c.push(
+                &format!("params.allowed_contacts[{i}].obstacle"),
+                format!("no obstacle has id '{}'", a.obstacle),
+            );
+        }
+    }
+    obstacles
+}
+
+/// `weights`, by the one rule of [`Weights::check`].
+fn weights(c: &mut Collector, path: &str, w: &Weights) -> Weights {
+    for issue in w.check() {
+        match &issue {
+            WeightIssue::Invalid { objective, .. } => {
+                c.push(&format!("{path}.{objective}"), issue.to_string())
+            }
+            WeightIssue::AllZero => c.push(path, issue.to_string()),
+        }
+    }
+    *w
+}
+
+/// `params`.
+fn params(c: &mut Collector, p: &ParamsSpec) {
+    positive(c, "params.delta", p.delta);
+    let ik = &p.ik;
+    positive(c, "params.ik.position_tolerance", ik.position_tolerance);
+    positive(
+        c,
+        "params.ik.orientation_tolerance",
+        ik.orientation_tolerance,
+    );
+    positive(c, "params.ik.max_joint_step", ik.max_joint_step);
+    positive(c, "params.ik.max_prismatic_step", ik.max_prismatic_step);
+    if ik.max_iterations == 0 {
+        c.push("params.ik.max_iterations", "must be at least 1");
+    }
+    if let Err(m) = ik.validate() {
+        if !c.has_issue_under("params.ik") {
+            c.push("params.ik", m);
+        }
+    }
+}
+
+/// An obstacle's or the object's shape.
+fn shape(c: &mut Collector, path: &str, s: &ShapeSpec) {
+    let ok = |x: Real| x.is_finite() && x > 0.0;
+    match s {
+        ShapeSpec::Box { size } => {
+            if !size.iter().all(|x| ok(*x)) {
+                c.push(
+                    &format!("{path}.box.size"),
+                    "edge lengths must be finite and > 0",
+                );
+            }
+        }
+        ShapeSpec::Sphere { radius } => {
+            if !ok(*radius) {
+                c.push(&format!("{path}.sphere.radius"), "must be finite and > 0");
+            }
+        }
+        ShapeSpec::Cylinder { radius, height } => {
+            if !ok(*radius) || !ok(*height) {
+                c.push(
+                    &format!("{path}.cylinder"),
+                    "radius and height must be finite and > 0",
+                );
+            }
+        }
+        ShapeSpec::Capsule { radius, length } => {
+            if !(ok(*radius) && length.is_finite() && *length >= 0.0) {
+                c.push(
+                    &format!("{path}.capsule"),
+                    "radius must be > 0 and length >= 0, both finite",
+                );
+            }
+        }
+        ShapeSpec::Convex { points } => {
+            if points.len() < 4 || !points.iter().flatten().all(|x| x.is_finite()) {
+                c.push(
+                    &format!("{path}.convex.points"),
+                    "needs at least 4 finite points",
+                );
+            }
+        }
+        ShapeSpec::Halfspaces { a, b } => {
+            if a.len() != b.len() {
+                c.push(
+                    &format!("{path}.halfspaces"),
+                    format!("A has {} rows but b has {} entries", a.len(), b.len()),
+                );
+            } else if a.len() < 4 || !a.iter().flatten().chain(b.iter()).all(|x| x.is_finite()) {
+                c.push(
+                    &format!("{path}.halfspaces"),
+                    "needs at least 4 finite half-spaces",
+                );
+            }
+        }
+    }
+}

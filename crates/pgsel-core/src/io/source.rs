@@ -1,0 +1,165 @@
+//! Where a robot comes from (`builtin:NAME` or a URDF file), the default IK seed of each,
+//! and reading a text file with the directory its relative paths resolve against. The
+//! scene loader, the CLI and the Python bindings all go through here.
+use std::path::{Path, PathBuf};
+
+use crate::math::Real;
+use crate::model::{JointKind, Model};
+
+/// The robots bundled with pgsel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Builtin {
+    /// The Franka Emika Panda of `assets/robots/panda` (TCP `panda_hand_tcp`, fingers
+    /// locked).
+    Panda,
+}
+
+impl Builtin {
+    /// Every bundled robot.
+    pub const ALL: [Builtin; 1] = [Builtin::Panda];
+
+    /// The name after `builtin:`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Builtin::Panda => "panda",
+        }
+    }
+
+    /// The default IK seed: the Panda's usual "ready" pose.
+    pub fn default_seed(self) -> &'static [Real] {
+        match self {
+            Builtin::Panda => &PANDA_SEED,
+        }
+    }
+}
+
+/// The `builtin:panda` robot's default seed (the usual "ready" pose).
+pub const PANDA_SEED: [Real; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+
+/// A robot description: a bundled robot or a URDF file.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum RobotSource {
+    /// `builtin:NAME`.
+    Builtin(Builtin),
+    /// A URDF file.
+    Urdf(PathBuf),
+}
+
+impl RobotSource {
+    /// Read `builtin:NAME` or a path; a relative path resolves against `dir`.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidArgument`] for an unknown `builtin:` name.
+    ///
+    /// ```
+    /// use pgsel_core::io::{Builtin, RobotSource};
+    /// let s = RobotSource::parse("builtin:panda", ".".as_ref()).unwrap();
+    /// assert_eq!(s, RobotSource::Builtin(Builtin::Panda));
+    /// assert!(RobotSource::parse("builtin:ur5", ".".as_ref()).is_err());
+    /// ```
+    pub fn parse(text: &str, dir: &Path) -> crate::Result<Self> {
+        match text.strip_prefix("builtin:") {
+            Some(name) => Builtin::ALL
+                .into_iter()
+                .find(|b| b.name() == name)
+                .map(RobotSource::Builtin)
+                .ok_or_else(|| crate::Error::InvalidArgument {
+                    what: "robot".into(),
+                    message: format!(
+                        "unknown builtin robot '{name}' (the bundled one is builtin:panda)"
+                    ),
+                }),
+            None => Ok(RobotSource::Urdf(dir.join(text))),
+        }
+    }
+
+    /// Load the kinematic and dynamic model.
+    ///
+    /// # Errors
+    /// As [`crate::io::urdf::from_file`] (a bundled robot fails only on options that do
+    /// not fit it).
+    pub fn load(&self, options: &super::ModelOptions) -> crate::Result<Model> {
+        match self {
+            RobotSource::Builtin(Builtin::Panda) => Model::panda_with(options),
+            RobotSource::Urdf(path) => super::urdf::from_file(path, options),
+        }
+    }
+
+    /// The IK seed used when none is given: the bundled robot's own, else
+    /// [`mid_range_seed`].
+    pub fn default_seed(&self, model: &Model) -> Vec<Real> {
+        match self {
+            RobotSource::Builtin(b) => b.default_seed().to_vec(),
+            RobotSource::Urdf(_) => mid_range_seed(model),
+        }
+    }
+}
+
+impl std::fmt::Display for RobotSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RobotSource::Builtin(b) => write!(f, "builtin:{}", b.name()),
+            RobotSource::Urdf(p) => write!(f, "{}", p.display()),
+        }
+    }
+}
+
+/// The middle of each joint's range where both limits are finite, else 0 (clamped into
+/// the limits); 0 for a continuous joint.
+pub fn mid_range_seed(model: &Model) -> Vec<Real> {
+    model
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Continuous => 0.0,
+            _ if j.lower.is_finite() && j.upper.is_finite() => 0.5 * (j.lower + j.upper),
+            _ => 0.0_f64.clamp(j.lower, j.upper),
+        })
+        .collect()
+}
+
+/// A text file as read: its contents and the directory its relative paths resolve
+/// against (`.` for a bare file name).
+#[derive(Clone, Debug)]
+pub struct TextFile {
+    /// The contents.
+    pub text: String,
+    /// The file's directory.
+    pub dir: PathBuf,
+}
+
+/// Why [`read_text`] failed.
+#[derive(Debug)]
+pub enum ReadTextError {
+    /// The file cannot be read.
+    Io(crate::Error),
+    /// The file is not UTF-8.
+    NotUtf8,
+}
+
+/// Read a UTF-8 text file and take its directory.
+///
+/// # Errors
+/// [`ReadTextError::Io`] holding [`crate::Error::Io`] naming the file, or
+/// [`ReadTextError::NotUtf8`].
+pub fn read_text(path: &Path) -> Result<TextFile, ReadTextError> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        ReadTextError::Io(crate::Error::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+    })?;
+    let text = String::from_utf8(bytes).map_err(|_| ReadTextError::NotUtf8)?;
+    Ok(TextFile {
+        text,
+        dir: file_dir(path),
+    })
+}
+
+/// The directory relative paths in `path` resolve against (`.` for a bare file name).
+pub fn file_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}

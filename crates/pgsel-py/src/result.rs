@@ -1,0 +1,319 @@
+//! `pgsel.rank` and `pgsel.RankResult`: the typed core report behind numpy arrays.
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use numpy::{PyArray1, PyArray2};
+use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Weights};
+use pgsel_core::math::Real;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::convert::{mat_out, read_vec, vec_out};
+use crate::errors::{guard_core, new_err, Kind};
+use crate::robot::py_str;
+use crate::scene::{to_python, PyScene};
+
+fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
+    if let Ok(d) = w.cast::<PyDict>() {
+        let mut out = Weights::splat(1.0);
+        for (k, v) in d.iter() {
+            let k: String = k.extract()?;
+            let o = Objective::from_name(&k).ok_or_else(|| {
+                new_err(
+                    Kind::Argument,
+                    format!(
+                        "weights: unknown objective {} (expected one of {})",
+                        py_str(&k),
+                        Objective::ALL.map(Objective::name).join(", ")
+                    ),
+                )
+            })?;
+            out[o] = v.extract::<Real>().map_err(|_| {
+                new_err(Kind::Argument, format!("weights['{k}']: expected a number"))
+            })?;
+        }
+        return Ok(out);
+    }
+    let v = read_vec(w, "weights", 4)?;
+    Ok(Weights::from_array([v[0], v[1], v[2], v[3]]))
+}
+
+/// Rank every grasp of ``scene`` (``docs/method.md``). ``weights`` (a dict by objective
+/// name, or 4 numbers in the order collision, torque, safety, manipulability) override
+/// the scene's. The GIL is released while it computes (grasps run in parallel).
+///
+/// Raises:
+///     ArgumentError: invalid weights (negative, non-finite, all zero).
+#[pyfunction]
+#[pyo3(signature = (scene, weights=None))]
+pub fn rank(
+    py: Python<'_>,
+    scene: &Bound<'_, PyScene>,
+    weights: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyRankResult> {
+    let weights = match weights {
+        Some(w) if !w.is_none() => Some(read_weights(w)?),
+        _ => None,
+    };
+    let s = scene.get().scene().clone();
+    let report = py
+        .detach(|| {
+            guard_core("rank", || {
+                let options = RankOptions {
+                    weights,
+                    trajectories: true,
+                };
+                grasp::rank(&s, &options)
+            })
+        })
+        .map_err(PyErr::from)?;
+    PyRankResult::new(report).map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))
+}
+
+/// `(t, q)` of one grasp.
+type Trajectory<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
+
+/// The result of :func:`rank`: per-grasp numpy arrays (input order; ``NaN`` where the
+/// CLI's JSON has ``null``, e.g. every number of an infeasible grasp) and the JSON
+/// document itself (:meth:`to_dict`, :meth:`to_json`; ``docs/output.md``). Picklable.
+#[pyclass(module = "pgsel", name = "RankResult", frozen)]
+pub struct PyRankResult {
+    report: Arc<RankReport>,
+    order: Vec<usize>,
+}
+
+/// A value per objective as a row, `NaN` for `None`.
+fn row(x: Option<PerObjective<Real>>) -> [Real; 4] {
+    x.map_or([Real::NAN; 4], |x| x.to_array())
+}
+
+impl PyRankResult {
+    fn new(report: RankReport) -> Result<Self, String> {
+        if let Some((i, _)) = report
+            .grasps
+            .iter()
+            .enumerate()
+            .find(|(i, g)| g.index != *i)
+        {
+            return Err(format!("grasps[{i}] is out of input order"));
+        }
+        Ok(Self {
+            order: report.order(),
+            report: Arc::new(report),
+        })
+    }
+
+    fn column(&self, f: impl Fn(&grasp::GraspReport) -> Real) -> Vec<Real> {
+        self.report.grasps.iter().map(f).collect()
+    }
+
+    fn matrix<'py>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&grasp::GraspReport) -> [Real; 4],
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let g = &self.report.grasps;
+        mat_out(py, g.len(), 4, g.iter().flat_map(f).collect())
+    }
+
+    fn check_index(&self, i: isize) -> PyResult<usize> {
+        let n = self.report.grasps.len() as isize;
+        let j = if i < 0 { i + n } else { i };
+        if !(0..n).contains(&j) {
+            return Err(pyo3::exceptions::PyIndexError::new_err(format!(
+                "grasp index {i} out of range for {n} grasps"
+            )));
+        }
+        Ok(j as usize)
+    }
+}
+
+fn by_objective<T: Copy>(x: &PerObjective<T>) -> BTreeMap<String, T> {
+    x.iter().map(|(o, v)| (o.name().to_string(), *v)).collect()
+}
+
+#[pymethods]
+impl PyRankResult {
+    /// ``(N, 4)`` raw costs ``[collision, torque, safety, manipulability]``.
+    #[getter]
+    fn costs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.matrix(py, |g| row(g.costs))
+    }
+
+    /// ``(N, 4)`` z-scores over the feasible grasps.
+    #[getter]
+    fn zscores<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.matrix(py, |g| row(g.zscores))
+    }
+
+    /// ``(N,)`` weighted scores (lower is better).
+    #[getter]
+    fn score<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, &self.column(|g| g.score.unwrap_or(Real::NAN)))
+    }
+
+    /// ``(N,)`` ordinal ranks, 1 = best, as float64 (``NaN`` for infeasible grasps).
+    #[getter]
+    fn rank<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(
+            py,
+            &self.column(|g| g.rank.map_or(Real::NAN, |r| r as Real)),
+        )
+    }
+
+    /// ``(N,)`` bool: on the Pareto front of the four raw costs.
+    #[getter]
+    fn pareto<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.report.grasps.iter().map(|g| g.pareto))
+    }
+
+    /// ``(N,)`` bool: every feasibility check passed.
+    #[getter]
+    fn feasible<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.report.grasps.iter().map(|g| g.feasible))
+    }
+
+    /// ``(N,)`` smallest arm-obstacle distance over the trajectory, m.
+    #[getter]
+    fn min_clearance<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, &self.column(|g| g.min_clearance.unwrap_or(Real::NAN)))
+    }
+
+    /// ``(N,)`` int64 permutation: the feasible grasps best first, then the infeasible
+    /// ones in input order.
+    #[getter]
+    fn order<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        PyArray1::from_iter(py, self.order.iter().map(|&i| i as i64))
+    }
+
+    /// The grasp ids, input order.
+    #[getter]
+    fn ids(&self) -> Vec<String> {
+        self.report.grasps.iter().map(|g| g.id.clone()).collect()
+    }
+
+    /// Per grasp, ``None`` when feasible, else the first failed check as a dict
+    /// ``{code, message, sample, ...}`` (as in the CLI's JSON).
+    #[getter]
+    fn reasons<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        self.report
+            .grasps
+            .iter()
+            .map(|g| {
+                let v = serde_json::to_value(&g.reason)
+                    .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
+                to_python(py, &v)
+            })
+            .collect()
+    }
+
+    /// Index of the best grasp, ``None`` when no grasp is feasible.
+    #[getter]
+    fn best(&self) -> Option<usize> {
+        self.report.best
+    }
+
+    /// The winner of each single objective, ``{objective: index or None}``.
+    #[getter]
+    fn winners(&self) -> BTreeMap<String, Option<usize>> {
+        by_objective(&self.report.winners)
+    }
+
+    /// The weights in force, ``{objective: weight}``.
+    #[getter]
+    fn weights(&self) -> BTreeMap<String, Real> {
+        by_objective(&self.report.weights)
+    }
+
+    /// The effective sample period ``dt'`` (s).
+    #[getter]
+    fn dt(&self) -> Real {
+        self.report.dt
+    }
+
+    /// The robot's active joint names (the columns of ``trajectory(i)[1]``).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.report.joint_names.clone()
+    }
+
+    /// The joint trajectory of grasp ``i``: ``(t, q)`` with ``t`` of shape ``(N,)`` and
+    /// ``q`` of shape ``(N, dof)``.
+    ///
+    /// Raises:
+    ///     IndexError: ``i`` out of range.
+    ///     ArgumentError: the grasp has no trajectory (IK failed).
+    fn trajectory<'py>(&self, py: Python<'py>, i: isize) -> PyResult<Trajectory<'py>> {
+        let i = self.check_index(i)?;
+        let g = &self.report.grasps[i];
+        let Some(Some(tr)) = &g.trajectory else {
+            let why = g
+                .reason
+                .as_ref()
+                .map_or("no trajectory", |r| r.message.as_str());
+            return Err(new_err(
+                Kind::Argument,
+                format!(
+                    "grasp {i} ({}) has no joint trajectory: {why}",
+                    py_str(&g.id)
+                ),
+            ));
+        };
+        let dof = self.report.joint_names.len();
+        if tr.q.iter().any(|row| row.len() != dof) {
+            return Err(new_err(
+                Kind::Internal,
+                "internal error: trajectory row of the wrong size",
+            ));
+        }
+        let flat: Vec<Real> = tr.q.iter().flatten().copied().collect();
+        Ok((vec_out(py, &tr.t), mat_out(py, tr.q.len(), dof, flat)?))
+    }
+
+    /// The CLI's JSON document as a dict (``pgsel rank SCENE --format json``; with
+    /// ``trajectories=True`` as with ``--trajectories``).
+    #[pyo3(signature = (trajectories=false))]
+    fn to_dict<'py>(&self, py: Python<'py>, trajectories: bool) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.report.to_json(trajectories))
+    }
+
+    /// The CLI's JSON text (pretty-printed as the CLI writes it).
+    #[pyo3(signature = (trajectories=false))]
+    fn to_json(&self, trajectories: bool) -> String {
+        self.report.to_json_string(trajectories)
+    }
+
+    fn __len__(&self) -> usize {
+        self.report.grasps.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let best = match self.report.best {
+            Some(b) => format!("{} ({})", b, py_str(&self.report.grasps[b].id)),
+            None => "None".into(),
+        };
+        format!(
+            "RankResult(grasps={}, feasible={}, best={})",
+            self.report.grasps.len(),
+            self.report.feasible_count(),
+            best
+        )
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let f = py
+            .import("pgsel._pgsel")?
+            .getattr("_rank_result_from_json")?;
+        let text = serde_json::to_string(&*self.report)
+            .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
+        PyTuple::new(py, [f, PyTuple::new(py, [text])?.into_any()])
+    }
+}
+
+/// Rebuild a pickled `RankResult` (private).
+#[pyfunction]
+pub fn _rank_result_from_json(text: &str) -> PyResult<PyRankResult> {
+    let report: RankReport = serde_json::from_str(text)
+        .map_err(|e| new_err(Kind::Argument, format!("RankResult state: {e}")))?;
+    PyRankResult::new(report).map_err(|m| new_err(Kind::Argument, format!("RankResult state: {m}")))
+}
