@@ -19,6 +19,7 @@ use pgsel_core::collision::{
 };
 use pgsel_core::io::{urdf, ModelOptions};
 use pgsel_core::math::{Real, Vec3};
+use pgsel_core::model::GeometryModel;
 use pgsel_core::spatial::Se3;
 use pgsel_core::{Data, Model};
 
@@ -190,8 +191,14 @@ fn fk_path(model: &Model) -> Vec<Data> {
         .collect()
 }
 
-fn bench_field_for(c: &mut Criterion, name: &str, model: &Model) {
-    let world = CollisionWorld::new(model, &three_boxes(), &CollisionOptions::default()).unwrap();
+fn bench_field_for(c: &mut Criterion, name: &str, (model, geometry): &(Model, GeometryModel)) {
+    let world = CollisionWorld::new(
+        model,
+        geometry,
+        &three_boxes(),
+        &CollisionOptions::default(),
+    )
+    .unwrap();
     println!(
         "{name}: {} moving bodies, {} obstacles",
         world.num_bodies(),
@@ -224,7 +231,8 @@ fn bench_field_for(c: &mut Criterion, name: &str, model: &Model) {
 }
 
 fn bench_field(c: &mut Criterion) {
-    bench_field_for(c, "bundled_panda", &Model::panda());
+    let panda = urdf::panda_with_geometry(&ModelOptions::default()).unwrap();
+    bench_field_for(c, "bundled_panda", &panda);
     if let Some(root) = erd_root() {
         let mut o = ModelOptions {
             tcp: Some("panda_hand_tcp".into()),
@@ -232,8 +240,11 @@ fn bench_field(c: &mut Criterion) {
         };
         o.package_dirs
             .insert("example-robot-data".into(), root.clone());
-        let m =
-            urdf::from_file(&root.join("robots/panda_description/urdf/panda.urdf"), &o).unwrap();
+        let m = urdf::from_file_with_geometry(
+            &root.join("robots/panda_description/urdf/panda.urdf"),
+            &o,
+        )
+        .unwrap();
         bench_field_for(c, "erd_panda", &m);
     } else {
         println!("erd_panda: skipped (set PGSEL_ERD_DIR)");

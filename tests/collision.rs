@@ -12,6 +12,7 @@ use pgsel_core::collision::{
 };
 use pgsel_core::io::{urdf, ModelOptions};
 use pgsel_core::math::{Mat3, Real, UnitQuat, Vec3};
+use pgsel_core::model::GeometryModel;
 use pgsel_core::spatial::Se3;
 use pgsel_core::{Data, Model};
 use rand::{Rng, SeedableRng};
@@ -699,8 +700,14 @@ fn nan_poses_are_errors() {
     let b = ConvexShape::cuboid([1.0, 1.0, 1.0]).unwrap();
     let nan = Se3::from_translation(Vec3::new(Real::NAN, 0.0, 0.0));
     assert!(distance(&b, &nan, &b, &Se3::identity()).is_err());
-    let model = Model::panda();
-    let world = CollisionWorld::new(&model, &three_boxes(), &CollisionOptions::default()).unwrap();
+    let (model, geometry) = panda();
+    let world = CollisionWorld::new(
+        &model,
+        &geometry,
+        &three_boxes(),
+        &CollisionOptions::default(),
+    )
+    .unwrap();
     let mut data = Data::new(&model);
     data.omi[3].trans.x = Real::NAN;
     let mut scratch = world.scratch();
@@ -712,7 +719,7 @@ fn nan_poses_are_errors() {
         shape: ShapeSpec::Sphere { radius: 0.1 },
         pose: nan,
     };
-    assert!(CollisionWorld::new(&model, &[bad], &CollisionOptions::default()).is_err());
+    assert!(CollisionWorld::new(&model, &geometry, &[bad], &CollisionOptions::default()).is_err());
 }
 
 fn three_boxes() -> Vec<ObstacleSpec> {
@@ -770,19 +777,27 @@ fn mixed_obstacles() -> Vec<ObstacleSpec> {
 
 #[test]
 fn bundled_panda_bodies_load() {
-    let model = Model::panda();
-    let world = CollisionWorld::new(&model, &three_boxes(), &CollisionOptions::default()).unwrap();
+    let (model, geometry) = panda();
+    let world = CollisionWorld::new(
+        &model,
+        &geometry,
+        &three_boxes(),
+        &CollisionOptions::default(),
+    )
+    .unwrap();
     let moving: usize = model
         .links
         .iter()
-        .filter(|l| l.body.is_some())
-        .map(|l| l.collisions.len())
+        .zip(&geometry.collisions)
+        .filter(|(l, _)| l.body.is_some())
+        .map(|(_, c)| c.len())
         .sum();
     let fixed: usize = model
         .links
         .iter()
-        .filter(|l| l.body.is_none())
-        .map(|l| l.collisions.len())
+        .zip(&geometry.collisions)
+        .filter(|(l, _)| l.body.is_none())
+        .map(|(_, c)| c.len())
         .sum();
     assert!(moving > 20);
     assert_eq!(world.num_bodies(), moving);
@@ -851,7 +866,7 @@ fn warm_pruned_field_equals_the_plain_query() {
 /// over the public pair query along random smooth paths against `obstacles`; the
 /// largest warm-versus-plain pair difference.
 fn check_warm_pruned_field(obstacles: &[ObstacleSpec]) -> Real {
-    let model = Model::panda();
+    let (model, geometry) = panda();
     let mut options = CollisionOptions::default();
     options.body_points.insert(
         "panda_link5".into(),
@@ -866,7 +881,7 @@ fn check_warm_pruned_field(obstacles: &[ObstacleSpec]) -> Real {
             .allowed_contacts
             .push(("panda_link3".into(), o.id.clone()));
     }
-    let world = CollisionWorld::new(&model, obstacles, &options).unwrap();
+    let world = CollisionWorld::new(&model, &geometry, obstacles, &options).unwrap();
     assert_eq!(
         (0..world.num_bodies())
             .filter(|&b| world.body_link(b) == "panda_link5")
@@ -951,11 +966,11 @@ fn check_warm_pruned_field(obstacles: &[ObstacleSpec]) -> Real {
 
 #[test]
 fn unknown_names_in_options_are_errors() {
-    let model = Model::panda();
+    let (model, geometry) = panda();
     let error = |edit: &dyn Fn(&mut CollisionOptions)| {
         let mut o = CollisionOptions::default();
         edit(&mut o);
-        CollisionWorld::new(&model, &three_boxes(), &o)
+        CollisionWorld::new(&model, &geometry, &three_boxes(), &o)
             .unwrap_err()
             .to_string()
     };
@@ -996,18 +1011,22 @@ const ARM: &str = r#"<robot name="arm">
   <joint name="jf" type="prismatic"><parent link="hand"/><child link="finger"/><axis xyz="1 0 0"/><limit lower="0" upper="0.1" effort="1" velocity="1"/></joint>
 </robot>"#;
 
-fn arm() -> Model {
+fn arm() -> (Model, GeometryModel) {
     let o = ModelOptions {
         tcp: Some("hand".into()),
         ..Default::default()
     };
-    urdf::from_str(ARM, "arm.urdf", &o).unwrap()
+    urdf::from_str_with_geometry(ARM, "arm.urdf", None, &o).unwrap()
+}
+
+fn panda() -> (Model, GeometryModel) {
+    urdf::panda_with_geometry(&ModelOptions::default()).unwrap()
 }
 
 #[test]
 fn self_collision_non_adjacent_only_and_seed_filter() {
-    let model = arm();
-    let world = CollisionWorld::new(&model, &[], &CollisionOptions::default()).unwrap();
+    let (model, geometry) = arm();
+    let world = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default()).unwrap();
     assert_eq!(world.num_bodies(), 5);
     assert_eq!(world.num_fixed_bodies(), 1);
     let mut data = Data::new(&model);
@@ -1047,7 +1066,7 @@ fn self_collision_non_adjacent_only_and_seed_filter() {
     // And so are the listed link pairs.
     let mut o = CollisionOptions::default();
     o.allowed_self_contacts.push(("l3".into(), "l1".into()));
-    let w2 = CollisionWorld::new(&model, &[], &o).unwrap();
+    let w2 = CollisionWorld::new(&model, &geometry, &[], &o).unwrap();
     let mut s2 = w2.scratch();
     let f2 = w2.self_collision_filter(&model, &Data::new(&model));
     assert_eq!(w2.self_collision(&model, &data, &mut s2, &f2), None);
@@ -1069,8 +1088,8 @@ fn self_collision_non_adjacent_only_and_seed_filter() {
 /// them self-colliding, and with the seed filter of the first.
 #[test]
 fn self_collision_equals_the_plain_query() {
-    let model = Model::panda();
-    let world = CollisionWorld::new(&model, &[], &CollisionOptions::default()).unwrap();
+    let (model, geometry) = panda();
+    let world = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default()).unwrap();
     let mut scratch = world.scratch();
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     let mut data = Data::new(&model);
@@ -1121,8 +1140,8 @@ fn self_collision_equals_the_plain_query() {
 
 #[test]
 fn object_overlap_exempts_the_hand() {
-    let model = arm();
-    let world = CollisionWorld::new(&model, &[], &CollisionOptions::default()).unwrap();
+    let (model, geometry) = arm();
+    let world = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default()).unwrap();
     let mut data = Data::new(&model);
     let mut scratch = world.scratch();
     forward_kinematics(&model, &mut data, &[0.0, 0.0, 0.0]).unwrap();
@@ -1159,8 +1178,8 @@ fn object_overlap_exempts_the_hand() {
 /// placed near its links.
 #[test]
 fn object_overlap_equals_the_plain_loop() {
-    let model = Model::panda();
-    let world = CollisionWorld::new(&model, &[], &CollisionOptions::default()).unwrap();
+    let (model, geometry) = panda();
+    let world = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default()).unwrap();
     let object = ObjectShape::new(&ShapeSpec::Cylinder {
         radius: 0.04,
         height: 0.2,
@@ -1295,7 +1314,8 @@ fn erd_panda_meshes_match_coal() {
     );
     mo.package_dirs
         .insert("example-robot-data".into(), root.clone());
-    let model = urdf::from_file(&root.join(f["urdf"].as_str().unwrap()), &mo).unwrap();
+    let (model, geometry) =
+        urdf::from_file_with_geometry(&root.join(f["urdf"].as_str().unwrap()), &mo).unwrap();
     let obstacles: Vec<ObstacleSpec> = f["obstacles"]
         .as_array()
         .unwrap()
@@ -1312,7 +1332,8 @@ fn erd_panda_meshes_match_coal() {
             }
         })
         .collect();
-    let world = CollisionWorld::new(&model, &obstacles, &CollisionOptions::default()).unwrap();
+    let world =
+        CollisionWorld::new(&model, &geometry, &obstacles, &CollisionOptions::default()).unwrap();
     let mut data = Data::new(&model);
     let mut scratch = world.scratch();
     let delta = 0.01;

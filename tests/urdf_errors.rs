@@ -1,5 +1,8 @@
 //! Issue 2: every malformed URDF gives a clear error naming the element, never a panic.
-use pgsel_core::io::urdf::{from_file, from_str, ModelOptions};
+use pgsel_core::collision::{CollisionOptions, CollisionWorld};
+use pgsel_core::io::urdf::{
+    from_file, from_file_with_geometry, from_str, from_str_with_geometry, ModelOptions,
+};
 use pgsel_core::model::PANDA_URDF;
 use pgsel_core::Error;
 use proptest::prelude::*;
@@ -239,7 +242,7 @@ fn mesh_uris_never_leave_their_roots() {
     let mut o = opts();
     o.use_ros_package_path = false;
     o.package_dirs.insert("pkg".into(), pkg.clone());
-    let m = from_str(PANDA_URDF, "t", &o).expect("panda");
+    let (_, m) = from_str_with_geometry(PANDA_URDF, "t", None, &o).expect("panda");
     assert!(m.resolve_uri("package://pkg/meshes/a.stl").is_ok());
     assert!(m
         .resolve_uri("package://pkg/meshes/../meshes/a.stl")
@@ -270,4 +273,55 @@ proptest! {
         let text = String::from_utf8_lossy(&bytes);
         let _ = from_str(&text, "fuzz", &opts());
     }
+}
+
+/// A URDF whose link `l1` has one collision mesh, `mesh`.
+fn one_mesh_urdf(mesh: &str) -> String {
+    format!(
+        r#"<robot name="m">
+  <link name="base"/>
+  <link name="l1"><collision><geometry><mesh filename="{mesh}"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#
+    )
+}
+
+#[test]
+fn missing_meshes_load_the_model_and_fail_the_collision_world() {
+    let dir = std::env::temp_dir().join(format!("pgsel-missing-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).expect("tmp");
+    std::fs::write(dir.join("gone.urdf"), one_mesh_urdf("meshes/gone.stl")).expect("tmp");
+    std::fs::write(dir.join("meshes/bad.stl"), b"not a mesh").expect("tmp");
+    std::fs::write(dir.join("bad.urdf"), one_mesh_urdf("meshes/bad.stl")).expect("tmp");
+    let mut o = opts();
+    o.tcp = Some("l1".into());
+    o.use_ros_package_path = false;
+
+    // The kinematic model, and the geometry with its URI as written, load.
+    let model = from_file(&dir.join("gone.urdf"), &o).expect("the model loads without its mesh");
+    assert_eq!(model.nq(), 1);
+    let (model, geometry) = from_file_with_geometry(&dir.join("gone.urdf"), &o).expect("loads");
+    assert_eq!(geometry.link_collisions(1).len(), 1);
+    let Err(Error::Resolve { uri, .. }) = geometry.resolve_uri("meshes/gone.stl") else {
+        panic!("a missing mesh must not resolve");
+    };
+    assert_eq!(uri, "meshes/gone.stl");
+
+    // Building the collision geometry resolves the URI: the error names it and the link.
+    let e = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default())
+        .expect_err("the mesh is missing");
+    let text = e.to_string();
+    assert!(
+        text.contains("meshes/gone.stl") && text.contains("l1"),
+        "{text}"
+    );
+
+    // A mesh that resolves but does not load: the error names the file.
+    let (model, geometry) = from_file_with_geometry(&dir.join("bad.urdf"), &o).expect("loads");
+    let e = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default())
+        .expect_err("the mesh does not parse");
+    let text = e.to_string();
+    assert!(text.contains("bad.stl") && text.contains("l1"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

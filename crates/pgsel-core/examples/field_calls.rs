@@ -6,9 +6,10 @@
 #![allow(clippy::unwrap_used)]
 use pgsel_core::algorithm::forward_kinematics;
 use pgsel_core::collision::{CollisionOptions, CollisionWorld, ObstacleSpec, ShapeSpec};
+use pgsel_core::io::{urdf, ModelOptions};
 use pgsel_core::math::{Real, Vec3};
 use pgsel_core::spatial::Se3;
-use pgsel_core::{Data, Model};
+use pgsel_core::Data;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -30,8 +31,9 @@ fn main() {
         b("wall", [0.04, 1.0, 1.0], [0.75, 0.0, 0.5]),
         b("shelf", [0.3, 0.2, 0.02], [0.45, 0.35, 0.55]),
     ];
-    let model = Model::panda();
-    let world = CollisionWorld::new(&model, &boxes, &CollisionOptions::default()).unwrap();
+    let (model, geometry) = urdf::panda_with_geometry(&ModelOptions::default()).unwrap();
+    let world =
+        CollisionWorld::new(&model, &geometry, &boxes, &CollisionOptions::default()).unwrap();
     let a = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
     let z = [1.2, 0.3, -0.5, -1.2, 0.4, 2.2, -0.3];
     let datas: Vec<Data> = (0..200)

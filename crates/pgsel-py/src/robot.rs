@@ -5,7 +5,7 @@ use std::sync::{Arc, Mutex};
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn};
 use pgsel_core::algorithm::{self, Payload};
-use pgsel_core::io::{urdf, ModelOptions, PackageResolver};
+use pgsel_core::io::{urdf, ModelOptions};
 use pgsel_core::math::{Jacobian, Mat3, Real, Vec3};
 use pgsel_core::spatial::Se3;
 use pgsel_core::{Data, Model};
@@ -115,9 +115,7 @@ fn build(source: Source, options: Options) -> Result<PyRobot, Failure> {
     let model = guard_core("Robot construction", || match &source {
         Source::Panda => Model::panda_with(&mo),
         Source::Urdf { text, origin, dir } => {
-            let mut m = urdf::from_str(text, origin, &mo)?;
-            m.resolver = PackageResolver::new(&mo, dir.clone());
-            Ok(m)
+            urdf::from_str_with_geometry(text, origin, dir.as_deref(), &mo).map(|(m, _)| m)
         }
     })?;
     let frame_index = model

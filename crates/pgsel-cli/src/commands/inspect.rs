@@ -3,7 +3,6 @@ use std::path::Path;
 
 use pgsel_core::io::ModelOptions;
 use pgsel_core::model::JointKind;
-use pgsel_core::Model;
 
 use std::fmt::Write as _;
 
@@ -15,14 +14,14 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         tcp: tcp.map(str::to_string),
         ..ModelOptions::default()
     };
-    let model = if urdf == "builtin:panda" {
-        Model::panda_with(&options)
+    let (model, geometry) = if urdf == "builtin:panda" {
+        pgsel_core::io::urdf::panda_with_geometry(&options)
     } else if urdf.starts_with("builtin:") {
         return Err(bad_input(format!(
             "unknown builtin robot '{urdf}' (the bundled one is builtin:panda)"
         )));
     } else {
-        pgsel_core::io::urdf::from_file(Path::new(urdf), &options)
+        pgsel_core::io::urdf::from_file_with_geometry(Path::new(urdf), &options)
     }
     .map_err(from_core)?;
     let mut text = String::new();
@@ -73,7 +72,7 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         }
     }
     o!("links:");
-    for link in &model.links {
+    for (k, link) in model.links.iter().enumerate() {
         let body = link.body.map_or("base".to_string(), |b| {
             format!("body {b} ({})", model.joints[b].name)
         });
@@ -82,7 +81,7 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
             link.name,
             body,
             link.inertia.mass,
-            link.collisions.len()
+            geometry.link_collisions(k).len()
         );
     }
     o!(

@@ -1,10 +1,10 @@
 //! The robot's collision bodies: one per URDF collision element (meshes as convex hulls),
 //! or one per body point (a sphere) for the links that have them.
 
-use super::distance::ConvexShape;
 use super::mesh::load_mesh_hull;
+use super::shape::ConvexShape;
 use crate::math::{Real, Vec3};
-use crate::model::{Model, Shape};
+use crate::model::{GeometryModel, Model, Shape};
 use crate::spatial::Se3;
 
 /// A collision body: a convex shape rigidly fixed to one of the model's bodies.
@@ -53,16 +53,29 @@ impl Body {
     }
 }
 
-/// Every collision body of the model, in link order then element order. Body points
-/// replace the URDF elements of the links they name.
+/// Every collision body of the model, in link order then element order (the elements of
+/// `geometry`, whose mesh URIs are resolved and loaded here). Body points replace the
+/// URDF elements of the links they name.
 ///
 /// # Errors
-/// A body point on an unknown link or with a bad radius; a mesh that does not resolve or
-/// load (the error names the link and the file).
+/// A geometry model of another model (not one entry per link); a body point on an
+/// unknown link or with a bad radius; a mesh that does not resolve or load (the error
+/// names the link and the file).
 pub(crate) fn build_bodies(
     model: &Model,
+    geometry: &GeometryModel,
     body_points: &std::collections::BTreeMap<String, Vec<[Real; 4]>>,
 ) -> crate::Result<Vec<Body>> {
+    if geometry.collisions.len() != model.links.len() {
+        return Err(crate::Error::InvalidArgument {
+            what: "geometry".into(),
+            message: format!(
+                "{} links' collision elements for a model of {} links",
+                geometry.collisions.len(),
+                model.links.len()
+            ),
+        });
+    }
     for name in body_points.keys() {
         if !model.links.iter().any(|l| &l.name == name) {
             return Err(crate::Error::InvalidArgument {
@@ -93,7 +106,7 @@ pub(crate) fn build_bodies(
             }
             continue;
         }
-        for (i, g) in link.collisions.iter().enumerate() {
+        for (i, g) in geometry.link_collisions(k).iter().enumerate() {
             let element = || match &g.name {
                 Some(n) => format!("link '{}' <collision name='{n}'>", link.name),
                 None => format!("link '{}' <collision> {i}", link.name),
@@ -114,7 +127,7 @@ pub(crate) fn build_bodies(
                 }
                 Shape::Sphere { radius } => ConvexShape::sphere(*radius).map_err(urdf_err)?,
                 Shape::Mesh { filename, scale } => {
-                    let path = model.resolve_uri(filename).map_err(urdf_err)?;
+                    let path = geometry.resolve_uri(filename).map_err(urdf_err)?;
                     load_mesh_hull(&path, scale).map_err(urdf_err)?
                 }
             };

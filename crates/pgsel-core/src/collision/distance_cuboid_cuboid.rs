@@ -12,10 +12,10 @@
 //!
 //! Warm start: the route that decided the pair last time ([`Hint`]) is tried first.
 
-use super::distance::{Core, CoreDistance, WarmStart, GJK_TOLERANCE};
-use super::distance_capsule_capsule::closest_parameters;
-use super::distance_cylinder_cuboid::Hint;
-use super::distance_support_map_support_map::gjk_distance;
+use super::closest::closest_parameters;
+use super::gjk::gjk_distance;
+use super::shape::{Core, CoreDistance, GJK_TOLERANCE};
+use super::warm::{Edge, Hint, WarmStart};
 use crate::math::{Mat3, Real, Vec3};
 use crate::spatial::Se3;
 
@@ -25,62 +25,6 @@ struct Pair<'a> {
     c: Vec3,
     ha: &'a Vec3,
     hb: &'a Vec3,
-}
-
-/// An edge of a box: its free axis, and the signs of the two fixed coordinates (bit `j`
-/// set: coordinate `j` at `-half_j`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Edge {
-    axis: u8,
-    negative: u8,
-}
-
-impl Edge {
-    #[inline]
-    fn sign(self, j: usize) -> Real {
-        if self.negative & (1 << j) != 0 {
-            -1.0
-        } else {
-            1.0
-        }
-    }
-
-    /// The edge's `-half` end and its full extent, in the box's own frame.
-    #[inline]
-    fn segment(self, half: &Vec3) -> (Vec3, Vec3) {
-        let k = self.axis as usize;
-        let mut p = Vec3::zeros();
-        for j in 0..3 {
-            p[j] = if j == k {
-                -half[j]
-            } else {
-                self.sign(j) * half[j]
-            };
-        }
-        let mut d = Vec3::zeros();
-        d[k] = 2.0 * half[k];
-        (p, d)
-    }
-
-    /// The edge through the box point `local` (own frame) along its free coordinate, or
-    /// for a vertex along `prefer`; `None` when the point is inside a face.
-    fn through(local: &Vec3, half: &Vec3, prefer: usize) -> Option<Self> {
-        let free = |j: usize| local[j].abs() < half[j] * (1.0 - 1e-9);
-        let axis = match (free(0), free(1), free(2)) {
-            (false, false, false) => prefer,
-            (true, false, false) => 0,
-            (false, true, false) => 1,
-            (false, false, true) => 2,
-            _ => return None,
-        };
-        let negative = (0..3)
-            .filter(|&j| j != axis && local[j] < 0.0)
-            .fold(0u8, |m, j| m | (1 << j));
-        Some(Self {
-            axis: axis as u8,
-            negative,
-        })
-    }
 }
 
 /// The closest points of `A` (`x`) and `B` (`y`) in `B`'s frame, and their distance.
@@ -202,7 +146,7 @@ impl Pair<'_> {
 /// `pb`, through the routes of the module docs and GJK (see
 /// [`gjk_distance`]'s `stop_above`).
 #[inline]
-pub(crate) fn cuboid_cuboid(
+pub(crate) fn distance_cuboid_cuboid(
     a: (&Core, &Vec3, &Se3),
     b: (&Core, &Vec3, &Se3),
     warm: &mut WarmStart,
@@ -219,9 +163,9 @@ pub(crate) fn cuboid_cuboid(
     }
 }
 
-/// [`cuboid_cuboid`]'s distance alone (the field needs no closest points).
+/// [`distance_cuboid_cuboid`]'s distance alone (the field needs no closest points).
 #[inline]
-pub(crate) fn cuboid_cuboid_distance(
+pub(crate) fn distance_cuboid_cuboid_dist(
     a: (&Core, &Vec3, &Se3),
     b: (&Core, &Vec3, &Se3),
     warm: &mut WarmStart,

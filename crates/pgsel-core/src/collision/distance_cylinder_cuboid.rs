@@ -20,12 +20,12 @@
 //!
 //! Warm start: the route that certified a pair last time ([`Hint`]) is tried first.
 //!
-//! Everything runs in the box frame ([`cylinder_cuboid_local`]); the collision field
+//! Everything runs in the box frame ([`distance_cylinder_cuboid_local`]); the collision field
 //! calls that directly and never maps the closest points back to the world.
 
-use super::distance::{CoreDistance, GJK_TOLERANCE};
-use super::distance_ball_cuboid::clamp_box;
-use super::distance_segment_cuboid::segment_cuboid_local;
+use super::closest::{clamp_box, segment_cuboid_local};
+use super::shape::{CoreDistance, GJK_TOLERANCE};
+use super::warm::Hint;
 use crate::math::{Real, Vec3};
 use crate::spatial::Se3;
 
@@ -136,38 +136,10 @@ impl LocalCylinder {
     }
 }
 
-/// Which route certified a cylinder–box or box–box pair last time: tried first at the
-/// next query of the pair (every route is certified, so the hint never changes the
-/// answer beyond [`GJK_TOLERANCE`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) enum Hint {
-    /// No previous query.
-    #[default]
-    None,
-    /// The lateral surface (the axis closed form).
-    Lateral,
-    /// The box face normal to axis `k` on side `sign` against the cylinder's support
-    /// point (box–box: a face of the second box).
-    Face(usize, Real),
-    /// Box–box: face `k` of the first box, side `sign`.
-    FaceOfA(usize, Real),
-    /// Box–box: an edge of each.
-    Edges(
-        super::distance_cuboid_cuboid::Edge,
-        super::distance_cuboid_cuboid::Edge,
-    ),
-    /// Alternating projections from this box point (box frame): a vertex ends in one.
-    Project(Vec3),
-    /// The search along the box edge through this point (box frame), free coordinate `k`,
-    /// and how far the root moved along it at the last query (the next guess goes on as
-    /// far again).
-    Edge(usize, Vec3, Real),
-}
-
 /// The distance between the cylinder (`radius`, `|z| <= half`) of frame `a` and the box
 /// `half_box` of frame `b`, or `None` when GJK must decide. `hint` is read and updated.
 #[inline]
-pub(crate) fn cylinder_cuboid(
+pub(crate) fn distance_cylinder_cuboid(
     a: &Se3,
     radius: Real,
     half: Real,
@@ -176,7 +148,7 @@ pub(crate) fn cylinder_cuboid(
     hint: &mut Hint,
 ) -> Option<CoreDistance> {
     let cyl = LocalCylinder::new(a, radius, half, b);
-    cylinder_cuboid_local(&cyl, half_box, hint).map(|p| CoreDistance {
+    distance_cylinder_cuboid_local(&cyl, half_box, hint).map(|p| CoreDistance {
         dist: p.dist,
         pa: b.act_point(&p.x),
         pb: b.act_point(&p.y),
@@ -261,9 +233,9 @@ fn project_round(cyl: &LocalCylinder, half_box: &Vec3, y: &Vec3) -> (Option<Loca
     (certified(cyl, half_box, &x, &next), next)
 }
 
-/// [`cylinder_cuboid`] in the box frame.
+/// [`distance_cylinder_cuboid`] in the box frame.
 #[inline]
-pub(crate) fn cylinder_cuboid_local(
+pub(crate) fn distance_cylinder_cuboid_local(
     cyl: &LocalCylinder,
     half_box: &Vec3,
     hint: &mut Hint,

@@ -20,17 +20,20 @@
 //! - the rest (boxes, capsules, hulls) through the general loop.
 //!
 //! Otherwise every body goes through the general loop.
+//!
+//! The overlap checks are in `self_collision.rs` and `object_check.rs`, the plain
+//! reference field in `reference.rs`.
 
-use super::distance::{distance_unchecked, separation_unchecked, ConvexShape, Core, WarmStart};
-use super::distance_ball_cuboid::{clamp_box, point_cuboid_distance};
-use super::distance_capsule_capsule::segment_segment_with_parameters;
-use super::distance_cuboid_cuboid::cuboid_cuboid_distance;
-use super::distance_cylinder_cuboid::{cylinder_cuboid_local, LocalCylinder};
+use super::bodies::Body;
+use super::closest::clamp_box;
+use super::distance::distance_unchecked;
+use super::distance_ball_cuboid::distance_ball_cuboid_dist;
+use super::distance_cuboid_cuboid::distance_cuboid_cuboid_dist;
+use super::distance_cylinder_cuboid::{distance_cylinder_cuboid_local, LocalCylinder};
 use super::obstacles::Obstacle;
-use super::{
-    CollisionScratch, CollisionWorld, ObjectShape, SampleField, SelfCollisionFilter,
-    CONTACT_TOLERANCE,
-};
+use super::shape::{ConvexShape, Core, CONTACT_TOLERANCE};
+use super::warm::{turn, WarmStart, CARRY_MARGIN};
+use super::{CollisionScratch, CollisionWorld, SampleField};
 use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
@@ -50,7 +53,7 @@ fn lower_bound(
 ) -> Real {
     match &o.shape.core {
         Core::Cuboid { half } => {
-            let mut lb = point_cuboid_distance(c, &o.pose, half) - r;
+            let mut lb = distance_ball_cuboid_dist(c, &o.pose, half) - r;
             if !matches!(shape.core, Core::Point | Core::Hull { .. }) {
                 // Centrally symmetric about the shape origin `pose.trans`.
                 let pose = pose();
@@ -79,7 +82,13 @@ fn touching_is_zero(d: Real) -> Real {
 }
 
 #[inline]
-fn accumulate(field: &mut SampleField, j: usize, best: Real, best_h: usize, delta: Real) {
+pub(crate) fn accumulate(
+    field: &mut SampleField,
+    j: usize,
+    best: Real,
+    best_h: usize,
+    delta: Real,
+) {
     field.cost += 1.0 / (best + delta);
     if best < field.min_clearance {
         field.min_clearance = best;
@@ -90,24 +99,13 @@ fn accumulate(field: &mut SampleField, j: usize, best: Real, best_h: usize, delt
     }
 }
 
-fn empty_field() -> SampleField {
+pub(crate) fn empty_field() -> SampleField {
     SampleField {
         cost: 0.0,
         min_clearance: Real::INFINITY,
         closest: None,
         contact: None,
     }
-}
-
-/// Margin (m) taken off the carried lower bounds: stored exact distances may sit up to
-/// [`super::SMOOTH_GJK_PRECISION`] above the true ones (GJK on a cylinder).
-const CARRY_MARGIN: Real = 1e-10;
-
-/// `‖R − R'‖₂ = 2 sin(θ/2) <= θ` for rotations, the Frobenius norm over √2: how far a
-/// point at unit distance from the rotation centre moves (with a rounding margin).
-#[inline]
-fn turn(r: &Mat3, prev: &Mat3) -> Real {
-    (r - prev).norm() * (std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-12))
 }
 
 /// The exact distance of moving body `j` (bounding centre `c`, world placement
@@ -117,7 +115,7 @@ fn turn(r: &Mat3, prev: &Mat3) -> Real {
 /// the pair query.
 #[inline(always)]
 fn exact(
-    body: &super::bodies::Body,
+    body: &Body,
     c: &Vec3,
     axis: &Vec3,
     pose: &mut dyn FnMut() -> Se3,
@@ -128,11 +126,11 @@ fn exact(
         let margin = body.shape.radius + o.shape.radius;
         match body.shape.core {
             Core::Point => {
-                return touching_is_zero(point_cuboid_distance(c, &o.pose, half) - margin)
+                return touching_is_zero(distance_ball_cuboid_dist(c, &o.pose, half) - margin)
             }
             Core::Cylinder { radius, half: h } => {
                 let cyl = LocalCylinder::from_world(c, axis, radius, h, &o.pose);
-                if let Some(p) = cylinder_cuboid_local(&cyl, half, &mut warm.hint) {
+                if let Some(p) = distance_cylinder_cuboid_local(&cyl, half, &mut warm.hint) {
                     return touching_is_zero(p.dist - margin);
                 }
             }
@@ -141,7 +139,7 @@ fn exact(
                     (&body.shape.core, &ha, &pose()),
                     (&o.shape.core, half, &o.pose),
                 );
-                return touching_is_zero(cuboid_cuboid_distance(a, b, warm) - margin);
+                return touching_is_zero(distance_cuboid_cuboid_dist(a, b, warm) - margin);
             }
             _ => {}
         }
@@ -193,11 +191,7 @@ pub(crate) struct FieldRows {
     pub(super) avx: bool,
 }
 
-pub(crate) fn field_rows(
-    moving: &[super::bodies::Body],
-    obstacles: &[Obstacle],
-    skip: &[bool],
-) -> FieldRows {
+pub(crate) fn field_rows(moving: &[Body], obstacles: &[Obstacle], skip: &[bool]) -> FieldRows {
     let nh = obstacles.len();
     let boxes: Vec<BoxRow> = obstacles
         .iter()
@@ -384,7 +378,7 @@ fn body_rows<'a>(
     best: &'a mut [(Real, usize)],
     j: usize,
 ) -> Option<(
-    &'a super::bodies::Body,
+    &'a Body,
     &'a [bool],
     &'a mut [PairState],
     &'a mut BodyState,
@@ -457,7 +451,7 @@ fn cylinder_pass(w: &CollisionWorld, data: &Data, scratch: &mut CollisionScratch
 const SPHERE_LANES: usize = 4;
 
 /// The sphere pass: the distance of each sphere row to every box, four spheres at a
-/// time, lane by lane the same IEEE operations as [`point_cuboid_distance`] (so the same
+/// time, lane by lane the same IEEE operations as [`distance_ball_cuboid_dist`] (so the same
 /// values), nearest kept with ties to the lower obstacle index. Written once over
 /// `[f64; 4]`; compiled for the baseline (two SSE2 registers) and, where the CPU has it,
 /// for AVX (one register), chosen at run time: the same operations either way.
@@ -631,424 +625,6 @@ pub(crate) fn sample(
     field
 }
 
-pub(crate) fn sample_reference(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    delta: Real,
-) -> SampleField {
-    if !data.omi.iter().all(Se3::is_finite) {
-        return SampleField::non_finite();
-    }
-    let nh = w.obstacles.len();
-    let mut field = empty_field();
-    if nh == 0 {
-        return field;
-    }
-    for j in 0..w.num_moving {
-        let body = &w.bodies[j];
-        let pose = body.pose(model, &data.omi);
-        let mut best = Real::INFINITY;
-        let mut best_h = usize::MAX;
-        for (h, o) in w.obstacles.iter().enumerate() {
-            if w.skip[j * nh + h] {
-                continue;
-            }
-            let d = distance_unchecked(
-                &body.shape,
-                &pose,
-                &o.shape,
-                &o.pose,
-                &mut WarmStart::cold(),
-            )
-            .distance;
-            if d < best {
-                best = d;
-                best_h = h;
-            }
-        }
-        if best_h != usize::MAX {
-            accumulate(&mut field, j, best, best_h, delta);
-        }
-    }
-    field
-}
-
-/// World placements of every body (moving, then fixed) into `poses`; false when one is
-/// not finite.
-fn all_poses(w: &CollisionWorld, model: &Model, data: &Data, poses: &mut [Se3]) -> bool {
-    if !data.omi.iter().all(Se3::is_finite) {
-        return false;
-    }
-    for (j, b) in w.bodies[..w.num_moving].iter().enumerate() {
-        poses[j] = b.pose(model, &data.omi);
-    }
-    poses[w.num_moving..].copy_from_slice(&w.fixed_poses);
-    true
-}
-
-/// Whether `a` at `pa` and `b` at `pb` (bounding spheres `spheres` apart) touch or
-/// overlap, and a lower bound on their distance. Cylinder pairs go by their axes:
-/// each cylinder lies inside the capsule on its axis, so capsules apart mean cylinders
-/// apart; with the axes' closest points inside both segments, the joining line is
-/// perpendicular to both and its points within the radii lie on both lateral surfaces,
-/// so the cylinders are exactly as far apart as the capsules.
-#[inline]
-fn narrow(
-    a: &ConvexShape,
-    pa: &Se3,
-    b: &ConvexShape,
-    pb: &Se3,
-    spheres: Real,
-    warm: &mut WarmStart,
-) -> (bool, Real) {
-    if let (
-        Core::Cylinder {
-            radius: ra,
-            half: ha,
-        },
-        Core::Cylinder {
-            radius: rb,
-            half: hb,
-        },
-    ) = (&a.core, &b.core)
-    {
-        let (c, s, t) = segment_segment_with_parameters(pa, *ha, pb, *hb);
-        let capsules = c.dist - ra - rb - a.radius - b.radius;
-        if capsules > CONTACT_TOLERANCE {
-            return (false, capsules.max(spheres));
-        }
-        let inside = |u: Real| u > 0.0 && u < 1.0;
-        if inside(s) && inside(t) {
-            return (true, capsules);
-        }
-    }
-    // An overlap test: GJK may stop once the pair is proven apart.
-    let d = separation_unchecked(a, pa, b, pb, warm, CONTACT_TOLERANCE);
-    (d.penetrating, (d.distance - CARRY_MARGIN).max(spheres))
-}
-
-/// True when `a` at `pa` and `b` at `pb` touch or overlap (bounding spheres first).
-#[inline]
-fn overlapping(a: &ConvexShape, pa: &Se3, b: &ConvexShape, pb: &Se3) -> bool {
-    let ca = pa.act_point(&a.bound_center);
-    let cb = pb.act_point(&b.bound_center);
-    let spheres = (cb - ca).norm() - a.bound_radius - b.bound_radius;
-    spheres <= CONTACT_TOLERANCE && narrow(a, pa, b, pb, spheres, &mut WarmStart::cold()).0
-}
-
-pub(crate) fn self_collision_filter(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-) -> SelfCollisionFilter {
-    let mut poses = vec![Se3::identity(); w.bodies.len()];
-    if !all_poses(w, model, data, &mut poses) {
-        return SelfCollisionFilter::default();
-    }
-    let allowed = w
-        .self_pairs
-        .iter()
-        .map(|&(a, b)| overlapping(&w.bodies[a].shape, &poses[a], &w.bodies[b].shape, &poses[b]))
-        .collect();
-    SelfCollisionFilter { allowed }
-}
-
-/// The world centre of body `j`'s bounding sphere for this query, computed once.
-#[inline]
-fn center_of(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    (centers, centered): (&mut [Vec3], &mut [bool]),
-    j: usize,
-) -> Vec3 {
-    match (centers.get_mut(j), centered.get_mut(j), w.bodies.get(j)) {
-        (Some(c), Some(done), Some(b)) => {
-            if !*done {
-                let frame = b.body.and_then(|i| data.omi.get(i)).unwrap_or(&model.base);
-                *c = frame.act_point(&b.center);
-                *done = true;
-            }
-            *c
-        }
-        _ => Vec3::zeros(),
-    }
-}
-
-/// The world placement of body `j` for this query, computed once.
-#[inline]
-fn pose_of(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    (poses, posed): (&mut [Se3], &mut [bool]),
-    j: usize,
-) -> Se3 {
-    if !posed[j] {
-        poses[j] = if j < w.num_moving {
-            w.bodies[j].pose(model, &data.omi)
-        } else {
-            w.fixed_poses[j - w.num_moving]
-        };
-        posed[j] = true;
-    }
-    poses[j]
-}
-
-/// A candidate self-collision pair as the run loop reads it: its bodies, their lever
-/// arms, whether `x` is in the pair's first group.
-#[derive(Debug, Clone)]
-pub(crate) struct SelfPairRow {
-    pub x: usize,
-    pub y: usize,
-    pub lever_x: Real,
-    pub lever_y: Real,
-    pub x_in_first: bool,
-}
-
-/// The pairs of rigid groups whose bounding spheres are apart are skipped whole; in the
-/// others, body pairs are tested in order and the smallest overlapping one is kept.
-///
-/// Temporal coherence: each group's cumulative centre travel and turn are kept, which
-/// bound how far any point of each of its bodies has moved (`travel`). Every group pair
-/// and body pair stores the lower bound on its distance it last had plus the travel of
-/// its two members then. Less their travel now, that is still a lower bound; while it is
-/// above the contact tolerance the pair is skipped at the cost of a few operations.
-pub(crate) fn self_collision(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    scratch: &mut CollisionScratch,
-    filter: &SelfCollisionFilter,
-) -> Option<(usize, usize)> {
-    if !data.omi.iter().all(Se3::is_finite) {
-        return None;
-    }
-    let s = &mut scratch.self_state;
-    let fresh = !s.placed;
-    for (g, group) in w.groups.iter().enumerate() {
-        let frame = group.body.map_or(&model.base, |b| &data.omi[b]);
-        let c = frame.act_point(&group.center);
-        if fresh {
-            s.moved[g] = [0.0; 2];
-        } else {
-            s.moved[g][0] += (c - s.centers[g]).norm() + CARRY_MARGIN;
-            s.moved[g][1] += turn(&frame.rot, &s.rots[g]);
-        }
-        s.centers[g] = c;
-        s.rots[g] = frame.rot;
-    }
-    if fresh {
-        s.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
-        s.group_bound
-            .iter_mut()
-            .for_each(|b| *b = Real::NEG_INFINITY);
-        s.pair_bound
-            .iter_mut()
-            .for_each(|b| *b = Real::NEG_INFINITY);
-        s.placed = true;
-    }
-    scratch.posed.iter_mut().for_each(|p| *p = false);
-    scratch.centered.iter_mut().for_each(|p| *p = false);
-    // A point at distance ℓ from its group's centre has travelled at most
-    // `moved[0] + ℓ · moved[1]` (cumulative centre travel and turn).
-    let travel = |m: &[Real; 2], lever: Real| m[0] + lever * m[1];
-    let mut first: Option<(usize, usize)> = None;
-    for (gp, (ga, gb, range)) in w.group_pairs.iter().enumerate() {
-        let s = &mut scratch.self_state;
-        let (ma, mb) = (s.moved[*ga], s.moved[*gb]);
-        let (ra, rb) = (w.groups[*ga].radius, w.groups[*gb].radius);
-        let groups_travel = travel(&ma, ra) + travel(&mb, rb);
-        if s.group_bound[gp] - groups_travel > CONTACT_TOLERANCE {
-            continue;
-        }
-        let gap = (s.centers[*gb] - s.centers[*ga]).norm() - ra - rb;
-        s.group_bound[gp] = gap + groups_travel;
-        if gap > CONTACT_TOLERANCE {
-            continue;
-        }
-        for (a, other, run) in &w.self_runs[range.clone()] {
-            if first.is_some_and(|f| f.0 <= *a) {
-                break; // sorted within the group pair
-            }
-            // The run's first body against the other group's sphere.
-            let ca = center_of(
-                w,
-                model,
-                data,
-                (&mut scratch.centers, &mut scratch.centered),
-                *a,
-            );
-            let s = &scratch.self_state;
-            let gap = (s.centers[*other] - ca).norm()
-                - w.bodies[*a].shape.bound_radius
-                - w.groups[*other].radius;
-            if gap > CONTACT_TOLERANCE {
-                continue;
-            }
-            run_pairs(
-                w,
-                model,
-                data,
-                scratch,
-                filter,
-                run.clone(),
-                &mut first,
-                (ma, mb),
-            );
-        }
-    }
-    first
-}
-
-/// The body pairs `range` of one run, in order: the first overlapping one into `first`.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn run_pairs(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    scratch: &mut CollisionScratch,
-    filter: &SelfCollisionFilter,
-    range: std::ops::Range<usize>,
-    first: &mut Option<(usize, usize)>,
-    (ma, mb): ([Real; 2], [Real; 2]),
-) {
-    let travel = |m: &[Real; 2], lever: Real| m[0] + lever * m[1];
-    let CollisionScratch {
-        poses,
-        posed,
-        centers,
-        centered,
-        self_state,
-        ..
-    } = scratch;
-    let (Some(rows), Some(bounds), Some(warms)) = (
-        w.self_rows.get(range.clone()),
-        self_state.pair_bound.get_mut(range.clone()),
-        self_state.warm.get_mut(range.clone()),
-    ) else {
-        return;
-    };
-    for (i, ((row, bound), warm)) in range.zip(rows.iter().zip(bounds).zip(warms)) {
-        let pair = (row.x, row.y);
-        if first.is_some_and(|f| pair >= f) {
-            break; // sorted within the range
-        }
-        // Bodies are ordered within a pair; their groups may not be.
-        let (gx, gy) = if row.x_in_first { (ma, mb) } else { (mb, ma) };
-        let pair_travel = travel(&gx, row.lever_x) + travel(&gy, row.lever_y);
-        if *bound - pair_travel > CONTACT_TOLERANCE
-            || filter.allowed.get(i).copied().unwrap_or(false)
-        {
-            continue;
-        }
-        let (Some(bx), Some(by)) = (w.bodies.get(row.x), w.bodies.get(row.y)) else {
-            continue;
-        };
-        let (bx, by) = (&bx.shape, &by.shape);
-        let cx = center_of(w, model, data, (centers, centered), row.x);
-        let cy = center_of(w, model, data, (centers, centered), row.y);
-        let spheres = (cy - cx).norm() - bx.bound_radius - by.bound_radius;
-        // Bounding spheres apart: their gap is the bound carried (computing a tighter
-        // one with the closed forms costs more than it saves, measured).
-        if spheres > CONTACT_TOLERANCE {
-            *bound = spheres + pair_travel;
-            continue;
-        }
-        let px = pose_of(w, model, data, (poses, posed), row.x);
-        let py = pose_of(w, model, data, (poses, posed), row.y);
-        let (hit, lower) = narrow(bx, &px, by, &py, spheres, warm);
-        *bound = lower + pair_travel;
-        if hit {
-            *first = Some(pair);
-        }
-    }
-}
-
-pub(crate) fn self_collision_reference(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    filter: &SelfCollisionFilter,
-) -> Option<(usize, usize)> {
-    let mut poses = vec![Se3::identity(); w.bodies.len()];
-    if !all_poses(w, model, data, &mut poses) {
-        return None;
-    }
-    w.self_pairs
-        .iter()
-        .enumerate()
-        .filter(|&(i, &(a, b))| {
-            !filter.allowed.get(i).copied().unwrap_or(false)
-                && distance_unchecked(
-                    &w.bodies[a].shape,
-                    &poses[a],
-                    &w.bodies[b].shape,
-                    &poses[b],
-                    &mut WarmStart::cold(),
-                )
-                .penetrating
-        })
-        .map(|(_, &p)| p)
-        .min()
-}
-
-pub(crate) fn object_overlap(
-    w: &CollisionWorld,
-    model: &Model,
-    data: &Data,
-    _scratch: &mut CollisionScratch,
-    shape: &ObjectShape,
-    pose: &Se3,
-) -> Option<usize> {
-    if !data.omi.iter().all(Se3::is_finite) || !pose.is_finite() {
-        return None;
-    }
-    let object_center = pose.act_point(&shape.shape.bound_center);
-    // A group whose sphere is apart from the object's leaves out all its bodies (their
-    // spheres are inside it): a bit per group, computed once.
-    let mut apart: u64 = 0;
-    for (g, group) in w.groups.iter().enumerate().take(64) {
-        let frame = group
-            .body
-            .and_then(|b| data.omi.get(b))
-            .unwrap_or(&model.base);
-        let gap = (object_center - frame.act_point(&group.center)).norm()
-            - group.radius
-            - shape.shape.bound_radius;
-        if gap > CONTACT_TOLERANCE {
-            apart |= 1 << g;
-        }
-    }
-    (0..w.num_moving).find(|&j| {
-        let body = &w.bodies[j];
-        if w.hand[j] {
-            return false;
-        }
-        if let Some(&g) = w.group_of.get(j) {
-            if g < 64 && apart & (1 << g) != 0 {
-                return false;
-            }
-        }
-        let Some(mb) = body.body else { return false };
-        let c = data.omi[mb].act_point(&body.center);
-        let spheres =
-            (object_center - c).norm() - body.shape.bound_radius - shape.shape.bound_radius;
-        spheres <= CONTACT_TOLERANCE
-            && narrow(
-                &body.shape,
-                &body.pose(model, &data.omi),
-                &shape.shape,
-                pose,
-                spheres,
-                &mut WarmStart::cold(),
-            )
-            .0
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1060,7 +636,9 @@ mod tests {
     /// about oblique axes and configurations across the joint ranges.
     #[test]
     fn sphere_pass_builds_agree_with_the_closed_form() {
-        let model = Model::panda();
+        let (model, geometry) =
+            crate::io::urdf::panda_with_geometry(&crate::io::ModelOptions::default())
+                .expect("panda");
         let turned = |axis: [Real; 3], angle: Real| {
             *nalgebra::Rotation3::from_axis_angle(
                 &nalgebra::Unit::new_normalize(Vec3::from(axis)),
@@ -1104,7 +682,7 @@ mod tests {
         options
             .body_points
             .insert("panda_link5".into(), vec![[0.0, 0.03, -0.1, 0.05]]);
-        let mut world = CollisionWorld::new(&model, &boxes, &options).expect("world");
+        let mut world = CollisionWorld::new(&model, &geometry, &boxes, &options).expect("world");
         let rows = world.field_rows.spheres.clone();
         assert!(
             rows.len() > 20 && !rows.len().is_multiple_of(SPHERE_LANES),
@@ -1143,7 +721,8 @@ mod tests {
                             unreachable!()
                         };
                         let d = touching_is_zero(
-                            point_cuboid_distance(&c, &o.pose, half) - (s.radius + o.shape.radius),
+                            distance_ball_cuboid_dist(&c, &o.pose, half)
+                                - (s.radius + o.shape.radius),
                         );
                         if d < near.0 {
                             near = (d, h);

@@ -6,22 +6,30 @@
 //!   moves (meshes as convex hulls, loaded in [`CollisionWorld::new`] only), or one sphere
 //!   per body point where [`CollisionOptions::body_points`] names the link.
 //! - `obstacles.rs`: scene shapes ([`ShapeSpec`]); halfspace polytopes become vertices.
-//! - `mesh.rs`: STL/OBJ/DAE files through `mesh-loader`, hulled by parry.
-//! - `distance.rs` and `distance_*.rs`: the pair query, closed forms (sphere–sphere,
-//!   sphere–capsule, capsule–capsule, sphere–box, sphere–cylinder, capsule–box), the
-//!   certified cylinder–box routes and warm-started GJK for the rest. Distances are 0 on
-//!   contact or overlap, with a penetration flag.
+//! - `mesh.rs`: STL/OBJ/DAE files through `mesh-loader`, hulled by parry (`hull.rs`).
+//! - `shape.rs`, `warm.rs`, `closest.rs`, `gjk.rs`: what the distance routes share (the
+//!   shape cores, [`ConvexShape`], the tolerances; the warm starts and route hints; the
+//!   closest-point helpers; GJK).
+//! - `distance.rs`: the pair query, dispatching to one `distance_<a>_<b>.rs` per pair
+//!   of cores: closed forms (sphere–sphere, sphere–capsule, capsule–capsule, sphere–box,
+//!   sphere–cylinder, capsule–box), the certified box–box and cylinder–box routes, and
+//!   warm-started GJK for the rest. Each depends on the shared modules only. Distances
+//!   are 0 on contact or overlap, with a penetration flag.
 //! - `field.rs`: [`CollisionWorld::sample`], per body the nearest obstacle, with
 //!   bounding-volume pruning (exact: a pair is skipped only when a lower bound on its
 //!   distance exceeds the body's best distance so far), lower bounds carried between
-//!   samples and warm starts per pair; the self-collision check with rigid-group spheres
-//!   and carried bounds; the object check.
+//!   samples and warm starts per pair.
+//! - `self_collision.rs`: the self-collision check with rigid-group spheres and carried
+//!   bounds; `object_check.rs`: the object check; `overlap.rs`: their pair test.
+//! - `reference.rs`: the plain every-pair field and self-collision check the tests
+//!   compare against (hidden from the docs).
 //!
 //! Indices: bodies `0..num_bodies()` are the moving bodies (the field's); the bodies of
 //! links fixed to the base follow, `num_bodies()..num_bodies() + num_fixed_bodies()`, and
 //! only take part in self-collision.
 
 mod bodies;
+mod closest;
 mod distance;
 mod distance_ball_ball;
 mod distance_ball_capsule;
@@ -33,22 +41,30 @@ mod distance_cylinder_cuboid;
 mod distance_segment_cuboid;
 mod distance_support_map_support_map;
 mod field;
+mod gjk;
+mod hull;
 mod mesh;
+mod object_check;
 mod obstacles;
+mod overlap;
+mod reference;
+mod self_collision;
+mod shape;
+mod warm;
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-pub use distance::{
-    distance, distance_warm, ConvexShape, PairDistance, WarmStart, CONTACT_TOLERANCE,
-    GJK_TOLERANCE, SMOOTH_GJK_PRECISION,
-};
-pub use mesh::{load_mesh_hull, load_mesh_vertices, MAX_MESH_VERTICES};
+pub use distance::{distance, distance_warm, PairDistance};
+pub use hull::MAX_MESH_VERTICES;
+pub use mesh::{load_mesh_hull, load_mesh_vertices};
 pub use obstacles::shape_from_spec;
+pub use shape::{ConvexShape, CONTACT_TOLERANCE, GJK_TOLERANCE, SMOOTH_GJK_PRECISION};
+pub use warm::WarmStart;
 
 use crate::math::{Mat3, Real, Vec3};
-use crate::model::{Data, Model};
+use crate::model::{Data, GeometryModel, Model};
 use crate::spatial::Se3;
 
 /// An obstacle or object shape as a scene writes it (SPEC.md section 7): `{box: {size}}`
@@ -156,7 +172,7 @@ pub struct CollisionWorld {
     /// The field's passes over the moving bodies (see `field::sample`).
     field_rows: field::FieldRows,
     /// Per candidate pair (as `self_pairs`): what its test in the run loop reads.
-    self_rows: Vec<field::SelfPairRow>,
+    self_rows: Vec<self_collision::SelfPairRow>,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -179,7 +195,7 @@ pub struct CollisionScratch {
     states: Vec<field::BodyState>,
     /// Per moving body: its distance to its nearest obstacle at this query, and which.
     best: Vec<(Real, usize)>,
-    /// Per model body: its last rotation, and its turn since (see `field::turn`).
+    /// Per model body: its last rotation, and its turn since (see `warm::turn`).
     prev_rot: Vec<Mat3>,
     turns: Vec<Real>,
     poses: Vec<Se3>,
@@ -191,7 +207,7 @@ pub struct CollisionScratch {
     self_state: SelfState,
 }
 
-/// The self-collision check's state carried between queries (see `field::self_collision`).
+/// The self-collision check's state carried between queries (see `self_collision::self_collision`).
 #[derive(Debug, Clone)]
 struct SelfState {
     /// Whether the rest holds a previous query.
@@ -285,18 +301,21 @@ fn unknown(what: String, message: String) -> crate::Error {
 }
 
 impl CollisionWorld {
-    /// Build from the model's URDF collision elements (meshes loaded now) and obstacles.
+    /// Build from the model's collision elements in `geometry` (mesh URIs resolved and
+    /// meshes loaded now) and obstacles.
     ///
     /// # Errors
-    /// A mesh that does not resolve or load, or is degenerate (naming the link and the
-    /// file); a bad obstacle shape (naming `obstacles[i]`), a duplicate obstacle id; an
-    /// unknown link or obstacle id in the options (naming it).
+    /// A mesh that does not resolve or load, or is degenerate (naming the link, and the
+    /// URI or the file); a `geometry` of another model; a
+    /// bad obstacle shape (naming `obstacles[i]`), a duplicate obstacle id; an unknown
+    /// link or obstacle id in the options (naming it).
     pub fn new(
         model: &Model,
+        geometry: &GeometryModel,
         obstacles: &[ObstacleSpec],
         options: &CollisionOptions,
     ) -> crate::Result<Self> {
-        let all = bodies::build_bodies(model, &options.body_points)?;
+        let all = bodies::build_bodies(model, geometry, &options.body_points)?;
         let (moving, fixed): (Vec<_>, Vec<_>) = all.into_iter().partition(|b| b.body.is_some());
         let num_moving = moving.len();
         let mut bodies = moving;
@@ -407,7 +426,7 @@ impl CollisionWorld {
 
         let self_rows = self_pairs
             .iter()
-            .map(|p| field::SelfPairRow {
+            .map(|p| self_collision::SelfPairRow {
                 x: p.0,
                 y: p.1,
                 lever_x: levers[p.0],
@@ -595,14 +614,16 @@ impl CollisionWorld {
 
     /// The field computed the plain way, as a reference: every pair, cold GJK, no
     /// pruning. Equal to [`CollisionWorld::sample`] up to [`GJK_TOLERANCE`] per pair
-    /// ([`SMOOTH_GJK_PRECISION`] for pairs with a cylinder).
+    /// ([`SMOOTH_GJK_PRECISION`] for pairs with a cylinder). A test oracle, hidden from
+    /// the docs.
+    #[doc(hidden)]
     pub fn sample_reference(&self, model: &Model, data: &Data, delta: Real) -> SampleField {
-        field::sample_reference(self, model, data, delta)
+        reference::sample_reference(self, model, data, delta)
     }
 
     /// Set up the self-collision filter: pairs touching at `seed` are allowed.
     pub fn self_collision_filter(&self, model: &Model, data_at_seed: &Data) -> SelfCollisionFilter {
-        field::self_collision_filter(self, model, data_at_seed)
+        self_collision::self_collision_filter(self, model, data_at_seed)
     }
 
     /// The first (lexicographically smallest) overlapping pair `(a, b)`, `a < b`, of
@@ -616,18 +637,20 @@ impl CollisionWorld {
         scratch: &mut CollisionScratch,
         filter: &SelfCollisionFilter,
     ) -> Option<(usize, usize)> {
-        field::self_collision(self, model, data, scratch, filter)
+        self_collision::self_collision(self, model, data, scratch, filter)
     }
 
     /// [`CollisionWorld::self_collision`] computed the plain way, as a reference: every
-    /// candidate pair, cold GJK, no bounding volumes nor closed forms.
+    /// candidate pair, cold GJK, no bounding volumes nor closed forms. A test oracle,
+    /// hidden from the docs.
+    #[doc(hidden)]
     pub fn self_collision_reference(
         &self,
         model: &Model,
         data: &Data,
         filter: &SelfCollisionFilter,
     ) -> Option<(usize, usize)> {
-        field::self_collision_reference(self, model, data, filter)
+        reference::self_collision_reference(self, model, data, filter)
     }
 
     /// First arm body (hand exempt) overlapping the held object `shape` at world pose
@@ -640,7 +663,7 @@ impl CollisionWorld {
         shape: &ObjectShape,
         pose: &Se3,
     ) -> Option<usize> {
-        field::object_overlap(self, model, data, scratch, shape, pose)
+        object_check::object_overlap(self, model, data, scratch, shape, pose)
     }
 }
 

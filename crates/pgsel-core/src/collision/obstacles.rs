@@ -3,7 +3,7 @@
 
 use parry3d_f64::math::Point;
 
-use super::distance::ConvexShape;
+use super::shape::ConvexShape;
 use super::ShapeSpec;
 use crate::math::{Mat3, Real, Vec3};
 use crate::spatial::Se3;
@@ -133,7 +133,7 @@ pub(crate) fn halfspace_vertices(a: &[[Real; 3]], b: &[Real]) -> Result<Vec<Vec3
     if vertices.is_empty() {
         return Err("empty: no point satisfies every A x <= b".into());
     }
-    if super::mesh::hull_vertices(&vertices).is_err() {
+    if super::hull::hull_vertices(&vertices).is_err() {
         return Err("empty or flat: the polytope has no volume".into());
     }
     Ok(vertices)
@@ -143,7 +143,7 @@ pub(crate) fn halfspace_vertices(a: &[[Real; 3]], b: &[Real]) -> Result<Vec<Vec3
 /// direction leaves through some halfspace, so `{x : A x <= b}` is bounded.
 fn positively_spanning(rows: &[Vec3]) -> bool {
     let units: Vec<Vec3> = rows.iter().map(|r| r.normalize()).collect();
-    if super::mesh::hull_vertices(&units).is_err() {
+    if super::hull::hull_vertices(&units).is_err() {
         return false; // the rows lie in a plane (or a line): some direction is free
     }
     let normals: Vec<Point<Real>> = units.iter().map(|r| Point::from(*r)).collect();

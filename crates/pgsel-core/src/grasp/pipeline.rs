@@ -228,7 +228,7 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
             .collect(),
     };
     let model = &scene.model;
-    let world = CollisionWorld::new(model, &scene.obstacles, &options)?;
+    let world = CollisionWorld::new(model, &scene.geometry, &scene.obstacles, &options)?;
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &scene.seed)?;
     let filter = world.self_collision_filter(model, &data);

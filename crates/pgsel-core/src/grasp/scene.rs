@@ -15,7 +15,7 @@ use crate::collision::{ObstacleSpec, ShapeSpec};
 use crate::ik::{IkSettings, Tcp};
 use crate::io::ModelOptions;
 use crate::math::{Mat3, Real, UnitQuat, Vec3};
-use crate::model::{JointKind, Model};
+use crate::model::{GeometryModel, JointKind, Model};
 use crate::spatial::Se3;
 
 /// The `builtin:panda` robot's default seed (the usual "ready" pose).
@@ -841,6 +841,8 @@ pub struct Scene {
     pub spec: SceneFile,
     /// The robot (base and gravity applied).
     pub model: Model,
+    /// Its collision and visual elements (mesh URIs not yet resolved).
+    pub geometry: GeometryModel,
     /// TCP frame and `T_LG`.
     pub tcp: Tcp,
     /// IK seed.
@@ -1029,17 +1031,17 @@ fn build_scene(
         gravity,
     };
     let model = if r.urdf == "builtin:panda" {
-        Model::panda_with(&options)
+        crate::io::urdf::panda_with_geometry(&options)
     } else if let Some(rest) = r.urdf.strip_prefix("builtin:") {
         Err(crate::Error::InvalidArgument {
             what: "robot.urdf".into(),
             message: format!("unknown builtin robot '{rest}' (the bundled one is builtin:panda)"),
         })
     } else {
-        crate::io::urdf::from_file(&dir.join(&r.urdf), &options)
+        crate::io::urdf::from_file_with_geometry(&dir.join(&r.urdf), &options)
     };
-    let model = match model {
-        Ok(m) => Some(m),
+    let (model, geometry) = match model {
+        Ok((m, g)) => (Some(m), Some(g)),
         Err(e) => {
             let path = match &e {
                 crate::Error::UnknownFrame { .. } => "robot.tcp",
@@ -1054,7 +1056,7 @@ fn build_scene(
                 _ => "robot.urdf",
             };
             c.push(path, e.to_string());
-            None
+            (None, None)
         }
     };
     let mut seed = Vec::new();
@@ -1290,10 +1292,12 @@ fn build_scene(
         }
         .into());
     }
-    let model = model.ok_or_else(|| crate::Error::InvalidArgument {
-        what: "robot".into(),
-        message: "no model".into(),
-    })?;
+    let (model, geometry) = model
+        .zip(geometry)
+        .ok_or_else(|| crate::Error::InvalidArgument {
+            what: "robot".into(),
+            message: "no model".into(),
+        })?;
     let tcp = Tcp {
         frame: model.tcp_frame,
         offset: tcp_offset,
@@ -1301,6 +1305,7 @@ fn build_scene(
     Ok(Scene {
         file: file.to_path_buf(),
         model,
+        geometry,
         tcp,
         seed,
         mass: spec.object.mass,

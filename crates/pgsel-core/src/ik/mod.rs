@@ -35,6 +35,8 @@
 mod pose;
 mod settings;
 mod single;
+// Public only for the step-QP benchmark and its tests (`benches/ik.rs`, `tests/ik.rs`).
+#[doc(hidden)]
 pub mod step;
 mod trajectory;
 

@@ -7,10 +7,11 @@
 //! to one of these bodies.
 
 mod data;
+mod geometry;
 
 pub use data::Data;
+pub use geometry::{Geometry, GeometryModel, PackageResolver, Shape};
 
-use crate::io::PackageResolver;
 use crate::math::{Real, Vec3};
 use crate::spatial::{Inertia, OriginInertia, Se3};
 
@@ -225,53 +226,6 @@ pub struct Frame {
     pub placement: Se3,
 }
 
-/// A geometric shape as a URDF writes it (cylinders and capsules along local z).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shape {
-    /// Box with full edge lengths.
-    Box {
-        /// Edge lengths.
-        size: Vec3,
-    },
-    /// Cylinder along z.
-    Cylinder {
-        /// Radius.
-        radius: Real,
-        /// Length.
-        length: Real,
-    },
-    /// Capsule along z (the common extension); `length` is the straight part.
-    Capsule {
-        /// Radius.
-        radius: Real,
-        /// Length of the straight part.
-        length: Real,
-    },
-    /// Sphere.
-    Sphere {
-        /// Radius.
-        radius: Real,
-    },
-    /// A mesh file, as written in the URDF (resolve with [`Model::resolve_uri`]).
-    Mesh {
-        /// `filename` attribute.
-        filename: String,
-        /// `scale` attribute (default 1 1 1).
-        scale: Vec3,
-    },
-}
-
-/// A collision or visual element of a link.
-#[derive(Clone, Debug)]
-pub struct Geometry {
-    /// The element's `name` attribute, if any.
-    pub name: Option<String>,
-    /// Placement in the link frame.
-    pub origin: Se3,
-    /// The shape.
-    pub shape: Shape,
-}
-
 /// A URDF link as the model keeps it.
 #[derive(Clone, Debug)]
 pub struct Link {
@@ -287,10 +241,6 @@ pub struct Link {
     pub parent_joint: Option<String>,
     /// Inertial, in the link frame.
     pub inertia: Inertia,
-    /// Collision elements.
-    pub collisions: Vec<Geometry>,
-    /// Visual elements.
-    pub visuals: Vec<Geometry>,
 }
 
 /// A joint that is not active, and the value it is held at.
@@ -330,8 +280,6 @@ pub struct Model {
     pub gravity: Vec3,
     /// Locked (inactive, movable) joints and their values.
     pub locked: Vec<LockedJoint>,
-    /// How mesh URIs resolve.
-    pub resolver: PackageResolver,
 }
 
 impl Model {
@@ -380,11 +328,6 @@ impl Model {
         self.root_inertia.mass + self.inertias.iter().map(|i| i.mass).sum::<Real>()
     }
 
-    /// Resolve a mesh URI through the package map (see [`PackageResolver`]).
-    pub fn resolve_uri(&self, uri: &str) -> crate::Result<std::path::PathBuf> {
-        self.resolver.resolve(uri)
-    }
-
     /// A copy with another base placement `T_WB`.
     pub fn with_base(mut self, base: Se3) -> Model {
         self.base = base;
@@ -395,26 +338,6 @@ impl Model {
     pub fn with_gravity(mut self, gravity: Vec3) -> Model {
         self.gravity = gravity;
         self
-    }
-
-    /// The bundled Franka Emika Panda (`assets/robots/panda`), TCP `panda_hand_tcp`,
-    /// fingers locked at 0.
-    pub fn panda() -> Model {
-        Self::panda_with(&crate::io::ModelOptions::default())
-            .unwrap_or_else(|e| unreachable!("the bundled Panda URDF is valid: {e}"))
-    }
-
-    /// The bundled Panda with options (TCP, locked finger values, base, gravity).
-    ///
-    /// # Errors
-    /// When an option does not fit the Panda (unknown TCP, a locked value outside its
-    /// limits).
-    pub fn panda_with(options: &crate::io::ModelOptions) -> crate::Result<Model> {
-        let mut o = options.clone();
-        if o.tcp.is_none() {
-            o.tcp = Some(PANDA_TCP.to_string());
-        }
-        crate::io::urdf::from_str(PANDA_URDF, "builtin:panda", &o)
     }
 }
 
