@@ -785,20 +785,16 @@ fn bundled_panda_bodies_load() {
         &CollisionOptions::default(),
     )
     .unwrap();
-    let moving: usize = model
-        .links
-        .iter()
-        .zip(&geometry.collisions)
-        .filter(|(l, _)| l.body.is_some())
-        .map(|(_, c)| c.len())
-        .sum();
-    let fixed: usize = model
-        .links
-        .iter()
-        .zip(&geometry.collisions)
-        .filter(|(l, _)| l.body.is_none())
-        .map(|(_, c)| c.len())
-        .sum();
+    let elements = |moving: bool| -> usize {
+        model
+            .links
+            .iter()
+            .zip(&geometry.collisions)
+            .filter(|(l, _)| l.body.is_some() == moving)
+            .map(|(_, c)| c.len())
+            .sum()
+    };
+    let (moving, fixed) = (elements(true), elements(false));
     assert!(moving > 20);
     assert_eq!(world.num_bodies(), moving);
     assert_eq!(world.num_fixed_bodies(), fixed);
