@@ -14,8 +14,8 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         tcp: tcp.map(str::to_string),
         ..ModelOptions::default()
     };
-    let model = RobotSource::parse(urdf, Path::new(""))
-        .and_then(|source| source.load(&options))
+    let (model, geometry) = RobotSource::parse(urdf, Path::new(""))
+        .and_then(|source| source.load_with_geometry(&options))
         .map_err(from_core)?;
     let mut text = String::new();
     macro_rules! o {
@@ -65,7 +65,7 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         }
     }
     o!("links:");
-    for link in &model.links {
+    for (k, link) in model.links.iter().enumerate() {
         let body = link.body.map_or("base".to_string(), |b| {
             format!("body {b} ({})", model.joints[b].name)
         });
@@ -74,7 +74,7 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
             link.name,
             body,
             link.inertia.mass,
-            link.collisions.len()
+            geometry.link_collisions(k).len()
         );
     }
     o!(

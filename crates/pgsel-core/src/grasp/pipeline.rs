@@ -198,7 +198,7 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
     let object = scene.trajectory.resample();
     let pd = object.com_velocities();
     let model = scene.placed_model();
-    let world = CollisionWorld::new(&model, &scene.obstacles, &scene.collision)?;
+    let world = CollisionWorld::new(&model, &scene.geometry, &scene.obstacles, &scene.collision)?;
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &scene.seed)?;
     let filter = world.self_collision_filter(&model, &data);

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::math::Real;
-use crate::model::{JointKind, Model};
+use crate::model::{GeometryModel, JointKind, Model};
 
 /// The robots bundled with pgsel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -82,6 +82,21 @@ impl RobotSource {
         match self {
             RobotSource::Builtin(Builtin::Panda) => Model::panda_with(options),
             RobotSource::Urdf(path) => super::urdf::from_file(path, options),
+        }
+    }
+
+    /// Load the model and its collision and visual geometry (mesh URIs not yet
+    /// resolved: that happens when the collision world is built).
+    ///
+    /// # Errors
+    /// As [`RobotSource::load`].
+    pub fn load_with_geometry(
+        &self,
+        options: &super::ModelOptions,
+    ) -> crate::Result<(Model, GeometryModel)> {
+        match self {
+            RobotSource::Builtin(Builtin::Panda) => super::urdf::panda_with_geometry(options),
+            RobotSource::Urdf(path) => super::urdf::from_file_with_geometry(path, options),
         }
     }
 

@@ -23,7 +23,7 @@ use crate::grasp::trajectory::Trajectory;
 use crate::ik::Tcp;
 use crate::io::{read_text, ReadTextError};
 use crate::math::{Mat3, Real, Vec3};
-use crate::model::Model;
+use crate::model::{GeometryModel, Model};
 use crate::spatial::Se3;
 
 /// The JSON Schema of scene files, generated from [`SceneFile`].
@@ -78,6 +78,9 @@ pub struct Scene {
     /// shareable between scenes of the same robot; [`Scene::base`] and
     /// [`Scene::gravity`] are applied by [`Scene::placed_model`].
     pub model: Arc<Model>,
+    /// The robot's collision and visual elements (mesh URIs resolved when the collision
+    /// world is built), shareable like the model.
+    pub geometry: Arc<GeometryModel>,
     /// `T_WB`: the URDF root in the world.
     pub base: Se3,
     /// Gravity in the world frame (m/s²).

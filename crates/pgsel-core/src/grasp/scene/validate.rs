@@ -15,7 +15,7 @@ use crate::grasp::trajectory::{Keyframe, Trajectory};
 use crate::ik::Tcp;
 use crate::io::{ModelOptions, RobotSource};
 use crate::math::{Real, UnitQuat, Vec3};
-use crate::model::Model;
+use crate::model::{GeometryModel, Model};
 use crate::spatial::Se3;
 
 /// The issues found so far, and the text's path index to place them.
@@ -54,6 +54,7 @@ impl Collector {
 /// The robot section, validated.
 struct Robot {
     model: Model,
+    geometry: GeometryModel,
     base: Se3,
     gravity: Vec3,
     tcp: Tcp,
@@ -115,6 +116,7 @@ pub(super) fn build_scene(
     };
     Ok(Scene {
         model: Arc::new(robot.model),
+        geometry: Arc::new(robot.geometry),
         base: robot.base,
         gravity: robot.gravity,
         tcp: robot.tcp,
@@ -214,7 +216,7 @@ fn robot(
         use_ros_package_path: true,
         ..ModelOptions::default()
     };
-    let model = match source.load(&options) {
+    let (model, geometry) = match source.load_with_geometry(&options) {
         Ok(m) => m,
         Err(e) => {
             let path = match &e {
@@ -301,6 +303,7 @@ fn robot(
     };
     Some(Robot {
         model,
+        geometry,
         base,
         gravity,
         tcp,
