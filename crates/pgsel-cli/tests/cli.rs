@@ -324,3 +324,40 @@ fn no_feasible_grasp_exits_0_with_best_null() {
     assert_eq!(v["grasps"][0]["reason"]["code"], "ik_failed");
     assert!(v["grasps"][0]["costs"].is_null());
 }
+
+/// Issue 12: the kinematic model loads without touching meshes, so `inspect` works on a
+/// URDF whose meshes are missing; `rank` (which builds the collision world) then fails
+/// with exit 2 naming the mesh.
+#[test]
+fn inspect_works_without_meshes_and_rank_names_the_missing_one() {
+    let urdf = tmp(
+        "no_meshes.urdf",
+        r#"<robot name="m">
+  <link name="base"/>
+  <link name="l1">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+</robot>"#,
+    );
+    let o = pgsel(&["inspect", urdf.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("j1") && out.contains("1 collision element"),
+        "{out}"
+    );
+    let scene = tmp(
+        "no_meshes.yaml",
+        "robot: {urdf: no_meshes.urdf, tcp: l1}
+object: {mass: 0.1, inertia: {ixx: 1e-4, iyy: 1e-4, izz: 1e-4}}
+trajectory: {dt: 0.1, keyframes: [{t: 0, position: [0, 0, 0]}, {t: 1, position: [0, 0, 0]}]}
+grasps: [{id: g}]
+",
+    );
+    let o = pgsel(&["rank", scene.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("meshes/gone.stl"), "{}", stderr(&o));
+}

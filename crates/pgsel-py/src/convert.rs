@@ -214,3 +214,66 @@ pub fn mat3_out<'py>(py: Python<'py>, m: &Mat3) -> PyResult<Bound<'py, PyArray2<
     }
     mat_out(py, 3, 3, v)
 }
+
+/// A string as Python's `repr` writes it (single quotes).
+pub fn py_str(s: &str) -> String {
+    format!("'{}'", s.replace('\\', "\\\\").replace('\'', "\\'"))
+}
+
+/// The rows of a row-major batch (safe for `n == 0`).
+pub fn rows_of(v: &[Real], n: usize, rows: usize) -> impl Iterator<Item = &[Real]> {
+    (0..rows).map(move |i| &v[i * n..(i + 1) * n])
+}
+
+/// `shape`, with the batch dimension in front when there is one.
+pub fn batched(batch: Option<usize>, shape: &[usize]) -> Vec<usize> {
+    batch.into_iter().chain(shape.iter().copied()).collect()
+}
+
+pub fn same_batch(name: &str, want: Option<usize>, got: Option<usize>, n: usize) -> PyResult<()> {
+    if want == got {
+        return Ok(());
+    }
+    let text = |b: Option<usize>| b.map_or(format!("({n},)"), |b| format!("({b}, {n})"));
+    Err(new_err(
+        Kind::Argument,
+        format!(
+            "{name}: expected shape {} like q, got {}",
+            text(want),
+            text(got)
+        ),
+    ))
+}
+
+/// Append a matrix in row-major order.
+pub fn push_row_major<R, C, S>(out: &mut Vec<Real>, m: &nalgebra::Matrix<Real, R, C, S>)
+where
+    R: nalgebra::Dim,
+    C: nalgebra::Dim,
+    S: nalgebra::RawStorage<Real, R, C>,
+{
+    let (rows, cols) = m.shape();
+    for r in 0..rows {
+        for c in 0..cols {
+            out.push(m[(r, c)]);
+        }
+    }
+}
+
+pub fn type_name(o: &Bound<'_, PyAny>) -> String {
+    o.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// `p` as an absolute path (against the current directory), so that a pickled object
+/// finds its files from another working directory.
+pub fn absolute(p: &std::path::Path) -> std::path::PathBuf {
+    if p.is_absolute() {
+        return p.to_path_buf();
+    }
+    std::env::current_dir()
+        .map(|d| d.join(p))
+        .unwrap_or_else(|_| p.to_path_buf())
+}

@@ -7,6 +7,9 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod ik_result;
+mod payload;
+mod pool;
 mod result;
 mod robot;
 mod scene;
@@ -29,10 +32,10 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     m.add_class::<robot::PyRobot>()?;
-    m.add_class::<robot::PyPayload>()?;
-    m.add_class::<robot::PyIkResult>()?;
+    m.add_class::<payload::PyPayload>()?;
+    m.add_class::<ik_result::PyIkResult>()?;
     m.add_function(wrap_pyfunction!(robot::_robot_from_state, m)?)?;
-    m.add_function(wrap_pyfunction!(robot::_ik_result, m)?)?;
+    m.add_function(wrap_pyfunction!(ik_result::_ik_result, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<result::PyRankResult>()?;

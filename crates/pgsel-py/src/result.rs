@@ -8,9 +8,9 @@ use pgsel_core::math::Real;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
+use crate::convert::py_str;
 use crate::convert::{mat_out, read_vec, vec_out};
 use crate::errors::{guard_core, new_err, Kind};
-use crate::robot::py_str;
 use crate::scene::{to_python, PyScene};
 
 fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {

@@ -1,21 +1,28 @@
-//! `pgsel.Robot`, `pgsel.Payload` and `pgsel.IkResult`.
+//! `pgsel.Robot`: the robot model (FK, Jacobians, RNEA, CRBA, effective mass, IK).
 use std::collections::{BTreeMap, HashMap};
-use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::path::PathBuf;
+use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn};
 use pgsel_core::algorithm::{self, Payload};
-use pgsel_core::io::{urdf, ModelOptions};
-use pgsel_core::math::{Jacobian, Mat3, Real, Vec3};
+use pgsel_core::ik::Tcp;
+use pgsel_core::io::{
+    mid_range_seed, read_text, urdf, Builtin, ModelOptions, ReadTextError, RobotSource,
+};
+use pgsel_core::math::{Jacobian, Real, Vec3};
 use pgsel_core::spatial::Se3;
 use pgsel_core::{Data, Model};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::{
-    mat3_out, nd_out, pose_out, read_batch, read_mat3, read_pose, read_vec, read_vec3, vec_out,
+    absolute, batched, nd_out, pose_out, push_row_major, py_str, read_batch, read_pose, read_vec,
+    read_vec3, rows_of, same_batch, type_name, vec_out,
 };
 use crate::errors::{guard_core, new_err, Failure, Kind};
+use crate::ik_result::PyIkResult;
+use crate::payload::PyPayload;
+use crate::pool::DataPool;
 
 /// Single-configuration calls on chains at least this long release the GIL (an RNEA or
 /// CRBA on 24 joints takes a few µs). Shorter chains keep it: the call is sub-µs, the
@@ -24,38 +31,6 @@ use crate::errors::{guard_core, new_err, Failure, Kind};
 /// interval (5 ms by default), which would make small calls thousands of times slower in
 /// threaded programs. IK, scenes, ranking and URDF loading always release it.
 const DETACH_DOF: usize = 24;
-
-/// How many idle `Data` a robot keeps for reuse (one per concurrently calling thread).
-const POOL_SIZE: usize = 16;
-
-/// A small pool of per-call scratch: a call takes one (or makes one), uses it with no
-/// lock held, and gives it back, so threads calling the same robot never serialize.
-#[derive(Debug)]
-pub struct DataPool {
-    free: Mutex<Vec<Data>>,
-}
-
-impl DataPool {
-    fn new(model: &Model) -> Self {
-        Self {
-            free: Mutex::new(vec![Data::new(model)]),
-        }
-    }
-
-    /// Run `f` with a scratch `Data` for `model`.
-    pub fn with<T>(&self, model: &Model, f: impl FnOnce(&mut Data) -> T) -> T {
-        let taken = self.free.lock().ok().and_then(|mut v| v.pop());
-        let mut data = taken.unwrap_or_else(|| Data::new(model));
-        let out = f(&mut data);
-        // A panic inside `f` drops `data` instead of returning it here.
-        if let Ok(mut v) = self.free.lock() {
-            if v.len() < POOL_SIZE {
-                v.push(data);
-            }
-        }
-        out
-    }
-}
 
 /// Where a robot came from, to rebuild it on unpickling.
 #[derive(Clone, Debug)]
@@ -76,6 +51,8 @@ struct Options {
     package_dirs: BTreeMap<String, PathBuf>,
     base: Se3,
     gravity: Vec3,
+    /// `T_LG`: the tool centre point in the TCP link, as a scene's `robot.tcp_offset`.
+    tcp_offset: Se3,
 }
 
 impl Options {
@@ -106,6 +83,11 @@ pub struct PyRobot {
     /// Scratch for calls.
     pub pool: DataPool,
     frame_index: HashMap<String, usize>,
+    /// The TCP link and `T_LG`: what `fk`, `jacobian`, `effective_mass`, payloads and
+    /// `ik` mean by "the TCP".
+    tcp: Tcp,
+    /// The default IK seed.
+    seed: Vec<Real>,
     source: Source,
     options: Options,
 }
@@ -113,7 +95,7 @@ pub struct PyRobot {
 fn build(source: Source, options: Options) -> Result<PyRobot, Failure> {
     let mo = options.model_options();
     let model = guard_core("Robot construction", || match &source {
-        Source::Panda => Model::panda_with(&mo),
+        Source::Panda => RobotSource::Builtin(Builtin::Panda).load(&mo),
         Source::Urdf { text, origin, dir } => {
             urdf::from_str_with_geometry(text, origin, dir.as_deref(), &mo).map(|(m, _)| m)
         }
@@ -124,22 +106,23 @@ fn build(source: Source, options: Options) -> Result<PyRobot, Failure> {
         .enumerate()
         .map(|(i, f)| (f.name.clone(), i))
         .collect();
+    let seed = match &source {
+        Source::Panda => Builtin::Panda.default_seed().to_vec(),
+        Source::Urdf { .. } => mid_range_seed(&model),
+    };
+    let tcp = Tcp {
+        frame: model.tcp_frame,
+        offset: options.tcp_offset,
+    };
     Ok(PyRobot {
         pool: DataPool::new(&model),
         model: Arc::new(model),
         frame_index,
+        tcp,
+        seed,
         source,
         options,
     })
-}
-
-fn absolute(p: &Path) -> PathBuf {
-    if p.is_absolute() {
-        return p.to_path_buf();
-    }
-    std::env::current_dir()
-        .map(|d| d.join(p))
-        .unwrap_or_else(|_| p.to_path_buf())
 }
 
 fn read_options(
@@ -148,7 +131,12 @@ fn read_options(
     package_dirs: Option<BTreeMap<String, PathBuf>>,
     base: Option<&Bound<'_, PyAny>>,
     gravity: Option<&Bound<'_, PyAny>>,
+    tcp_offset: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Options> {
+    let tcp_offset = match tcp_offset {
+        Some(t) if !t.is_none() => read_pose(t, "tcp_offset")?,
+        _ => Se3::identity(),
+    };
     let base = match base {
         Some(b) if !b.is_none() => read_pose(b, "base")?,
         _ => Se3::identity(),
@@ -174,22 +162,8 @@ fn read_options(
             .collect(),
         base,
         gravity,
+        tcp_offset,
     })
-}
-
-/// The default IK seed: mid-range for finite limits, 0 otherwise.
-fn default_seed(model: &Model) -> Vec<Real> {
-    model
-        .joints
-        .iter()
-        .map(|j| {
-            if j.lower.is_finite() && j.upper.is_finite() {
-                0.5 * (j.lower + j.upper)
-            } else {
-                0.0_f64.clamp(j.lower, j.upper)
-            }
-        })
-        .collect()
 }
 
 impl PyRobot {
@@ -211,23 +185,29 @@ impl PyRobot {
         r.map_err(PyErr::from)
     }
 
-    fn frame(&self, frame: Option<&str>) -> PyResult<usize> {
+    /// The frame asked for and the placement in it of the point asked for: the TCP
+    /// (`T_LG`) when `frame` is `None`, else the link's origin.
+    fn frame(&self, frame: Option<&str>) -> PyResult<(usize, Se3)> {
         match frame {
-            None => Ok(self.model.tcp_frame),
-            Some(name) => self.frame_index.get(name).copied().ok_or_else(|| {
-                new_err(
-                    Kind::Frame,
-                    format!(
-                        "unknown frame '{name}' (the robot has: {})",
-                        self.model
-                            .frames
-                            .iter()
-                            .map(|f| f.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )
-            }),
+            None => Ok((self.tcp.frame, self.tcp.offset)),
+            Some(name) => self
+                .frame_index
+                .get(name)
+                .map(|&f| (f, Se3::identity()))
+                .ok_or_else(|| {
+                    new_err(
+                        Kind::Frame,
+                        format!(
+                            "unknown frame '{name}' (the robot has: {})",
+                            self.model
+                                .frames
+                                .iter()
+                                .map(|f| f.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                }),
         }
     }
 
@@ -250,11 +230,12 @@ impl PyRobot {
             )
         })?;
         let p = p.get();
+        // `pose_in_tcp` is `T_GC`; the payload rides on the TCP link at `T_LC = T_LG T_GC`.
         Payload::new(
             &self.model,
-            self.model.tcp_frame,
+            self.tcp.frame,
             p.mass,
-            &p.pose,
+            &self.tcp.offset.mul(&p.pose),
             &p.inertia,
         )
         .map(Some)
@@ -283,60 +264,9 @@ impl PyRobot {
         d.set_item("package_dirs", dirs)?;
         d.set_item("base", pose_out(py, &o.base)?)?;
         d.set_item("gravity", vec_out(py, o.gravity.as_slice()))?;
+        d.set_item("tcp_offset", pose_out(py, &o.tcp_offset)?)?;
         Ok(d)
     }
-}
-
-/// A string as Python's `repr` writes it (single quotes).
-pub fn py_str(s: &str) -> String {
-    format!("'{}'", s.replace('\\', "\\\\").replace('\'', "\\'"))
-}
-
-/// The rows of a row-major batch (safe for `n == 0`).
-fn rows_of(v: &[Real], n: usize, rows: usize) -> impl Iterator<Item = &[Real]> {
-    (0..rows).map(move |i| &v[i * n..(i + 1) * n])
-}
-
-/// `shape`, with the batch dimension in front when there is one.
-fn batched(batch: Option<usize>, shape: &[usize]) -> Vec<usize> {
-    batch.into_iter().chain(shape.iter().copied()).collect()
-}
-
-fn same_batch(name: &str, want: Option<usize>, got: Option<usize>, n: usize) -> PyResult<()> {
-    if want == got {
-        return Ok(());
-    }
-    let text = |b: Option<usize>| b.map_or(format!("({n},)"), |b| format!("({b}, {n})"));
-    Err(new_err(
-        Kind::Argument,
-        format!(
-            "{name}: expected shape {} like q, got {}",
-            text(want),
-            text(got)
-        ),
-    ))
-}
-
-/// Append a matrix in row-major order.
-fn push_row_major<R, C, S>(out: &mut Vec<Real>, m: &nalgebra::Matrix<Real, R, C, S>)
-where
-    R: nalgebra::Dim,
-    C: nalgebra::Dim,
-    S: nalgebra::RawStorage<Real, R, C>,
-{
-    let (rows, cols) = m.shape();
-    for r in 0..rows {
-        for c in 0..cols {
-            out.push(m[(r, c)]);
-        }
-    }
-}
-
-fn type_name(o: &Bound<'_, PyAny>) -> String {
-    o.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "?".into())
 }
 
 #[pymethods]
@@ -349,16 +279,20 @@ impl PyRobot {
     ///     locked: values for joints off the chain, e.g. ``{"panda_finger_joint1": 0.04}``.
     ///     base: 4×4 placement of the root in the world, ``T_WB`` (default identity).
     ///     gravity: gravity in the world frame (default ``[0, 0, -9.81]``).
+    ///     tcp_offset: 4×4 ``T_LG``, the tool centre point in the TCP link (default
+    ///         identity), as a scene's ``robot.tcp_offset``: ``fk``, ``jacobian``,
+    ///         ``effective_mass``, ``Payload.pose_in_tcp`` and ``ik`` all mean this point.
     #[staticmethod]
-    #[pyo3(signature = (tcp=None, locked=None, base=None, gravity=None))]
+    #[pyo3(signature = (tcp=None, locked=None, base=None, gravity=None, tcp_offset=None))]
     fn panda(
         py: Python<'_>,
         tcp: Option<String>,
         locked: Option<BTreeMap<String, Real>>,
         base: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
+        tcp_offset: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let options = read_options(tcp, locked, None, base, gravity)?;
+        let options = read_options(tcp, locked, None, base, gravity, tcp_offset)?;
         py.detach(|| build(Source::Panda, options))
             .map_err(PyErr::from)
     }
@@ -373,12 +307,18 @@ impl PyRobot {
     ///     package_dirs: ``package://NAME/`` look-up, ``{NAME: directory}``.
     ///     base: 4×4 ``T_WB`` (default identity, so ``W = B``).
     ///     gravity: gravity in ``W`` (default ``[0, 0, -9.81]``).
+    ///     tcp_offset: 4×4 ``T_LG``, the tool centre point in the TCP link (default
+    ///         identity), as a scene's ``robot.tcp_offset``: ``fk``, ``jacobian``,
+    ///         ``effective_mass``, ``Payload.pose_in_tcp`` and ``ik`` all mean this point.
+    ///
+    /// Mesh files are not read here (only when a scene builds its collision world), so a
+    /// URDF whose meshes are missing still loads.
     ///
     /// Raises:
     ///     PgselIOError: the file cannot be read.
     ///     UrdfError: the URDF is invalid (the message names the element).
     #[staticmethod]
-    #[pyo3(signature = (path, tcp=None, locked=None, package_dirs=None, base=None, gravity=None))]
+    #[pyo3(signature = (path, tcp=None, locked=None, package_dirs=None, base=None, gravity=None, tcp_offset=None))]
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
@@ -387,27 +327,23 @@ impl PyRobot {
         package_dirs: Option<BTreeMap<String, PathBuf>>,
         base: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
+        tcp_offset: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let options = read_options(tcp, locked, package_dirs, base, gravity)?;
+        let options = read_options(tcp, locked, package_dirs, base, gravity, tcp_offset)?;
         py.detach(|| {
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                Failure::Core(pgsel_core::Error::Io {
-                    path: path.clone(),
-                    message: e.to_string(),
-                })
+            let file = read_text(&path).map_err(|e| match e {
+                ReadTextError::Io(e) => Failure::Core(e),
+                ReadTextError::NotUtf8 => Failure::Core(pgsel_core::Error::UrdfParse {
+                    origin: path.display().to_string(),
+                    message: "the file is not UTF-8 text".into(),
+                }),
             })?;
-            let dir = path
-                .parent()
-                .map(|p| {
-                    if p.as_os_str().is_empty() {
-                        Path::new(".")
-                    } else {
-                        p
-                    }
-                })
-                .map(absolute);
-            let origin = path.display().to_string();
-            build(Source::Urdf { text, origin, dir }, options)
+            let source = Source::Urdf {
+                text: file.text,
+                origin: path.display().to_string(),
+                dir: Some(absolute(&file.dir)),
+            };
+            build(source, options)
         })
         .map_err(PyErr::from)
     }
@@ -415,7 +351,7 @@ impl PyRobot {
     /// Load a robot from URDF text (mesh paths can only be ``package://`` URIs).
     /// Arguments as :meth:`from_urdf`; ``origin`` names the text in error messages.
     #[staticmethod]
-    #[pyo3(signature = (text, tcp=None, locked=None, package_dirs=None, base=None, gravity=None, origin="<string>"))]
+    #[pyo3(signature = (text, tcp=None, locked=None, package_dirs=None, base=None, gravity=None, origin="<string>", tcp_offset=None))]
     fn from_urdf_string(
         py: Python<'_>,
         text: String,
@@ -425,8 +361,9 @@ impl PyRobot {
         base: Option<&Bound<'_, PyAny>>,
         gravity: Option<&Bound<'_, PyAny>>,
         origin: &str,
+        tcp_offset: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let options = read_options(tcp, locked, package_dirs, base, gravity)?;
+        let options = read_options(tcp, locked, package_dirs, base, gravity, tcp_offset)?;
         let origin = origin.to_string();
         py.detach(|| {
             build(
@@ -495,7 +432,19 @@ impl PyRobot {
     /// The TCP link name.
     #[getter]
     fn tcp(&self) -> String {
-        self.model.frames[self.model.tcp_frame].name.clone()
+        self.model.frames[self.tcp.frame].name.clone()
+    }
+
+    /// ``T_LG``, the tool centre point in the TCP link (4×4; identity by default).
+    #[getter]
+    fn tcp_offset<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        pose_out(py, &self.tcp.offset)
+    }
+
+    /// The IK seed used when :meth:`ik` is given none.
+    #[getter]
+    fn default_seed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_out(py, &self.seed)
     }
 
     /// ``T_WB``, the root's placement in the world (4×4).
@@ -541,16 +490,14 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.dof();
         let (q, batch) = read_batch(q, "q", n)?;
-        let f = self.frame(frame)?;
+        let (f, offset) = self.frame(frame)?;
         let rows = batch.unwrap_or(1);
         let out = self.run(py, "fk", rows, |m, d| {
             let mut out = Vec::with_capacity(rows * 16);
             for qi in rows_of(&q, n, rows) {
                 algorithm::forward_kinematics(m, d, qi)?;
-                push_row_major(
-                    &mut out,
-                    &algorithm::frame_placement(m, d, f)?.to_homogeneous(),
-                );
+                let placement = algorithm::frame_placement(m, d, f)?.mul(&offset);
+                push_row_major(&mut out, &placement.to_homogeneous());
             }
             Ok(out)
         })?;
@@ -568,14 +515,14 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.dof();
         let (q, batch) = read_batch(q, "q", n)?;
-        let f = self.frame(frame)?;
+        let (f, offset) = self.frame(frame)?;
         let rows = batch.unwrap_or(1);
         let out = self.run(py, "jacobian", rows, |m, d| {
             let mut out = Vec::with_capacity(rows * 6 * n);
             let mut j = Jacobian::zeros(n);
             for qi in rows_of(&q, n, rows) {
                 algorithm::compute_joint_jacobians(m, d, qi)?;
-                algorithm::frame_jacobian(m, d, f, &mut j)?;
+                algorithm::point_jacobian(m, d, f, &offset.trans, &mut j)?;
                 push_row_major(&mut out, &j);
             }
             Ok(out)
@@ -685,14 +632,18 @@ impl PyRobot {
             _ => Vec3::zeros(),
         };
         let p = self.payload(payload)?;
-        let tcp = self.model.tcp_frame;
+        // `point_in_tcp` is in G's coordinates; the core takes it in the TCP link's.
+        let point = self.tcp.offset.act_point(&point);
+        let tcp = self.tcp.frame;
         self.run(py, "effective_mass", 1, |m, d| {
             algorithm::effective_mass(m, d, &q, tcp, &point, &u, p.as_ref())
         })
     }
 
-    /// Inverse kinematics of the TCP to the 4×4 world pose ``T`` from ``seed`` (default:
-    /// mid-range of the limits), joint limits as hard constraints. Deterministic for a
+    /// Inverse kinematics of the TCP (``tcp_offset`` included) to the 4×4 world pose ``T``
+    /// from ``seed`` (default: the robot's default seed, as a scene without
+    /// ``robot.seed`` uses: the ready pose for :meth:`panda`, the middle of each joint's
+    /// range otherwise), joint limits as hard constraints. Deterministic for a
     /// given ``rng_seed`` (used by the restarts). The GIL is released while it solves.
     ///
     /// Returns an :class:`IkResult`; an unreachable pose is ``success=False``, not an
@@ -719,7 +670,7 @@ impl PyRobot {
         let n = self.model.dof();
         let seed = match seed {
             Some(s) if !s.is_none() => read_vec(s, "seed", n).map_err(as_ik)?,
-            _ => default_seed(&self.model),
+            _ => self.seed.clone(),
         };
         for (i, j) in self.model.joints.iter().enumerate() {
             if !(j.lower - 1e-12..=j.upper + 1e-12).contains(&seed[i]) {
@@ -746,10 +697,7 @@ impl PyRobot {
             settings.max_iterations = v;
         }
         settings.validate().map_err(|m| new_err(Kind::Ik, m))?;
-        let tcp = pgsel_core::ik::Tcp {
-            frame: self.model.tcp_frame,
-            offset: Se3::identity(),
-        };
+        let tcp = self.tcp;
         let model = &self.model;
         let pool = &self.pool;
         let r = py.detach(|| {
@@ -799,7 +747,7 @@ impl PyRobot {
             "Robot(name={}, dof={}, tcp={}, joints=[{}], source={})",
             py_str(&self.model.name),
             self.model.dof(),
-            py_str(&self.model.frames[self.model.tcp_frame].name),
+            py_str(&self.model.frames[self.tcp.frame].name),
             joints.join(", "),
             py_str(&src)
         )
@@ -840,205 +788,7 @@ pub fn _robot_from_state(py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<
         Some(get("package_dirs")?.extract()?),
         Some(&get("base")?),
         Some(&get("gravity")?),
+        state.get_item("tcp_offset")?.as_ref(),
     )?;
     py.detach(|| build(source, options)).map_err(PyErr::from)
-}
-
-/// A rigid payload (the held object) fixed to the TCP link: the "augmented" robot is the
-/// robot plus this body.
-///
-/// Args:
-///     mass: kg, finite and >= 0.
-///     inertia: 3×3 rotational inertia about the payload's centre of mass, in the axes of
-///         its CoM frame (symmetric positive semi-definite), kg m².
-///     pose_in_tcp: 4×4 placement of the payload's CoM frame in the TCP frame
-///         (``T_GC``; default identity: the CoM at the TCP).
-#[pyclass(module = "pgsel", name = "Payload", frozen)]
-#[derive(Clone, Debug)]
-pub struct PyPayload {
-    /// Mass.
-    pub mass: Real,
-    /// Inertia about the CoM, in the CoM frame.
-    pub inertia: Mat3,
-    /// `T_GC`.
-    pub pose: Se3,
-}
-
-#[pymethods]
-impl PyPayload {
-    #[new]
-    #[pyo3(signature = (mass, inertia, pose_in_tcp=None))]
-    fn new(
-        mass: Real,
-        inertia: &Bound<'_, PyAny>,
-        pose_in_tcp: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<Self> {
-        if !(mass.is_finite() && mass >= 0.0) {
-            return Err(new_err(
-                Kind::Argument,
-                format!("mass: must be finite and >= 0, got {mass}"),
-            ));
-        }
-        let inertia = read_mat3(inertia, "inertia")?;
-        algorithm::validate_inertia(&inertia).map_err(crate::errors::to_py)?;
-        let pose = match pose_in_tcp {
-            Some(p) if !p.is_none() => read_pose(p, "pose_in_tcp")?,
-            _ => Se3::identity(),
-        };
-        Ok(Self {
-            mass,
-            inertia,
-            pose,
-        })
-    }
-
-    /// Mass, kg.
-    #[getter]
-    fn mass(&self) -> Real {
-        self.mass
-    }
-
-    /// 3×3 inertia about the CoM, in the CoM frame's axes.
-    #[getter]
-    fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        mat3_out(py, &self.inertia)
-    }
-
-    /// 4×4 placement of the CoM frame in the TCP frame (``T_GC``).
-    #[getter]
-    fn pose_in_tcp<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        pose_out(py, &self.pose)
-    }
-
-    fn __repr__(&self) -> String {
-        let i = &self.inertia;
-        format!(
-            "Payload(mass={}, inertia_diag=[{}, {}, {}], com_in_tcp=[{}, {}, {}])",
-            self.mass,
-            i[(0, 0)],
-            i[(1, 1)],
-            i[(2, 2)],
-            self.pose.trans.x,
-            self.pose.trans.y,
-            self.pose.trans.z
-        )
-    }
-
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
-        let py = slf.py();
-        let me = slf.get();
-        let args = PyTuple::new(
-            py,
-            [
-                me.mass.into_pyobject(py)?.into_any(),
-                mat3_out(py, &me.inertia)?.into_any(),
-                pose_out(py, &me.pose)?.into_any(),
-            ],
-        )?;
-        PyTuple::new(py, [slf.get_type().into_any(), args.into_any()])
-    }
-}
-
-/// The result of :meth:`Robot.ik`.
-#[pyclass(module = "pgsel", name = "IkResult", frozen)]
-#[derive(Clone, Debug)]
-pub struct PyIkResult {
-    q: Vec<Real>,
-    success: bool,
-    position_error: Real,
-    orientation_error: Real,
-    iterations: usize,
-    reason: Option<String>,
-}
-
-#[pymethods]
-impl PyIkResult {
-    /// The joint configuration: the solution, or the best one found on failure.
-    #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vec_out(py, &self.q)
-    }
-
-    /// True when the pose was reached within the tolerances.
-    #[getter]
-    fn success(&self) -> bool {
-        self.success
-    }
-
-    /// Position error at ``q``, m.
-    #[getter]
-    fn position_error(&self) -> Real {
-        self.position_error
-    }
-
-    /// Orientation error at ``q``, rad.
-    #[getter]
-    fn orientation_error(&self) -> Real {
-        self.orientation_error
-    }
-
-    /// Iterations used (over every restart).
-    #[getter]
-    fn iterations(&self) -> usize {
-        self.iterations
-    }
-
-    /// ``None`` on success, else ``"unreachable"`` or ``"singular"``.
-    #[getter]
-    fn reason(&self) -> Option<String> {
-        self.reason.clone()
-    }
-
-    fn __bool__(&self) -> bool {
-        self.success
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "IkResult(success={}, position_error={:.3e}, orientation_error={:.3e}, iterations={}, reason={}, q={:?})",
-            if self.success { "True" } else { "False" },
-            self.position_error,
-            self.orientation_error,
-            self.iterations,
-            self.reason.as_deref().map_or("None".to_string(), py_str),
-            self.q
-        )
-    }
-
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
-        let py = slf.py();
-        let me = slf.get();
-        let f = py.import("pgsel._pgsel")?.getattr("_ik_result")?;
-        let args = (
-            me.q.clone(),
-            me.success,
-            me.position_error,
-            me.orientation_error,
-            me.iterations,
-            me.reason.clone(),
-        )
-            .into_pyobject(py)?;
-        PyTuple::new(py, [f, args.into_any()])
-    }
-}
-
-/// Rebuild a pickled `IkResult` (private).
-#[pyfunction]
-#[pyo3(signature = (q, success, position_error, orientation_error, iterations, reason))]
-pub fn _ik_result(
-    q: Vec<Real>,
-    success: bool,
-    position_error: Real,
-    orientation_error: Real,
-    iterations: usize,
-    reason: Option<String>,
-) -> PyIkResult {
-    PyIkResult {
-        q,
-        success,
-        position_error,
-        orientation_error,
-        iterations,
-        reason,
-    }
 }

@@ -9,8 +9,8 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple};
 use serde_json::Value;
 
+use crate::convert::{absolute, py_str};
 use crate::errors::{guard_core, new_err, Failure, Kind};
-use crate::robot::py_str;
 
 static JSON_LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static JSON_DUMPS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
@@ -33,15 +33,6 @@ pub fn to_python<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>>
     let text = serde_json::to_string(v)
         .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
     json_fn(py, &JSON_LOADS, "loads")?.call1((text,))
-}
-
-fn absolute(p: &Path) -> PathBuf {
-    if p.is_absolute() {
-        return p.to_path_buf();
-    }
-    std::env::current_dir()
-        .map(|d| d.join(p))
-        .unwrap_or_else(|_| p.to_path_buf())
 }
 
 /// Parse and validate a scene text; relative paths resolve against `dir`.

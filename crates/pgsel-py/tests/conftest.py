@@ -154,12 +154,15 @@ class Case:
     robot: pgsel.Robot
     model: object  # pin.Model
     tcp: str
+    urdf: Path
+    locked: dict
+    package_dirs: dict | None = None
 
 
 def _case(pin, name, urdf: Path, tcp: str, locked: dict, package_dirs=None) -> Case:
     robot = pgsel.Robot.from_urdf(urdf, tcp=tcp, locked=locked, package_dirs=package_dirs)
     _, model = pin_reduced(pin, urdf, tcp, locked)
-    return Case(name, robot, model, tcp)
+    return Case(name, robot, model, tcp, urdf, locked, package_dirs)
 
 
 @pytest.fixture(scope="session")

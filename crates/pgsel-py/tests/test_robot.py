@@ -291,3 +291,90 @@ def test_fortran_order_inputs_are_read_in_logical_order(bundled_panda):
     p = pgsel.Payload(1.0, np.asfortranarray(inertia), pose_in_tcp=np.asfortranarray(pose))
     np.testing.assert_array_equal(p.inertia, inertia)
     np.testing.assert_array_equal(p.pose_in_tcp, pose)
+
+
+def _offset(rng) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3] = random_rotation(rng)
+    t[:3, 3] = rng.uniform(-0.15, 0.15, 3)
+    return t
+
+
+def test_tcp_offset_is_the_tcp_everywhere(case, pin):
+    """Issue 12: ``tcp_offset`` (``T_LG``) is the TCP of ``fk``, ``jacobian``,
+    ``effective_mass``, ``Payload.pose_in_tcp`` and ``ik``. Reference: Pinocchio with a
+    frame added at ``T_LG`` on the TCP link, and the payload placed at ``T_LG T_GC``."""
+    rng = np.random.default_rng(21)
+    t_lg = _offset(rng)
+    r = pgsel.Robot.from_urdf(
+        case.urdf, tcp=case.tcp, locked=case.locked, package_dirs=case.package_dirs, tcp_offset=t_lg
+    )
+    assert_close(r.tcp_offset, t_lg, "tcp_offset property")
+    model = case.model.copy()
+    link = model.frames[model.getFrameId(case.tcp, pin.FrameType.BODY)]
+    g_id = model.addFrame(
+        pin.Frame("G", link.parentJoint, model.getFrameId(case.tcp, pin.FrameType.BODY),
+                  link.placement * pin.SE3(t_lg), pin.FrameType.OP_FRAME)
+    )
+    data = model.createData()
+    mass, inertia, t_gc = random_payload(8)
+    payload = pgsel.Payload(mass, inertia, pose_in_tcp=t_gc)
+    mp = pin_payload_model(pin, case.model, case.tcp, mass, inertia, t_lg @ t_gc)
+    dp = mp.createData()
+    for q, qd, qdd in random_states(model, N_STATES // 2, 22):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        assert_close(r.fk(q), data.oMf[g_id].homogeneous, f"{case.name} fk at G")
+        assert_close(r.jacobian(q), pin.getFrameJacobian(model, data, g_id, pin.LOCAL_WORLD_ALIGNED),
+                     f"{case.name} jacobian at G")
+        # A named frame is that link's origin, whatever the offset.
+        assert_close(r.fk(q, frame=case.tcp), case.robot.fk(q), f"{case.name} fk of the TCP link")
+        assert_close(r.rnea(q, qd, qdd, payload=payload), pin.rnea(mp, dp, q, qd, qdd),
+                     f"{case.name} rnea, payload at T_LG T_GC")
+        # Effective mass at G's origin along u (no payload): 1 / (u^T J_v M^-1 J_v^T u).
+        u = rng.normal(size=3)
+        u /= np.linalg.norm(u)
+        jv = pin.getFrameJacobian(model, data, g_id, pin.LOCAL_WORLD_ALIGNED)[:3]
+        a = jv.T @ u
+        want = 1.0 / float(a @ np.linalg.solve(full_symmetric(pin.crba(model, data, q)), a))
+        assert_close(r.effective_mass(q, u), want, f"{case.name} effective mass at G")
+    # IK drives G, not the link origin.
+    q0 = next(random_states(model, 1, 23))[0]
+    target = r.fk(q0)
+    res = r.ik(target, seed=np.clip(q0 + 0.05, r.lower, r.upper))
+    assert res.success
+    np.testing.assert_allclose(r.fk(res.q)[:3, 3], target[:3, 3], rtol=0, atol=1e-5)
+
+
+def test_default_seed_is_the_scenes():
+    """One default seed: the bundled Panda's ready pose, as a scene without robot.seed."""
+    import pgsel as pg
+
+    scene = pg.Scene.from_dict(
+        {
+            "robot": {"urdf": "builtin:panda"},
+            "object": {"mass": 0.1, "inertia": {"ixx": 1e-4, "iyy": 1e-4, "izz": 1e-4}},
+            "trajectory": {"dt": 0.1, "keyframes": [{"t": 0, "position": [0.4, 0, 0.3]},
+                                                    {"t": 1, "position": [0.4, 0.1, 0.3]}]},
+            "grasps": [{"id": "top", "quaternion": [1, 0, 0, 0]}],
+        }
+    )
+    res = pg.rank(scene)
+    assert res.feasible[0]
+    np.testing.assert_allclose(pg.Robot.panda().default_seed, [0, -0.785, 0, -2.356, 0, 1.571, 0.785])
+    # The same URDF loaded from a file is not the bundled robot: the middle of its ranges.
+    r = pg.Robot.from_urdf(BUNDLED_PANDA, tcp="panda_hand_tcp")
+    np.testing.assert_allclose(r.default_seed, 0.5 * (r.lower + r.upper))
+
+
+def test_from_urdf_loads_without_its_meshes(tmp_path):
+    """Issue 12: the kinematic model does not read mesh files."""
+    (tmp_path / "m.urdf").write_text(
+        """<robot name="m"><link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="100" velocity="10"/></joint></robot>"""
+    )
+    r = pgsel.Robot.from_urdf(tmp_path / "m.urdf", tcp="l1")
+    assert r.dof == 1 and r.fk([0.3]).shape == (4, 4)

@@ -3,6 +3,7 @@
 //! scene loader, the CLI and the Python bindings all go through here.
 use std::path::{Path, PathBuf};
 
+use super::urdf::{self, ModelOptions};
 use crate::math::Real;
 use crate::model::{GeometryModel, JointKind, Model};
 
@@ -78,10 +79,10 @@ impl RobotSource {
     /// # Errors
     /// As [`crate::io::urdf::from_file`] (a bundled robot fails only on options that do
     /// not fit it).
-    pub fn load(&self, options: &super::ModelOptions) -> crate::Result<Model> {
+    pub fn load(&self, options: &ModelOptions) -> crate::Result<Model> {
         match self {
             RobotSource::Builtin(Builtin::Panda) => Model::panda_with(options),
-            RobotSource::Urdf(path) => super::urdf::from_file(path, options),
+            RobotSource::Urdf(path) => urdf::from_file(path, options),
         }
     }
 
@@ -92,11 +93,11 @@ impl RobotSource {
     /// As [`RobotSource::load`].
     pub fn load_with_geometry(
         &self,
-        options: &super::ModelOptions,
+        options: &ModelOptions,
     ) -> crate::Result<(Model, GeometryModel)> {
         match self {
-            RobotSource::Builtin(Builtin::Panda) => super::urdf::panda_with_geometry(options),
-            RobotSource::Urdf(path) => super::urdf::from_file_with_geometry(path, options),
+            RobotSource::Builtin(Builtin::Panda) => urdf::panda_with_geometry(options),
+            RobotSource::Urdf(path) => urdf::from_file_with_geometry(path, options),
         }
     }
 

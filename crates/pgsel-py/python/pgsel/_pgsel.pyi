@@ -80,6 +80,7 @@ class Robot:
         locked: Optional[Mapping[str, float]] = None,
         base: Optional[ArrayLike] = None,
         gravity: Optional[ArrayLike] = None,
+        tcp_offset: Optional[ArrayLike] = None,
     ) -> Robot: ...
     @staticmethod
     def from_urdf(
@@ -89,6 +90,7 @@ class Robot:
         package_dirs: Optional[Mapping[str, PathLike]] = None,
         base: Optional[ArrayLike] = None,
         gravity: Optional[ArrayLike] = None,
+        tcp_offset: Optional[ArrayLike] = None,
     ) -> Robot: ...
     @staticmethod
     def from_urdf_string(
@@ -99,6 +101,7 @@ class Robot:
         base: Optional[ArrayLike] = None,
         gravity: Optional[ArrayLike] = None,
         origin: str = "<string>",
+        tcp_offset: Optional[ArrayLike] = None,
     ) -> Robot: ...
     @property
     def name(self) -> str: ...
@@ -119,6 +122,12 @@ class Robot:
     @property
     def tcp(self) -> str: ...
     @property
+    def tcp_offset(self) -> F64Array:
+        """``T_LG``: the tool centre point in the TCP link (4×4)."""
+    @property
+    def default_seed(self) -> F64Array:
+        """The IK seed :meth:`ik` uses when given none."""
+    @property
     def base(self) -> F64Array: ...
     @property
     def gravity_vector(self) -> F64Array: ...
@@ -127,9 +136,10 @@ class Robot:
     @property
     def total_mass(self) -> float: ...
     def fk(self, q: ArrayLike, frame: Optional[str] = None) -> F64Array:
-        """4×4 world placement of ``frame`` (default: the TCP)."""
+        """4×4 world placement of ``frame`` (default: the TCP, ``tcp_offset`` included)."""
     def jacobian(self, q: ArrayLike, frame: Optional[str] = None) -> F64Array:
-        """6×dof world-aligned Jacobian at the frame origin, rows [linear; angular]."""
+        """6×dof world-aligned Jacobian at the frame origin (default: at the TCP point), rows
+        [linear; angular]."""
     def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, payload: Optional[Payload] = None) -> F64Array: ...
     def mass_matrix(self, q: ArrayLike, payload: Optional[Payload] = None) -> F64Array: ...
     def gravity(self, q: ArrayLike, payload: Optional[Payload] = None) -> F64Array: ...

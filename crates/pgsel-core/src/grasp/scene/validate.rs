@@ -8,7 +8,7 @@ use std::sync::Arc;
 use super::error::{SceneError, SceneIssue};
 use super::file::{ObjectSpec, ParamsSpec, RobotSpec, SceneFile, TrajectorySpec};
 use super::parse::PathIndex;
-use super::{Grasp, Object, Scene, SceneSource};
+use super::valid::{Grasp, Object, Scene, SceneSource};
 use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
 use crate::grasp::objective::{WeightIssue, Weights};
 use crate::grasp::trajectory::{Keyframe, Trajectory};

@@ -1,0 +1,103 @@
+//! The validated scene: everything a ranking needs, made by `validate.rs`.
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::file::ParamsSpec;
+use super::file::SceneFile;
+use super::parse::Format;
+use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
+use crate::grasp::objective::Weights;
+use crate::grasp::trajectory::Trajectory;
+use crate::ik::Tcp;
+use crate::math::{Mat3, Real, Vec3};
+use crate::model::{GeometryModel, Model};
+use crate::spatial::Se3;
+
+/// A grasp, validated.
+#[derive(Clone, Debug)]
+pub struct Grasp {
+    /// Name.
+    pub id: String,
+    /// `T_CG`: the TCP in the object frame.
+    pub t_cg: Se3,
+}
+
+/// The held object, validated.
+#[derive(Clone, Debug)]
+pub struct Object {
+    /// Mass (kg).
+    pub mass: Real,
+    /// Inertia about its CoM, in `C` (kg m²).
+    pub inertia: Mat3,
+    /// Its shape in `C`, for the `object_collision` check.
+    pub shape: Option<ShapeSpec>,
+}
+
+/// Where a scene came from: its text as read, its syntax, its file and the directory its
+/// relative paths resolve against.
+#[derive(Clone, Debug)]
+pub struct SceneSource {
+    /// The text (empty for a scene built from a [`SceneFile`]).
+    pub text: String,
+    /// Its syntax.
+    pub format: Format,
+    /// The file (`<string>`, `<dict>` for text given directly).
+    pub file: PathBuf,
+    /// Relative paths in the scene resolve against this directory.
+    pub dir: PathBuf,
+}
+
+/// A loaded, validated scene: everything a ranking needs. Nothing downstream reads
+/// [`Scene::spec`] again; it is kept as written, for round trips.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// Where it came from.
+    pub source: SceneSource,
+    /// The parsed file, as written (defaults filled in).
+    pub spec: SceneFile,
+    /// The robot as loaded from its description (identity base, default gravity),
+    /// shareable between scenes of the same robot; [`Scene::base`] and
+    /// [`Scene::gravity`] are applied by [`Scene::placed_model`].
+    pub model: Arc<Model>,
+    /// The robot's collision and visual elements (mesh URIs resolved when the collision
+    /// world is built), shareable like the model.
+    pub geometry: Arc<GeometryModel>,
+    /// `T_WB`: the URDF root in the world.
+    pub base: Se3,
+    /// Gravity in the world frame (m/s²).
+    pub gravity: Vec3,
+    /// TCP frame and `T_LG`.
+    pub tcp: Tcp,
+    /// IK seed of the first sample.
+    pub seed: Vec<Real>,
+    /// The held object.
+    pub object: Object,
+    /// The object's trajectory.
+    pub trajectory: Trajectory,
+    /// Grasps `T_CG`.
+    pub grasps: Vec<Grasp>,
+    /// Obstacles.
+    pub obstacles: Vec<ObstacleSpec>,
+    /// The scene's objective weights.
+    pub weights: Weights,
+    /// Parameters (validated).
+    pub params: ParamsSpec,
+    /// Body points and allowed contacts for the collision world.
+    pub collision: CollisionOptions,
+    /// SHA-256 of the scene text, hex.
+    pub sha256: String,
+}
+
+impl Scene {
+    /// The robot with this scene's base placement and gravity.
+    pub fn placed_model(&self) -> Model {
+        Model::clone(&self.model)
+            .with_base(self.base)
+            .with_gravity(self.gravity)
+    }
+
+    /// The scene file.
+    pub fn file(&self) -> &Path {
+        &self.source.file
+    }
+}
