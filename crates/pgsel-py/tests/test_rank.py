@@ -387,3 +387,34 @@ def test_from_dict_accepts_numpy_and_paths():
     assert pgsel.Scene.from_dict(d).to_dict() == pgsel.Scene.from_dict(MINIMAL).to_dict()
     d["robot"]["urdf"] = REPO / "assets/robots/panda/panda.urdf"
     assert pgsel.Scene.from_dict(d).joint_names == pgsel.Scene.from_dict(MINIMAL).joint_names
+
+
+def _pose(position, quaternion) -> np.ndarray:
+    """A 4×4 from a position and an ``[x, y, z, w]`` quaternion (normalised)."""
+    x, y, z, w = np.asarray(quaternion, float) / np.linalg.norm(quaternion)
+    t = np.eye(4)
+    t[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    t[:3, 3] = position
+    return t
+
+
+def test_tcp_means_one_thing_in_scenes_and_robots():
+    """Issue 12: a scene's ``robot.tcp_offset`` and ``Robot(tcp_offset=...)`` are the same
+    TCP: replaying the ranked joint trajectory through the robot's ``fk`` gives
+    ``T_WC(t_k) T_CG`` (eq. 1) at every sample."""
+    t_lg = {"position": [0.0, 0.0, 0.05], "quaternion": [0.0, 0.0, 0.3826834, 0.9238795]}
+    d = dict(MINIMAL, robot=dict(MINIMAL["robot"], tcp_offset=t_lg))
+    res = pgsel.rank(pgsel.Scene.from_dict(d))
+    assert res.feasible[0], res.reasons[0]
+    robot = pgsel.Robot.panda(tcp_offset=_pose(t_lg["position"], t_lg["quaternion"]))
+    g = d["grasps"][0]
+    t_cg = _pose(g.get("position", [0, 0, 0]), g["quaternion"])
+    obj = res.to_dict()["object_trajectory"]
+    _, q = res.trajectory(0)
+    for k in range(len(q)):
+        t_wc = _pose(obj["position"][k], obj["quaternion"][k])
+        np.testing.assert_allclose(robot.fk(q[k]), t_wc @ t_cg, rtol=0, atol=1e-8)

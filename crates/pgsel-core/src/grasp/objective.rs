@@ -89,6 +89,7 @@ impl std::fmt::Display for Objective {
     Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
 )]
 #[serde(deny_unknown_fields)]
+#[schemars(rename = "PerObjective_{T}")]
 pub struct PerObjective<T> {
     /// The collision value.
     pub collision: T,

@@ -1,4 +1,4 @@
-//! Scenes (`docs/scene-format.md`): the file types ([`file`]), parsing JSON or YAML 1.2
+//! Scenes (`docs/scene-format.md`): the file types ([`mod@file`]), parsing JSON or YAML 1.2
 //! with a span index ([`parse`]), the errors ([`error`]), validation into a
 //! ready-to-rank [`Scene`] (`validate.rs`, one function per section) and loading
 //! (`load.rs`).
