@@ -739,7 +739,7 @@ impl PyRobot {
 
     fn __repr__(&self) -> String {
         let src = match &self.source {
-            Source::Panda => "builtin:panda".to_string(),
+            Source::Panda => RobotSource::Builtin(Builtin::Panda).to_string(),
             Source::Urdf { origin, .. } => origin.clone(),
         };
         let joints: Vec<String> = self.model.joints.iter().map(|j| py_str(&j.name)).collect();
