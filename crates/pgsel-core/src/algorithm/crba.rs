@@ -1,11 +1,12 @@
 use crate::error::Result;
 use crate::math::{DMat, Real, Vec3};
-use crate::model::{Data, FastJoint, Joint, Model};
+use crate::model::{AxisRot, Data, FastJoint, Joint, Model};
 use crate::spatial::{Force, OriginInertia};
 
-use super::kinematics::{axis_rots, fk_axes_unchecked, AxisRot};
+use super::kinematics::{axis_rots, fk_axes_unchecked};
+use super::payload::Payload;
 use super::perm::{force_to_parent, with_z_perm, SignedPerm};
-use super::{check_len, check_payload, world_inertias, Payload};
+use super::shared::{check_len, check_payload, world_inertias};
 use crate::simd::F64x2;
 
 /// Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (both triangles),
@@ -167,10 +168,6 @@ impl SymInertia {
 fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
     Vec3::new(r.c * v.x - r.s * v.y, r.s * v.x + r.c * v.y, v.z)
 }
-
-/// The forces `F = (f, n)` of two chains side by side, `[f_x, f_y, f_z, n_x, n_y, n_z]`,
-/// each entry holding the two chains in its lanes.
-pub(crate) type ForcePair = [F64x2; 6];
 
 /// Featherstone's CRBA in body frames for chains of revolute joints about `±z` with
 /// signed-permutation placements: every joint's motion axis is its body's `z`, so

@@ -4,7 +4,8 @@ use crate::model::{Data, Model};
 
 use super::crba::{cholesky, crba_unchecked, forward_substitute};
 use super::kinematics::{fk_axes_unchecked, frame_placement};
-use super::{check_len, check_payload, Payload};
+use super::payload::Payload;
+use super::shared::{check_len, check_payload};
 
 /// Effective mass at a point fixed in `frame` (`point` in its coordinates) along the
 /// world direction `direction` (normalised here): `1 / (uᵀ J_v M⁻¹ J_vᵀ u)` with `M`

@@ -1,44 +1,10 @@
 use crate::error::{Error, Result};
 use crate::math::{Jacobian, Mat3, Real, Vec3};
-use crate::model::{AxisKind, Data, Joint, JointKind, Model};
+use crate::model::{AxisKind, AxisRot, Data, Joint, JointKind, Model};
 use crate::spatial::{Motion, Se3};
 
-use super::check_len;
 use super::perm::{with_z_perm, SignedPerm};
-
-/// The rotation of a joint about its own axis, `R_axis(q)`, as the sine and cosine of
-/// the signed angle (axis-aligned kinds) and applied without forming a matrix.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct AxisRot {
-    pub s: Real,
-    pub c: Real,
-}
-
-impl AxisRot {
-    #[inline(always)]
-    pub fn new(j: &Joint, q: Real) -> Self {
-        let (s, c) = crate::math::sincos(j.axis_sign * q);
-        Self { s, c }
-    }
-
-    /// `M R_axis` for any matrix `M`.
-    #[inline(always)]
-    pub fn right_mul(&self, j: &Joint, m: &Mat3) -> Mat3 {
-        let (s, c) = (self.s, self.c);
-        let c0 = m.column(0);
-        let c1 = m.column(1);
-        let c2 = m.column(2);
-        match j.axis_kind {
-            AxisKind::Z => Mat3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, c2.into()]),
-            AxisKind::X => Mat3::from_columns(&[c0.into(), c1 * c + c2 * s, c2 * c - c1 * s]),
-            AxisKind::Y => Mat3::from_columns(&[c0 * c - c2 * s, c1.into(), c0 * s + c2 * c]),
-            AxisKind::General => {
-                let k = crate::math::skew(&j.axis);
-                m * (Mat3::identity() + k * s + k * k * (1.0 - c))
-            }
-        }
-    }
-}
+use super::shared::check_len;
 
 /// Every joint's [`AxisRot`] at `q` into `out`, two joints at a time.
 #[inline(always)]

@@ -4,8 +4,9 @@ use crate::model::{Data, Model};
 use crate::spatial::{Force, Motion};
 
 use super::kinematics::{axis_rots, fk_axes_unchecked, joint_subspace, joint_transform};
+use super::payload::Payload;
 use super::perm::{force_to_parent, motion_to_child, with_z_perm};
-use super::{check_len, check_payload, world_inertias, Payload};
+use super::shared::{check_len, check_payload, world_inertias};
 
 /// Recursive Newton-Euler (Featherstone), in the world frame: the joint torques
 /// `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` of the robot, plus `payload` when given, under

@@ -30,11 +30,12 @@ use super::distance::distance_unchecked;
 use super::distance_ball_cuboid::distance_ball_cuboid_dist;
 use super::distance_cuboid_cuboid::distance_cuboid_cuboid_dist;
 use super::distance_cylinder_cuboid::{distance_cylinder_cuboid_local, LocalCylinder};
+use super::field_state::{BodyState, PairState};
 use super::obstacles::Obstacle;
 use super::shape::{ConvexShape, Core, CONTACT_TOLERANCE};
 use super::warm::{turn, WarmStart, CARRY_MARGIN};
-use super::{CollisionScratch, CollisionWorld, SampleField};
-use crate::math::{Mat3, Real, Vec3};
+use super::world::{CollisionScratch, CollisionWorld, SampleField};
+use crate::math::{Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -145,150 +146,6 @@ fn exact(
         }
     }
     distance_unchecked(&body.shape, &pose(), &o.shape, &o.pose, warm).distance
-}
-
-/// A sphere body of the field's two-at-a-time pass: its index, model body, centre in
-/// that body's frame and radius.
-#[derive(Debug, Clone)]
-pub(crate) struct SphereRow {
-    j: usize,
-    body: usize,
-    center: Vec3,
-    radius: Real,
-}
-
-/// A box obstacle, as the sphere pass reads it: its placement, half sizes and radius.
-#[derive(Debug, Clone)]
-pub(crate) struct BoxRow {
-    rot: Mat3,
-    trans: Vec3,
-    half: Vec3,
-    radius: Real,
-}
-
-/// A cylinder body of the field's cylinder pass: its index, model body, centre and
-/// axis in that body's frame, radius and half length.
-#[derive(Debug, Clone)]
-pub(crate) struct CylinderRow {
-    j: usize,
-    body: usize,
-    center: Vec3,
-    axis: Vec3,
-    radius: Real,
-    half: Real,
-}
-
-/// The field's passes over the moving bodies: when every obstacle is a box, the spheres
-/// two at a time (those with no allowed contact) and the cylinders; the rest one by one.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct FieldRows {
-    spheres: Vec<SphereRow>,
-    cylinders: Vec<CylinderRow>,
-    general: Vec<usize>,
-    /// The obstacles, when they are all boxes (else empty).
-    boxes: Vec<BoxRow>,
-    /// The sphere pass runs its AVX build (the CPU has AVX).
-    pub(super) avx: bool,
-}
-
-pub(crate) fn field_rows(moving: &[Body], obstacles: &[Obstacle], skip: &[bool]) -> FieldRows {
-    let nh = obstacles.len();
-    let boxes: Vec<BoxRow> = obstacles
-        .iter()
-        .filter_map(|o| match &o.shape.core {
-            Core::Cuboid { half } => Some(BoxRow {
-                rot: o.pose.rot,
-                trans: o.pose.trans,
-                half: *half,
-                radius: o.shape.radius,
-            }),
-            _ => None,
-        })
-        .collect();
-    let all_boxes = nh > 0 && boxes.len() == nh;
-    let mut rows = FieldRows::default();
-    for (j, b) in moving.iter().enumerate() {
-        let free = skip
-            .get(j * nh..(j + 1) * nh)
-            .is_some_and(|s| !s.contains(&true));
-        match (b.body, &b.shape.core) {
-            (Some(body), Core::Point) if all_boxes && free => rows.spheres.push(SphereRow {
-                j,
-                body,
-                center: b.center,
-                radius: b.shape.radius,
-            }),
-            (Some(body), &Core::Cylinder { radius, half })
-                if all_boxes && b.shape.radius == 0.0 =>
-            {
-                rows.cylinders.push(CylinderRow {
-                    j,
-                    body,
-                    center: b.center,
-                    axis: b.axis,
-                    radius,
-                    half,
-                });
-            }
-            _ => rows.general.push(j),
-        }
-    }
-    if all_boxes {
-        rows.boxes = boxes;
-    }
-    #[cfg(target_arch = "x86_64")]
-    {
-        rows.avx = std::arch::is_x86_feature_detected!("avx");
-    }
-    rows
-}
-
-/// A moving body's state carried between field queries: its last bounding centre, its
-/// cumulative travel (the sum of its largest point displacements between queries) and
-/// its nearest obstacle last time.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct BodyState {
-    prev_center: Vec3,
-    travel: Real,
-    nearest: usize,
-}
-
-impl BodyState {
-    /// Stores the body's new bounding centre, coordinate by coordinate: the callers'
-    /// `c` is spilled in 8-byte pieces for their query closure's capture, and a
-    /// whole-vector copy of that spill stalls on store forwarding.
-    #[inline(always)]
-    fn set_center(&mut self, c: &Vec3) {
-        (self.prev_center.x, self.prev_center.y, self.prev_center.z) = (c.x, c.y, c.z);
-    }
-}
-
-impl Default for BodyState {
-    fn default() -> Self {
-        Self {
-            prev_center: Vec3::zeros(),
-            travel: 0.0,
-            nearest: 0,
-        }
-    }
-}
-
-/// A (moving body, obstacle) pair's state: a lower bound on its distance when it was
-/// last computed (its exact distance where it was) plus the body's travel then, and its
-/// warm start.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct PairState {
-    carried: Real,
-    pub(super) warm: WarmStart,
-}
-
-impl Default for PairState {
-    fn default() -> Self {
-        Self {
-            carried: Real::NEG_INFINITY,
-            warm: WarmStart::cold(),
-        }
-    }
 }
 
 /// The nearest obstacle of one body and its distance, `(inf, usize::MAX)` when every
@@ -625,11 +482,46 @@ pub(crate) fn sample(
     field
 }
 
+impl CollisionWorld {
+    /// The field at the configuration whose forward kinematics is in `data.omi`.
+    /// Non-finite placements give a NaN `cost` and `min_clearance` (use
+    /// [`CollisionWorld::try_sample`] for an error instead).
+    pub fn sample(
+        &self,
+        model: &Model,
+        data: &Data,
+        scratch: &mut CollisionScratch,
+        delta: Real,
+    ) -> SampleField {
+        sample(self, model, data, scratch, delta)
+    }
+
+    /// [`CollisionWorld::sample`], with non-finite placements an error.
+    ///
+    /// # Errors
+    /// [`crate::Error::NonFinite`] when a body placement in `data.omi` is not finite.
+    pub fn try_sample(
+        &self,
+        model: &Model,
+        data: &Data,
+        scratch: &mut CollisionScratch,
+        delta: Real,
+    ) -> crate::Result<SampleField> {
+        if !data.omi.iter().all(Se3::is_finite) {
+            return Err(crate::Error::NonFinite {
+                what: "body placements (data.omi)".into(),
+            });
+        }
+        Ok(self.sample(model, data, scratch, delta))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::algorithm::forward_kinematics;
     use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
+    use crate::math::Mat3;
 
     /// The sphere pass's builds (baseline, and AVX where the CPU has it) give the same
     /// bits as each other and as the scalar point–box closed form, over boxes turned

@@ -4,7 +4,7 @@
 use super::overlap::narrow;
 use super::shape::CONTACT_TOLERANCE;
 use super::warm::WarmStart;
-use super::{CollisionScratch, CollisionWorld, ObjectShape};
+use super::world::{CollisionScratch, CollisionWorld, ObjectShape};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -60,4 +60,19 @@ pub(crate) fn object_overlap(
             )
             .0
     })
+}
+
+impl CollisionWorld {
+    /// First arm body (hand exempt) overlapping the held object `shape` at world pose
+    /// `pose`. Non-finite placements give `None`.
+    pub fn object_overlap(
+        &self,
+        model: &Model,
+        data: &Data,
+        scratch: &mut CollisionScratch,
+        shape: &ObjectShape,
+        pose: &Se3,
+    ) -> Option<usize> {
+        object_overlap(self, model, data, scratch, shape, pose)
+    }
 }

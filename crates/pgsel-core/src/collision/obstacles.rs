@@ -4,7 +4,7 @@
 use parry3d_f64::math::Point;
 
 use super::shape::ConvexShape;
-use super::ShapeSpec;
+use super::spec::ShapeSpec;
 use crate::math::{Mat3, Real, Vec3};
 use crate::spatial::Se3;
 

@@ -6,7 +6,7 @@ use super::distance::distance_unchecked;
 use super::field::{accumulate, empty_field};
 use super::self_collision::all_poses;
 use super::warm::WarmStart;
-use super::{CollisionWorld, SampleField, SelfCollisionFilter};
+use super::world::{CollisionWorld, SampleField, SelfCollisionFilter};
 use crate::math::Real;
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
@@ -80,4 +80,29 @@ pub(crate) fn self_collision_reference(
         })
         .map(|(_, &p)| p)
         .min()
+}
+
+impl CollisionWorld {
+    /// The field computed the plain way, as a reference: every pair, cold GJK, no
+    /// pruning. Equal to [`CollisionWorld::sample`] up to
+    /// [`GJK_TOLERANCE`](super::GJK_TOLERANCE) per pair
+    /// ([`SMOOTH_GJK_PRECISION`](super::SMOOTH_GJK_PRECISION) for pairs with a cylinder).
+    /// A test oracle, hidden from the docs.
+    #[doc(hidden)]
+    pub fn sample_reference(&self, model: &Model, data: &Data, delta: Real) -> SampleField {
+        sample_reference(self, model, data, delta)
+    }
+
+    /// [`CollisionWorld::self_collision`] computed the plain way, as a reference: every
+    /// candidate pair, cold GJK, no bounding volumes nor closed forms. A test oracle,
+    /// hidden from the docs.
+    #[doc(hidden)]
+    pub fn self_collision_reference(
+        &self,
+        model: &Model,
+        data: &Data,
+        filter: &SelfCollisionFilter,
+    ) -> Option<(usize, usize)> {
+        self_collision_reference(self, model, data, filter)
+    }
 }

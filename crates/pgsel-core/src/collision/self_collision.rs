@@ -5,7 +5,7 @@
 use super::overlap::{narrow, overlapping};
 use super::shape::CONTACT_TOLERANCE;
 use super::warm::{turn, WarmStart, CARRY_MARGIN};
-use super::{CollisionScratch, CollisionWorld, SelfCollisionFilter};
+use super::world::{CollisionScratch, CollisionWorld, SelfCollisionFilter};
 use crate::math::{Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
@@ -80,17 +80,6 @@ fn pose_of(
         posed[j] = true;
     }
     poses[j]
-}
-
-/// A candidate self-collision pair as the run loop reads it: its bodies, their lever
-/// arms, whether `x` is in the pair's first group.
-#[derive(Debug, Clone)]
-pub(crate) struct SelfPairRow {
-    pub x: usize,
-    pub y: usize,
-    pub lever_x: Real,
-    pub lever_y: Real,
-    pub x_in_first: bool,
 }
 
 /// The pairs of rigid groups whose bounding spheres are apart are skipped whole; in the
@@ -250,5 +239,26 @@ fn run_pairs(
         if hit {
             *first = Some(pair);
         }
+    }
+}
+
+impl CollisionWorld {
+    /// Set up the self-collision filter: pairs touching at `seed` are allowed.
+    pub fn self_collision_filter(&self, model: &Model, data_at_seed: &Data) -> SelfCollisionFilter {
+        self_collision_filter(self, model, data_at_seed)
+    }
+
+    /// The first (lexicographically smallest) overlapping pair `(a, b)`, `a < b`, of
+    /// bodies (moving or fixed) of model bodies that are not the same nor parent and
+    /// child, not allowed by `filter` nor by `allowed_self_contacts`. Non-finite
+    /// placements give `None`.
+    pub fn self_collision(
+        &self,
+        model: &Model,
+        data: &Data,
+        scratch: &mut CollisionScratch,
+        filter: &SelfCollisionFilter,
+    ) -> Option<(usize, usize)> {
+        self_collision(self, model, data, scratch, filter)
     }
 }

@@ -7,7 +7,7 @@ use crate::math::{Mat3, Real, UnitQuat, Vec3, Vector6};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
-use super::Tcp;
+use super::types::Tcp;
 
 /// Largest `|RᵀR − I|` entry accepted for a rotation given by the caller.
 const ORTHONORMAL_TOL: Real = 1e-6;

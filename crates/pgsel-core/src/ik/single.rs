@@ -12,7 +12,9 @@ use crate::model::{AxisKind, Data, JointKind, Model};
 use crate::spatial::Se3;
 
 use super::pose::{checked_transform, pose_error, tcp_placement};
-use super::{IkFailure, IkFailureReason, IkSolution, IkSolver, Tcp};
+use super::settings::IkSettings;
+use super::solver::IkSolver;
+use super::types::{IkFailure, IkFailureReason, IkSolution, Tcp};
 
 /// Iterations between two stall checks of an attempt.
 const STALL_WINDOW: usize = 10;
@@ -515,6 +517,46 @@ pub(crate) fn solve(
         orientation_error: a.best_ori,
         iterations: total,
     })
+}
+
+impl IkSolver {
+    /// Single-pose IK from `seed`; restarts draw from an RNG seeded with `rng_seed`.
+    ///
+    /// The attempt from the seed runs first (a seed outside the limits is clamped into
+    /// them); when it fails, up to `settings.restarts` attempts start from
+    /// configurations drawn uniformly within the limits (continuous joints: within ±π
+    /// of the seed), stopping early at `settings.time_budget`. The first attempt that
+    /// meets the tolerances wins, so the solution is the one reached from the seed
+    /// whenever that one converges.
+    ///
+    /// # Errors
+    /// [`IkFailure`] with the reason and the best configuration found.
+    pub fn solve(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        tcp: &Tcp,
+        target: &Se3,
+        seed: &[Real],
+        rng_seed: u64,
+    ) -> Result<IkSolution, IkFailure> {
+        solve(self, model, data, tcp, target, seed, rng_seed)
+    }
+}
+
+/// Single-pose IK of the model's TCP link (no offset) with a fresh solver and RNG seed
+/// 0 (issue 3's convenience form; reuse an [`IkSolver`] in loops).
+///
+/// # Errors
+/// As [`IkSolver::solve`].
+pub fn ik(
+    model: &Model,
+    data: &mut Data,
+    target: &Se3,
+    seed: &[Real],
+    settings: &IkSettings,
+) -> Result<IkSolution, IkFailure> {
+    IkSolver::new(model, settings).solve(model, data, &Tcp::of_model(model), target, seed, 0)
 }
 
 #[cfg(test)]

@@ -7,7 +7,8 @@ use crate::spatial::Se3;
 
 use super::pose::checked_transform;
 use super::single::{check_common, load_seed, Attempt, Goal};
-use super::{IkFailure, IkFailureReason, IkSolver, Tcp, TrajectoryFailure};
+use super::solver::IkSolver;
+use super::types::{IkFailure, IkFailureReason, Tcp, TrajectoryFailure};
 
 impl IkSolver {
     /// Refine the converged `self.q` toward the refinement tolerances with up to
@@ -210,4 +211,29 @@ pub(crate) fn solve_trajectory(
         rest[0].copy_from_slice(&solver.q);
     }
     Ok(())
+}
+
+impl IkSolver {
+    /// Trajectory IK (SPEC.md section 3): `q[0]` from `seed` (restarts allowed), each
+    /// next sample seeded with the previous one and refined toward 1e-10 m / 1e-9 rad.
+    /// `out` receives one row per target (`out.len() == targets.len()`; rows are resized
+    /// to `nq`).
+    ///
+    /// # Errors
+    /// The first failing sample: [`TrajectoryFailure::Ik`] when IK fails there (bad input
+    /// is reported at the sample it concerns, or 0), [`TrajectoryFailure::JointStep`] when
+    /// a joint moves more than `max_joint_step` / `max_prismatic_step` from the previous
+    /// sample. Rows before the failing sample hold their solutions.
+    pub fn solve_trajectory(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        tcp: &Tcp,
+        targets: &[Se3],
+        seed: &[Real],
+        rng_seed: u64,
+        out: &mut [Vec<Real>],
+    ) -> Result<(), TrajectoryFailure> {
+        solve_trajectory(self, model, data, tcp, targets, seed, rng_seed, out)
+    }
 }

@@ -1,7 +1,8 @@
 use crate::math::{DMat, DVec, Jacobian};
 use crate::spatial::{Force, Motion, OriginInertia, Se3};
 
-use super::Model;
+use super::chain::Model;
+use super::scratch::{AxisRot, ForcePair};
 
 /// Per-thread scratch for the algorithms: allocated once for a model, reused by every
 /// call, so the hot loop allocates nothing. Results of the last call live here too.
@@ -32,9 +33,9 @@ pub struct Data {
     /// Cholesky factor scratch.
     pub(crate) chol: DMat,
     /// Each joint's rotation about its axis (CRBA scratch).
-    pub(crate) axis_rot: Vec<crate::algorithm::AxisRot>,
+    pub(crate) axis_rot: Vec<AxisRot>,
     /// Forces of the CRBA's chains, two per entry (CRBA scratch).
-    pub(crate) force_pairs: Vec<crate::algorithm::ForcePair>,
+    pub(crate) force_pairs: Vec<ForcePair>,
     /// n-vector scratch.
     pub(crate) tmp_n: DVec,
     /// 3×n / 6×n scratch for point Jacobians.
@@ -59,7 +60,7 @@ impl Data {
             chol: DMat::zeros(n, n),
             tmp_n: DVec::zeros(n),
             force_pairs: vec![[crate::simd::F64x2::splat(0.0); 6]; n.div_ceil(2)],
-            axis_rot: vec![crate::algorithm::AxisRot { s: 0.0, c: 1.0 }; n],
+            axis_rot: vec![AxisRot { s: 0.0, c: 1.0 }; n],
             jtmp: Jacobian::zeros(n),
         }
     }

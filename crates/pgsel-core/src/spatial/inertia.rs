@@ -1,6 +1,7 @@
 use crate::math::{skew, Mat3, Matrix6, Real, Vec3};
 
-use super::{Force, Motion, Se3};
+use super::motion::{Force, Motion};
+use super::se3::Se3;
 
 /// A rigid body's spatial inertia in some frame: its mass, its centre of mass and its
 /// rotational inertia about the centre of mass, both expressed in that frame.

@@ -1,6 +1,6 @@
 use crate::math::{cross, mat_t_vec, mat_vec, Vec3, Vector6};
 
-use super::Se3;
+use super::se3::Se3;
 
 /// A spatial motion vector (twist or spatial acceleration) `(v, w)`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]

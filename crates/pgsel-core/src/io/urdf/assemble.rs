@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use super::elements::{
     classify_axis, geometry, inertial, joint_motion, limits, parse, Ctx, Limits,
 };
-use super::ModelOptions;
+use super::options::ModelOptions;
 use crate::error::{Error, Result};
 use crate::math::{Real, Vec3};
 use crate::model::{
