@@ -21,6 +21,9 @@
 //!   samples and warm starts per pair.
 //! - `self_collision.rs`: the self-collision check with rigid-group spheres and carried
 //!   bounds; `object_check.rs`: the object check; `overlap.rs`: their pair test.
+//! - `spec.rs`: what a scene gives ([`ShapeSpec`], [`ObstacleSpec`], [`CollisionOptions`]);
+//!   `world.rs`: [`CollisionWorld`], its [`CollisionScratch`], [`SampleField`] and the
+//!   filters; `field_state.rs`: the field's passes and the state it carries.
 //! - `reference.rs`: the plain every-pair field and self-collision check the tests
 //!   compare against (hidden from the docs).
 //!
