@@ -637,7 +637,7 @@ fn bad_input_gives_errors_not_panics() {
         &[0.0],
         0
     )));
-    // Quaternion inputs (SPEC.md section 2): normalised; non-finite or norm < 1e-6 is
+    // Quaternion inputs (`docs/method.md#poses-and-quaternions`): normalised; non-finite or norm < 1e-6 is
     // an error; the identity quaternion is the identity.
     assert!(target_from_xyzw([0.0; 3], [0.0, 0.0, 0.0, 0.0]).is_err());
     assert!(target_from_xyzw([0.0; 3], [1e-7, 0.0, 0.0, 0.0]).is_err());

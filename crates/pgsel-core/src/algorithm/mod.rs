@@ -1,6 +1,6 @@
 //! The rigid-body algorithms, as free functions over `(&Model, &mut Data, ...)`.
 //!
-//! Conventions (SPEC.md section 2): everything in the world frame `W`; Jacobians 6×n,
+//! Conventions (`docs/method.md#frames-and-conventions`): everything in the world frame `W`; Jacobians 6×n,
 //! world-aligned, rows `[linear; angular]`, taken at the point asked for (Pinocchio's
 //! `LOCAL_WORLD_ALIGNED`). Sizes are checked on entry; nothing allocates.
 

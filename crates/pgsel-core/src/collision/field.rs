@@ -1,5 +1,5 @@
-//! The per-sample field (SPEC.md section 4.1, paper eq. 2) and the overlap checks of
-//! section 5.
+//! The per-sample field (`docs/method.md#collision`, paper eq. 2) and the overlap checks
+//! of `docs/method.md#feasibility`.
 //!
 //! Per moving body the nearest obstacle is found exactly, with tricks that do not change
 //! the result: a lower bound on each pair's distance lets a pair be skipped once the

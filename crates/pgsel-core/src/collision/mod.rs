@@ -1,6 +1,6 @@
 //! Collision field (issue 4): robot bodies and obstacles as convex shapes, exact
-//! distances, the cost `J_C` (SPEC.md section 4.1, paper eq. 2) and the overlap checks of
-//! SPEC.md section 5.
+//! distances, the cost `J_C` (`docs/method.md#collision`, paper eq. 2) and the
+//! overlap checks of `docs/method.md#feasibility`.
 //!
 //! - `bodies.rs`: one body per URDF collision element of every link an active joint
 //!   moves (meshes as convex hulls, loaded in [`CollisionWorld::new`] only), or one sphere

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::math::Real;
 use crate::spatial::Se3;
 
-/// An obstacle or object shape as a scene writes it (SPEC.md section 7): `{box: {size}}`
+/// An obstacle or object shape as a scene writes it (`docs/scene-format.md`): `{box: {size}}`
 /// (full edge lengths), `{sphere: {radius}}`, `{cylinder: {radius, height}}`,
 /// `{capsule: {radius, length}}` (both along local z; `length` the straight part),
 /// `{convex: {points}}` (their convex hull), `{halfspaces: {A, b}}` (`{x : A x <= b}`,
@@ -70,8 +70,8 @@ pub struct ObstacleSpec {
 #[derive(Clone, Debug, Default)]
 pub struct CollisionOptions {
     /// The paper's body points: `link -> [[x, y, z, r], ...]` spheres in the link frame.
-    /// Body points given for a link replace that link's URDF collision elements (SPEC.md
-    /// section 4.1: a body is a collision element, or a body point where the scene gives
+    /// Body points given for a link replace that link's URDF collision elements
+    /// (`docs/method.md#collision`: a body is a collision element, or a body point where the scene gives
     /// them).
     pub body_points: BTreeMap<String, Vec<[Real; 4]>>,
     /// `(link, obstacle id)` pairs left out.

@@ -1,5 +1,5 @@
 //! Inverse kinematics (issue 3): a Clarabel QP step with hard joint limits, single-pose
-//! IK with deterministic restarts, and trajectory IK (SPEC.md section 3).
+//! IK with deterministic restarts, and trajectory IK (`docs/method.md#ik-tracking`).
 //!
 //! Each iteration minimises `‖J dq − e‖²_W + λ‖dq − z‖²` subject to
 //! `lower − q ≤ dq ≤ upper − q` and `|dq_i| ≤` the iteration step bound, where `e` is

@@ -67,8 +67,8 @@ pub(crate) fn checked_transform<W: std::fmt::Display>(t: &Se3, what: W) -> Resul
     Ok(Se3::from_quaternion(t.trans, &q))
 }
 
-/// An IK target from a position and a quaternion `[x, y, z, w]` (SPEC.md section 2: the
-/// quaternion is normalised; a non-finite one or one of norm < 1e-6 is an error).
+/// An IK target from a position and a quaternion `[x, y, z, w]` (`docs/method.md#poses-and-quaternions`:
+/// the quaternion is normalised; a non-finite one or one of norm < 1e-6 is an error).
 ///
 /// # Errors
 /// [`crate::Error::NonFinite`] or [`crate::Error::InvalidArgument`] naming the argument.

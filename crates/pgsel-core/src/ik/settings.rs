@@ -1,4 +1,4 @@
-//! IK parameters (SPEC.md section 7 `params.ik`) and their validation.
+//! IK parameters (`params.ik` of `docs/scene-format.md`) and their validation.
 
 use std::time::Duration;
 
@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 
-/// IK parameters (SPEC.md section 7 `params.ik`), plain data with defaults.
+/// IK parameters (`params.ik` of `docs/scene-format.md`), plain data with defaults.
 ///
 /// The first six fields are the scene's; the rest tune the solver and have defaults
 /// that the ranking uses. Budgets inside a ranking are counted in iterations and restarts

@@ -1,4 +1,4 @@
-//! Trajectory IK (SPEC.md section 3): sample 0 with restarts, every next sample seeded
+//! Trajectory IK (`docs/method.md#ik-tracking`): sample 0 with restarts, every next sample seeded
 //! with the previous one, each refined toward 1e-10 m / 1e-9 rad, and a joint-step check.
 
 use crate::math::Real;
@@ -90,7 +90,7 @@ impl IkSolver {
         Ok(())
     }
 
-    /// One trajectory step (SPEC.md section 3): solve `target` seeded with `q_prev`
+    /// One trajectory step (`docs/method.md#ik-tracking`): solve `target` seeded with `q_prev`
     /// (the previous sample's solution; no restarts, continuous joints not wrapped),
     /// refine toward the refinement tolerances, and write the result to `out`. Nothing
     /// is allocated unless it fails. The joint-step bound is not checked here (see
@@ -214,7 +214,7 @@ pub(crate) fn solve_trajectory(
 }
 
 impl IkSolver {
-    /// Trajectory IK (SPEC.md section 3): `q[0]` from `seed` (restarts allowed), each
+    /// Trajectory IK (`docs/method.md#ik-tracking`): `q[0]` from `seed` (restarts allowed), each
     /// next sample seeded with the previous one and refined toward 1e-10 m / 1e-9 rad.
     /// `out` receives one row per target (`out.len() == targets.len()`; rows are resized
     /// to `nq`).

@@ -1,9 +1,9 @@
-//! Reading robot descriptions.
+//! Reading robot descriptions: URDF files ([`urdf`]), where a robot comes from
+//! ([`source`]) and text files with their directory ([`mod@file`]).
+pub mod file;
+pub mod source;
 pub mod urdf;
 
+pub use file::{file_dir, read_text, ReadTextError, TextFile};
+pub use source::{mid_range_seed, Builtin, RobotSource, PANDA_SEED};
 pub use urdf::{ModelOptions, PackageResolver};
-pub mod source;
-
-pub use source::{
-    file_dir, mid_range_seed, read_text, Builtin, ReadTextError, RobotSource, TextFile, PANDA_SEED,
-};

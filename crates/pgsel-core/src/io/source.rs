@@ -1,6 +1,5 @@
-//! Where a robot comes from (`builtin:NAME` or a URDF file), the default IK seed of each,
-//! and reading a text file with the directory its relative paths resolve against. The
-//! scene loader, the CLI and the Python bindings all go through here.
+//! Where a robot comes from (`builtin:NAME` or a URDF file) and the default IK seed of
+//! each. The scene loader, the CLI and the Python bindings all go through here.
 use std::path::{Path, PathBuf};
 
 use super::urdf::{self, ModelOptions};
@@ -132,50 +131,4 @@ pub fn mid_range_seed(model: &Model) -> Vec<Real> {
             _ => 0.0_f64.clamp(j.lower, j.upper),
         })
         .collect()
-}
-
-/// A text file as read: its contents and the directory its relative paths resolve
-/// against (`.` for a bare file name).
-#[derive(Clone, Debug)]
-pub struct TextFile {
-    /// The contents.
-    pub text: String,
-    /// The file's directory.
-    pub dir: PathBuf,
-}
-
-/// Why [`read_text`] failed.
-#[derive(Debug)]
-pub enum ReadTextError {
-    /// The file cannot be read.
-    Io(crate::Error),
-    /// The file is not UTF-8.
-    NotUtf8,
-}
-
-/// Read a UTF-8 text file and take its directory.
-///
-/// # Errors
-/// [`ReadTextError::Io`] holding [`crate::Error::Io`] naming the file, or
-/// [`ReadTextError::NotUtf8`].
-pub fn read_text(path: &Path) -> Result<TextFile, ReadTextError> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        ReadTextError::Io(crate::Error::Io {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })
-    })?;
-    let text = String::from_utf8(bytes).map_err(|_| ReadTextError::NotUtf8)?;
-    Ok(TextFile {
-        text,
-        dir: file_dir(path),
-    })
-}
-
-/// The directory relative paths in `path` resolve against (`.` for a bare file name).
-pub fn file_dir(path: &Path) -> PathBuf {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
 }

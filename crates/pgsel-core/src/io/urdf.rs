@@ -14,6 +14,7 @@ use std::path::Path;
 
 pub use options::{ModelOptions, DEFAULT_GRAVITY};
 
+use super::file::{read_text, ReadTextError};
 use crate::error::{Error, Result};
 pub use crate::model::PackageResolver;
 use crate::model::{GeometryModel, Model, PANDA_TCP, PANDA_URDF};
@@ -37,21 +38,19 @@ pub fn from_file_with_geometry(
     path: &Path,
     options: &ModelOptions,
 ) -> Result<(Model, GeometryModel)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
+    let file = read_text(path).map_err(|e| match e {
+        ReadTextError::Io(e) => e,
+        ReadTextError::NotUtf8 => Error::UrdfParse {
+            origin: path.display().to_string(),
+            message: "the file is not UTF-8 text".into(),
+        },
     })?;
-    let dir = path
-        .parent()
-        .map(|p| {
-            if p.as_os_str().is_empty() {
-                Path::new(".")
-            } else {
-                p
-            }
-        })
-        .map(Path::to_path_buf);
-    assemble::build(&text, &path.display().to_string(), dir, options)
+    assemble::build(
+        &file.text,
+        &path.display().to_string(),
+        Some(file.dir),
+        options,
+    )
 }
 
 /// Load the kinematic model of a URDF given as a string; `origin` names it in errors.

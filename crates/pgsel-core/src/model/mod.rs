@@ -1,7 +1,7 @@
 //! The immutable robot [`Model`] and the per-thread [`Data`] scratch.
 //!
 //! A model is the serial chain of *active* joints from the URDF root to the TCP link
-//! (SPEC.md section 2). Every other joint is locked and every fixed joint merged, so the
+//! (`docs/method.md#robot-model`). Every other joint is locked and every fixed joint merged, so the
 //! model has exactly one rigid body per active joint (body `i` moves with joints `0..=i`)
 //! plus the root body fixed to the base. Every URDF link survives as a [`Frame`] attached
 //! to one of these bodies.
