@@ -168,19 +168,6 @@ pub fn slerp(a: &UnitQuat, b: &UnitQuat, s: Real) -> UnitQuat {
     UnitQuat::new_normalize(nalgebra::Quaternion::from(v))
 }
 
-/// Resample keyframes on the uniform grid: [`Trajectory::new`] then
-/// [`Trajectory::resample`].
-///
-/// # Errors
-/// As [`Trajectory::new`].
-pub fn resample(
-    keyframes: &[Keyframe],
-    dt: Real,
-    profile: Profile,
-) -> crate::Result<ObjectTrajectory> {
-    Ok(Trajectory::new(keyframes.to_vec(), dt, profile)?.resample())
-}
-
 fn resample_valid(keyframes: &[Keyframe], dt: Real, profile: Profile) -> ObjectTrajectory {
     let t0 = keyframes[0].t;
     let t1 = keyframes[keyframes.len() - 1].t;
@@ -279,12 +266,14 @@ mod tests {
     fn grid_and_effective_dt() {
         let k = [kf(0.0, [0.0; 3], 0.0), kf(1.0, [1.0, 0.0, 0.0], 0.0)];
         // 1.0 / 0.3 = 3.33 -> N = floor(3.83) + 1 = 4, dt' = 1/3.
-        let tr = resample(&k, 0.3, Profile::Linear).unwrap();
+        let tr = Trajectory::new(k.to_vec(), 0.3, Profile::Linear)
+            .unwrap()
+            .resample();
         assert_eq!(tr.len(), 4);
         assert!((tr.dt - 1.0 / 3.0).abs() < 1e-15);
         assert_eq!(*tr.t.last().unwrap(), 1.0);
         assert!((tr.poses[1].trans.x - 1.0 / 3.0).abs() < 1e-15);
-        assert!(resample(&k, 0.8, Profile::Linear).is_err()); // N = floor(1.75) + 1 = 2
+        assert!(Trajectory::new(k.to_vec(), 0.8, Profile::Linear).is_err()); // N = floor(1.75) + 1 = 2
     }
 
     #[test]
@@ -295,7 +284,9 @@ mod tests {
         let m = slerp(&a, &b, 0.5);
         assert!((m.angle() - std::f64::consts::PI).abs() < 1e-12);
         let k = [kf(0.0, [0.0; 3], 0.0), kf(1.0, [1.0, 0.0, 0.0], 1.0)];
-        let tr = resample(&k, 0.25, Profile::MinJerk).unwrap();
+        let tr = Trajectory::new(k.to_vec(), 0.25, Profile::MinJerk)
+            .unwrap()
+            .resample();
         let s: Real = 0.25;
         let law = 10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5);
         assert!((tr.poses[1].trans.x - law).abs() < 1e-15);

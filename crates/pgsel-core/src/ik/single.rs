@@ -491,34 +491,6 @@ impl IkSolver {
     }
 }
 
-/// [`IkSolver::solve`].
-pub(crate) fn solve(
-    solver: &mut IkSolver,
-    model: &Model,
-    data: &mut Data,
-    tcp: &Tcp,
-    target: &Se3,
-    seed: &[Real],
-    rng_seed: u64,
-) -> Result<IkSolution, IkFailure> {
-    let target = check_common(solver, model, tcp, target, "target")
-        .map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
-    if data.omi.len() != model.nq() || data.omf.len() != model.frames.len() {
-        return Err(IkFailure::bad_input(
-            "data was not made for this model".into(),
-            Vec::new(),
-        ));
-    }
-    load_seed(solver, model, seed).map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
-    let (a, total) = solver.solve_with_restarts(model, data, tcp, &target, rng_seed)?;
-    Ok(IkSolution {
-        q: solver.q.clone(),
-        position_error: a.best_pos,
-        orientation_error: a.best_ori,
-        iterations: total,
-    })
-}
-
 impl IkSolver {
     /// Single-pose IK from `seed`; restarts draw from an RNG seeded with `rng_seed`.
     ///
@@ -540,7 +512,22 @@ impl IkSolver {
         seed: &[Real],
         rng_seed: u64,
     ) -> Result<IkSolution, IkFailure> {
-        solve(self, model, data, tcp, target, seed, rng_seed)
+        let target = check_common(self, model, tcp, target, "target")
+            .map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
+        if data.omi.len() != model.nq() || data.omf.len() != model.frames.len() {
+            return Err(IkFailure::bad_input(
+                "data was not made for this model".into(),
+                Vec::new(),
+            ));
+        }
+        load_seed(self, model, seed).map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
+        let (a, total) = self.solve_with_restarts(model, data, tcp, &target, rng_seed)?;
+        Ok(IkSolution {
+            q: self.q.clone(),
+            position_error: a.best_pos,
+            orientation_error: a.best_ori,
+            iterations: total,
+        })
     }
 }
 

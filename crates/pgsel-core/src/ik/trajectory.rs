@@ -134,85 +134,6 @@ fn ik_failure(sample: usize, failure: IkFailure) -> TrajectoryFailure {
     TrajectoryFailure::Ik { sample, failure }
 }
 
-/// [`IkSolver::solve_trajectory`].
-pub(crate) fn solve_trajectory(
-    solver: &mut IkSolver,
-    model: &Model,
-    data: &mut Data,
-    tcp: &Tcp,
-    targets: &[Se3],
-    seed: &[Real],
-    rng_seed: u64,
-    out: &mut [Vec<Real>],
-) -> Result<(), TrajectoryFailure> {
-    let bad = |sample: usize, m: String| ik_failure(sample, IkFailure::bad_input(m, Vec::new()));
-    if targets.is_empty() {
-        return Err(bad(0, "targets: the trajectory has no samples".into()));
-    }
-    if out.len() != targets.len() {
-        return Err(bad(
-            0,
-            format!(
-                "out: expected {} rows (one per target), got {}",
-                targets.len(),
-                out.len()
-            ),
-        ));
-    }
-    if data.omi.len() != model.nq() || data.omf.len() != model.frames.len() {
-        return Err(bad(0, "data was not made for this model".into()));
-    }
-    let first =
-        check_common(solver, model, tcp, &targets[0], "targets[0]").map_err(|m| bad(0, m))?;
-    for (k, t) in targets.iter().enumerate().skip(1) {
-        checked_transform(t, format_args!("targets[{k}]")).map_err(|m| bad(k, m))?;
-    }
-    load_seed(solver, model, seed).map_err(|m| bad(0, m))?;
-    let n = solver.n;
-    for row in out.iter_mut() {
-        row.resize(n, 0.0);
-    }
-
-    let (a, _) = solver
-        .solve_with_restarts(model, data, tcp, &first, rng_seed)
-        .map_err(|f| ik_failure(0, f))?;
-    solver.refine(model, data, tcp, &first, &a);
-    out[0].copy_from_slice(&solver.q);
-
-    let (max_rev, max_pri) = (
-        solver.settings.max_joint_step,
-        solver.settings.max_prismatic_step,
-    );
-    for k in 1..targets.len() {
-        // Orthonormalised as for sample 0 (checked above, so this cannot fail).
-        let target = checked_transform(&targets[k], "target").map_err(|m| bad(k, m))?;
-        // `solver.q` holds q_{k−1}: the seed, never wrapped.
-        solver
-            .track_from_current(model, data, tcp, &target)
-            .map_err(|f| ik_failure(k, f))?;
-        let (prev, rest) = out.split_at_mut(k);
-        let prev = &prev[k - 1];
-        for (i, j) in model.joints.iter().enumerate() {
-            let limit = if j.kind == JointKind::Prismatic {
-                max_pri
-            } else {
-                max_rev
-            };
-            let step = (solver.q[i] - prev[i]).abs();
-            if step > limit {
-                return Err(TrajectoryFailure::JointStep {
-                    sample: k,
-                    joint: i,
-                    step,
-                    limit,
-                });
-            }
-        }
-        rest[0].copy_from_slice(&solver.q);
-    }
-    Ok(())
-}
-
 impl IkSolver {
     /// Trajectory IK (`docs/method.md#ik-tracking`): `q[0]` from `seed` (restarts allowed), each
     /// next sample seeded with the previous one and refined toward 1e-10 m / 1e-9 rad.
@@ -234,6 +155,71 @@ impl IkSolver {
         rng_seed: u64,
         out: &mut [Vec<Real>],
     ) -> Result<(), TrajectoryFailure> {
-        solve_trajectory(self, model, data, tcp, targets, seed, rng_seed, out)
+        let bad =
+            |sample: usize, m: String| ik_failure(sample, IkFailure::bad_input(m, Vec::new()));
+        if targets.is_empty() {
+            return Err(bad(0, "targets: the trajectory has no samples".into()));
+        }
+        if out.len() != targets.len() {
+            return Err(bad(
+                0,
+                format!(
+                    "out: expected {} rows (one per target), got {}",
+                    targets.len(),
+                    out.len()
+                ),
+            ));
+        }
+        if data.omi.len() != model.nq() || data.omf.len() != model.frames.len() {
+            return Err(bad(0, "data was not made for this model".into()));
+        }
+        let first =
+            check_common(self, model, tcp, &targets[0], "targets[0]").map_err(|m| bad(0, m))?;
+        for (k, t) in targets.iter().enumerate().skip(1) {
+            checked_transform(t, format_args!("targets[{k}]")).map_err(|m| bad(k, m))?;
+        }
+        load_seed(self, model, seed).map_err(|m| bad(0, m))?;
+        let n = self.n;
+        for row in out.iter_mut() {
+            row.resize(n, 0.0);
+        }
+
+        let (a, _) = self
+            .solve_with_restarts(model, data, tcp, &first, rng_seed)
+            .map_err(|f| ik_failure(0, f))?;
+        self.refine(model, data, tcp, &first, &a);
+        out[0].copy_from_slice(&self.q);
+
+        let (max_rev, max_pri) = (
+            self.settings.max_joint_step,
+            self.settings.max_prismatic_step,
+        );
+        for k in 1..targets.len() {
+            // Orthonormalised as for sample 0 (checked above, so this cannot fail).
+            let target = checked_transform(&targets[k], "target").map_err(|m| bad(k, m))?;
+            // `self.q` holds q_{k−1}: the seed, never wrapped.
+            self.track_from_current(model, data, tcp, &target)
+                .map_err(|f| ik_failure(k, f))?;
+            let (prev, rest) = out.split_at_mut(k);
+            let prev = &prev[k - 1];
+            for (i, j) in model.joints.iter().enumerate() {
+                let limit = if j.kind == JointKind::Prismatic {
+                    max_pri
+                } else {
+                    max_rev
+                };
+                let step = (self.q[i] - prev[i]).abs();
+                if step > limit {
+                    return Err(TrajectoryFailure::JointStep {
+                        sample: k,
+                        joint: i,
+                        step,
+                        limit,
+                    });
+                }
+            }
+            rest[0].copy_from_slice(&self.q);
+        }
+        Ok(())
     }
 }
