@@ -1,6 +1,10 @@
 //! Reading robot descriptions: URDF files ([`urdf`]), where a robot comes from
 //! ([`source`]) and text files with their directory ([`mod@file`]).
 pub mod file;
+/// NumPy `.npy` / `.npz` files (grasp-detector output), object arrays included.
+pub mod npy;
+/// A restricted unpickler for numpy's pickles: it never executes code.
+pub mod pickle;
 pub mod source;
 pub mod urdf;
 
