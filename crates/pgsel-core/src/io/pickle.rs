@@ -19,6 +19,7 @@
 //!
 //! Python would merge equal dict keys; a pickle of a dict never repeats one, and
 //! [`PyValue::Dict`] keeps the items as the stream sets them.
+mod codec;
 mod machine;
 mod node;
 mod numpy;

@@ -214,11 +214,11 @@ fn malformed_streams() {
     let cases: &[(&[u8], &str)] = &[
         (
             b"",
-            "pickle truncated at byte 0: opcode needs 1 bytes, 0 present",
+            "pickle truncated at byte 0: the stream ends before its STOP opcode",
         ),
         (
             b"K\x01",
-            "pickle truncated at byte 2: opcode needs 1 bytes, 0 present",
+            "pickle truncated at byte 2: the stream ends before its STOP opcode",
         ),
         (
             b"X\x64\x00\x00\x00abc.",
