@@ -8,7 +8,7 @@ Numeric files come from np.save / np.savez / np.savez_compressed / numpy.lib.for
 Contact-GraspNet-like files are np.savez of dicts keyed by segment id, as
 contact_graspnet's inference.py saves them: each member is a 0-d object array holding
 a dict, which np.savez pickles into the member (numpy.lib.format.write_array; protocol
-4 in numpy 2.x, 3 in 1.x). Other protocols are wrapped by hand into an npy member with
+3 in numpy 1.x, 4 in numpy 2.4, which made these files). Other protocols are wrapped by hand into an npy member with
 dtype '|O' (`object_npy`): pickle.dumps(array, protocol=P) after the header numpy would
 write.
 
@@ -22,8 +22,9 @@ no FRAME opcode.
 Hostile files are built by hand and never unpickled here: a member whose pickle calls
 os.system, a truncated array, headers claiming huge shapes, lists nested 2000 deep.
 
-Zip members carry the time they were written, so a re-run rewrites the .npz bytes;
-the values (expected.json) stay the same.
+The random data is seeded, and zip members carry no wall-clock time (np.savez and
+`write_zip` both date them 1980-01-01), so a re-run with the same numpy reproduces every
+file byte for byte.
 """
 
 from __future__ import annotations

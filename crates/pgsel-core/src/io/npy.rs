@@ -3,18 +3,20 @@
 //! `.npz` of dicts keyed by segment id (`pred_grasps_cam`, `scores`, `contact_pts`,
 //! `gripper_openings`).
 //!
-//! Numeric arrays (bool, int8–int64, uint8–uint64, float32, float64, either byte order,
-//! C or Fortran order, format versions 1.0–3.0) become an [`NdArray`] of `f64` in C
-//! order. An object array is a pickle inside the `.npy` (`np.savez` pickles it, protocol
-//! 3 in numpy 1.x and protocol 4 in numpy 2.x): [`read_npz`] and [`read_npy_entry`] read
-//! it with the restricted unpickler of [`crate::io::pickle`], which runs no code; a 0-d
-//! object array yields its single item, an n-d one a [`PyValue::List`] of its items in C
-//! order.
+//! Numeric arrays (bool, int8–int64, uint8–uint64, float32, float64, either byte order, C
+//! or Fortran order, format versions 1.0–3.0) become an
+//! [`NdArray`](crate::io::npy::NdArray) of `f64` in C order. An object array is a pickle
+//! inside the `.npy` (`np.savez` pickles it: protocol 3 in numpy 1.x, 4 in numpy 2.4; any
+//! protocol 0–5 is read): [`read_npz`](crate::io::npy::read_npz) and
+//! [`read_npy_entry`](crate::io::npy::read_npy_entry) read it with the restricted
+//! unpickler of [`crate::io::pickle`], which runs no code; a 0-d object array yields its
+//! single item, an n-d one a [`PyValue::List`](crate::io::pickle::PyValue::List) of its
+//! items in C order.
 //!
-//! Every size is checked against the bytes present (overflow-checked) before anything
-//! is allocated: a hostile file gives an [`NpyError`], never a panic or a huge
-//! allocation. Data after an array's last element is an error too (numpy never writes
-//! any).
+//! Every size is checked against the bytes present (overflow-checked) before anything is
+//! allocated: a hostile file gives an [`NpyError`](crate::io::npy::NpyError), never a
+//! panic or a huge allocation. Data after an array's last element is an error too (numpy
+//! never writes any).
 pub(crate) mod array;
 mod error;
 mod header;
