@@ -350,7 +350,20 @@ fn golden_outputs_of_every_bundled_scene() {
     for path in scenes {
         let stem = path.file_stem().unwrap().to_string_lossy().to_string();
         let scene = pgsel_core::grasp::load_scene(&path).unwrap();
-        let r = rank(&scene, &RankOptions::default()).unwrap();
+        let mut r = rank(&scene, &RankOptions::default()).unwrap();
+        // Input paths relative to the repository, so the file is the same on every machine.
+        let prefix = format!("{}/", root().display());
+        for i in &mut r.inputs {
+            let rel = std::path::Path::new(&i.path)
+                .canonicalize()
+                .ok()
+                .and_then(|p| {
+                    p.strip_prefix(root().canonicalize().ok()?)
+                        .ok()
+                        .map(|p| p.display().to_string())
+                });
+            i.path = rel.unwrap_or_else(|| i.path.replace(&prefix, ""));
+        }
         let got = r.to_json(false);
         let golden = data().join(format!("golden_{stem}.json"));
         if std::env::var_os("PGSEL_BLESS").is_some() {
@@ -363,7 +376,14 @@ fn golden_outputs_of_every_bundled_scene() {
 }
 
 fn compare_golden(stem: &str, got: &serde_json::Value, want: &serde_json::Value) {
-    for k in ["best", "winners", "joint_names", "scene_sha256", "settings"] {
+    for k in [
+        "best",
+        "winners",
+        "joint_names",
+        "scene_sha256",
+        "settings",
+        "inputs",
+    ] {
         assert_eq!(got[k], want[k], "{stem}: {k}");
     }
     close(&got["dt"], &want["dt"], &format!("{stem} dt"));

@@ -57,9 +57,32 @@ fn bad_input_exits_2_with_a_message() {
             vec!["robot.colour", "unknown field", ":3:3"],
         ),
         (
-            "grasps_file.yaml",
+            "grasps_file_frame.yaml",
             format!("{BASE}grasps_file: {{format: gpd, path: x.txt}}\n"),
-            vec!["grasps_file", "unknown field"],
+            vec!["grasps_file.frame", "is required"],
+        ),
+        (
+            "grasps_file_missing.yaml",
+            format!("{BASE}grasps_file: {{format: gpd, path: no_such.txt, frame: world}}\n"),
+            vec!["grasps_file.path", "no_such.txt", "cannot read"],
+        ),
+        (
+            "grasps_file_row.yaml",
+            {
+                // A GPD file whose third grasp line is cut short.
+                let line = "0.1,0.2,0.3,0,0,1,1,0,0,0,1,0,0.05\n";
+                tmp("cut.txt", &format!("{line}{line}0.1,0.2,\n"));
+                format!("{BASE}grasps_file: {{format: gpd, path: cut.txt, frame: world}}\n")
+            },
+            vec!["grasps_file", "cut.txt", "row 2 (line 3)", "has 2 numbers"],
+        ),
+        (
+            "grasps_file_npz.yaml",
+            {
+                tmp("not.npz", "PK this is not a zip archive");
+                format!("{BASE}grasps_file: {{format: contact_graspnet, path: not.npz, frame: camera, camera_pose: {{}}}}\n")
+            },
+            vec!["grasps_file", "not.npz"],
         ),
         (
             "quat.yaml",

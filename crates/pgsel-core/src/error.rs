@@ -81,6 +81,15 @@ pub enum Error {
         what: &'static str,
     },
     /// A scene file is invalid: every issue found, with field paths and positions.
+    /// A grasp file that cannot be read as its format says (the row where known).
+    #[error("{}: {error}", path.display())]
+    GraspFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, and where.
+        error: crate::grasp::import::ImportError,
+    },
+    /// A scene file with problems (every issue, with field paths and positions).
     #[error("{error}")]
     Scene {
         /// The issues.
@@ -99,6 +108,8 @@ pub enum ErrorKind {
     Urdf,
     /// An invalid scene file or scene value.
     Scene,
+    /// A grasp file (detector output) that does not hold what its format says.
+    GraspFile,
     /// An input file that cannot be read (missing, unreadable, not a file).
     Io,
     /// An argument of the wrong size, with non-finite numbers, or outside its domain.
@@ -139,6 +150,7 @@ impl Error {
             Error::UnknownFrame { .. } => ErrorKind::Frame,
             Error::NotPositiveDefinite { .. } => ErrorKind::Numerical,
             Error::Scene { .. } => ErrorKind::Scene,
+            Error::GraspFile { .. } => ErrorKind::GraspFile,
         }
     }
 }

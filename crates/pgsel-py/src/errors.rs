@@ -4,6 +4,7 @@
 //! PgselError(Exception)
 //! ├── UrdfError(PgselError, ValueError)       URDF syntax, invalid elements, mesh URIs
 //! ├── SceneError(PgselError, ValueError)      scene files and dicts
+//! ├── GraspFileError(PgselError, ValueError)  grasp files (detector output): file and row
 //! ├── IkError(PgselError, ValueError)         bad input to inverse kinematics
 //! ├── ArgumentError(PgselError, ValueError)   wrong shape, non-finite, out of domain
 //! │   └── FrameError(ArgumentError)           unknown frame / link name
@@ -30,6 +31,8 @@ pub enum Kind {
     Urdf,
     /// `SceneError`.
     Scene,
+    /// `GraspFileError`.
+    GraspFile,
     /// `IkError`.
     Ik,
     /// `ArgumentError`.
@@ -44,7 +47,7 @@ pub enum Kind {
     Internal,
 }
 
-const KINDS: [(Kind, &str, &str); 9] = [
+const KINDS: [(Kind, &str, &str); 10] = [
     (
         Kind::Base,
         "PgselError",
@@ -59,6 +62,11 @@ const KINDS: [(Kind, &str, &str); 9] = [
         Kind::Scene,
         "SceneError",
         "An invalid scene file or dict (the message names the field).",
+    ),
+    (
+        Kind::GraspFile,
+        "GraspFileError",
+        "A grasp file that does not hold what its format says (the message names the file and row).",
     ),
     (
         Kind::Ik,
@@ -100,7 +108,7 @@ fn make_classes(py: Python<'_>) -> PyResult<Vec<Py<PyType>>> {
         };
         let bases: Bound<'_, PyTuple> = match kind {
             Kind::Base => PyTuple::new(py, [py.get_type::<PyException>().into_any()])?,
-            Kind::Urdf | Kind::Scene | Kind::Ik | Kind::Argument => PyTuple::new(
+            Kind::Urdf | Kind::Scene | Kind::GraspFile | Kind::Ik | Kind::Argument => PyTuple::new(
                 py,
                 [base(Kind::Base), py.get_type::<PyValueError>().into_any()],
             )?,
@@ -150,6 +158,7 @@ pub fn kind_of(e: &Error) -> Kind {
     match e.kind() {
         ErrorKind::Urdf => Kind::Urdf,
         ErrorKind::Scene => Kind::Scene,
+        ErrorKind::GraspFile => Kind::GraspFile,
         ErrorKind::Io => Kind::Io,
         ErrorKind::Argument => Kind::Argument,
         ErrorKind::Frame => Kind::Frame,

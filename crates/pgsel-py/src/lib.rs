@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod grasps;
 mod ik_result;
 mod payload;
 mod pool;
@@ -37,6 +38,7 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot::_robot_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(ik_result::_ik_result, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    m.add_function(wrap_pyfunction!(grasps::_load_grasps, m)?)?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<result::PyRankResult>()?;
     m.add_function(wrap_pyfunction!(result::rank, m)?)?;

@@ -21,6 +21,8 @@ use crate::model::Model;
 )]
 #[serde(rename_all = "snake_case")]
 pub enum ReasonCode {
+    /// The grasp is wider than the gripper opens (`gripper.max_width`).
+    GripperWidth,
     /// IK failed at some sample.
     IkFailed,
     /// A joint moved more than the largest allowed step between two samples.
@@ -45,6 +47,7 @@ impl ReasonCode {
     /// The snake_case code as written in the output.
     pub fn as_str(&self) -> &'static str {
         match self {
+            ReasonCode::GripperWidth => "gripper_width",
             ReasonCode::IkFailed => "ik_failed",
             ReasonCode::JointStep => "joint_step",
             ReasonCode::VelocityLimit => "velocity_limit",

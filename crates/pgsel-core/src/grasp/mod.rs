@@ -8,6 +8,7 @@
 //! println!("best: {:?}", report.best);
 //! ```
 pub mod feasibility;
+pub mod import;
 pub mod objective;
 pub mod objectives;
 pub mod output;

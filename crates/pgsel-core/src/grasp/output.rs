@@ -129,6 +129,7 @@ pub fn to_csv(report: &RankReport) -> String {
     header.extend(Objective::ALL.map(|o| o.name().to_string()));
     header.extend(Objective::ALL.map(|o| format!("z_{}", o.name())));
     header.extend(["score", "rank", "pareto", "best", "min_clearance"].map(String::from));
+    header.extend(["source_file", "source_row", "source_score", "source_width"].map(String::from));
     let mut s = header.join(",");
     s.push('\n');
     let f = |x: Option<Real>| {
@@ -160,6 +161,15 @@ pub fn to_csv(report: &RankReport) -> String {
         row.push(g.pareto.to_string());
         row.push((report.best == Some(i)).to_string());
         row.push(f(g.min_clearance));
+        match &g.source {
+            Some(src) => {
+                row.push(csv_field(&src.file));
+                row.push(src.row.to_string());
+                row.push(f(src.score));
+                row.push(f(src.width));
+            }
+            None => row.extend(std::iter::repeat_n(String::new(), 4)),
+        }
         s.push_str(&row.join(","));
         s.push('\n');
     }

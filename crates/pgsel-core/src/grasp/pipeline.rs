@@ -14,7 +14,7 @@ use super::ranking::rank_costs;
 use super::report::{
     Closest, GraspReport, JointTrajectory, RankReport, SampledPoses, Timings, SCHEMA_VERSION,
 };
-use super::scene::Scene;
+use super::scene::{InputFile, Scene};
 use super::trajectory::{hand_targets, joint_differences, ObjectTrajectory};
 use crate::algorithm::{
     compute_joint_jacobians, effective_mass, forward_kinematics, rnea, Payload,
@@ -41,6 +41,10 @@ struct Prepared<'s> {
     object: ObjectTrajectory,
     pd: Vec<Vec3>,
     world: CollisionWorld,
+    /// Collision worlds with the fingers set to a grasp's width, one per distinct width
+    /// (`gripper.finger_joints`), and which one each grasp uses (`None`: `world`).
+    finger_worlds: Vec<CollisionWorld>,
+    world_of: Vec<Option<usize>>,
     filter: SelfCollisionFilter,
     object_shape: Option<ObjectShape>,
 }
@@ -137,6 +141,7 @@ pub fn rank_with_progress(
         .map(|(i, e)| GraspReport {
             index: i,
             id: scene.grasps[i].id.clone(),
+            source: scene.grasps[i].source.clone(),
             feasible: e.reason.is_none(),
             reason: e.reason,
             costs: e.costs,
@@ -158,6 +163,7 @@ pub fn rank_with_progress(
         schema_version: SCHEMA_VERSION,
         version: env!("CARGO_PKG_VERSION").to_string(),
         scene_sha256: scene.sha256.clone(),
+        inputs: inputs(scene),
         best: ranking.best,
         winners: ranking.winners,
         weights,
@@ -185,6 +191,34 @@ pub fn rank_with_progress(
     })
 }
 
+/// The files a ranking read: the scene's (scene, URDF, grasp files) and the collision
+/// meshes the world loaded, each once, in that order.
+fn inputs(scene: &Scene) -> Vec<InputFile> {
+    let mut out = scene.inputs.clone();
+    let mut seen = std::collections::BTreeSet::new();
+    for link in &scene.geometry.collisions {
+        for g in link {
+            let crate::model::Shape::Mesh { filename, .. } = &g.shape else {
+                continue;
+            };
+            let Ok(path) = scene.geometry.resolve_uri(filename) else {
+                continue;
+            };
+            if !seen.insert(path.clone()) {
+                continue;
+            }
+            if let Ok(bytes) = std::fs::read(&path) {
+                out.push(InputFile {
+                    role: "mesh".into(),
+                    path: path.display().to_string(),
+                    sha256: crate::io::sha256_hex(&bytes),
+                });
+            }
+        }
+    }
+    out
+}
+
 /// What the evaluation of one grasp gives, before the ranking.
 struct Evaluation {
     reason: Option<Reason>,
@@ -206,15 +240,52 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
         (Some(s), true) => Some(ObjectShape::new(s)?),
         _ => None,
     };
+    let (finger_worlds, world_of) = finger_worlds(scene, &model)?;
     Ok(Prepared {
         scene,
         model,
         object,
         pd,
         world,
+        finger_worlds,
+        world_of,
         filter,
         object_shape,
     })
+}
+
+/// The collision worlds of the grasps whose width sets the fingers: one per distinct
+/// width, built from the model with its finger joints moved (`docs/grasp-sources.md#the-gripper`).
+fn finger_worlds(
+    scene: &Scene,
+    model: &Model,
+) -> crate::Result<(Vec<CollisionWorld>, Vec<Option<usize>>)> {
+    let fingers = &scene.gripper.finger_joints;
+    let mut widths: Vec<Real> = Vec::new();
+    let mut world_of = vec![None; scene.grasps.len()];
+    if !fingers.is_empty() {
+        for (i, g) in scene.grasps.iter().enumerate() {
+            let Some(w) = g.width else { continue };
+            let k = match widths.iter().position(|x| x.to_bits() == w.to_bits()) {
+                Some(k) => k,
+                None => {
+                    widths.push(w);
+                    widths.len() - 1
+                }
+            };
+            world_of[i] = Some(k);
+        }
+    }
+    let worlds = widths
+        .par_iter()
+        .map(|&w| {
+            let values: Vec<(String, Real)> =
+                fingers.iter().map(|(j, k)| (j.clone(), k * w)).collect();
+            let moved = model.with_locked_values(&values)?;
+            CollisionWorld::new(&moved, &scene.geometry, &scene.obstacles, &scene.collision)
+        })
+        .collect::<crate::Result<Vec<_>>>()?;
+    Ok((worlds, world_of))
 }
 
 fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Evaluation {
@@ -247,7 +318,7 @@ fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Ev
     if keep_trajectory
         && !matches!(
             out.reason.as_ref().map(|r| r.code),
-            Some(ReasonCode::IkFailed | ReasonCode::JointStep)
+            Some(ReasonCode::GripperWidth | ReasonCode::IkFailed | ReasonCode::JointStep)
         )
     {
         out.trajectory = Some(w.q.clone());
@@ -271,6 +342,17 @@ fn evaluate_inner(
     let grasp = &scene.grasps[g];
     let n = p.object.len();
     let dt = p.object.dt;
+
+    // The gripper must open as wide as the grasp (checked before anything is solved).
+    if let (Some(width), Some(max)) = (grasp.width, scene.gripper.max_width) {
+        if width > max {
+            return Err(Reason::new(
+                ReasonCode::GripperWidth,
+                format!("the grasp is {width:.4} m wide; the gripper opens {max:.4} m at most"),
+                None,
+            ));
+        }
+    }
 
     // Eq. (1) and trajectory IK.
     let t0 = Instant::now();
@@ -363,6 +445,8 @@ fn evaluate_inner(
     let mut contact = None;
     let mut object_hit = None;
     let mut self_hit = None;
+    // The fingers at this grasp's width, where they are set from it.
+    let world = p.world_of[g].map_or(&p.world, |k| &p.finger_worlds[k]);
     // Cold warm starts for every grasp: the result must not depend on which grasp this
     // thread scored before.
     w.coll.reset();
@@ -370,15 +454,15 @@ fn evaluate_inner(
         if forward_kinematics(model, &mut w.data, &w.q[k]).is_err() {
             continue;
         }
-        let f = p.world.sample(model, &w.data, &mut w.coll, params.delta);
+        let f = world.sample(model, &w.data, &mut w.coll, params.delta);
         j_c += f.cost;
         if f.min_clearance < min_c {
             min_c = f.min_clearance;
             if let Some((b, h)) = f.closest {
                 out.closest = Some(Closest {
                     sample: k,
-                    link: p.world.body_link(b).to_string(),
-                    obstacle: p.world.obstacle_id(h).to_string(),
+                    link: world.body_link(b).to_string(),
+                    obstacle: world.obstacle_id(h).to_string(),
                 });
             }
         }
@@ -392,15 +476,13 @@ fn evaluate_inner(
         }
         if object_hit.is_none() {
             if let Some(shape) = &p.object_shape {
-                object_hit = p
-                    .world
+                object_hit = world
                     .object_overlap(model, &w.data, &mut w.coll, shape, &p.object.poses[k])
                     .map(|b| (k, b));
             }
         }
         if self_hit.is_none() && object_hit.is_none() && params.checks.self_collision {
-            self_hit = p
-                .world
+            self_hit = world
                 .self_collision(model, &w.data, &mut w.coll, &p.filter)
                 .map(|c| (k, c));
         }
@@ -413,7 +495,7 @@ fn evaluate_inner(
     }
     if !params.allow_collision {
         if let Some((k, (b, h))) = contact {
-            let (link, obstacle) = (p.world.body_link(b), p.world.obstacle_id(h));
+            let (link, obstacle) = (world.body_link(b), world.obstacle_id(h));
             return Err(Reason {
                 link: Some(link.to_string()),
                 obstacle: Some(obstacle.to_string()),
@@ -426,7 +508,7 @@ fn evaluate_inner(
         }
     }
     if let Some((k, b)) = object_hit {
-        let link = p.world.body_link(b);
+        let link = world.body_link(b);
         return Err(Reason {
             link: Some(link.to_string()),
             ..Reason::new(
@@ -437,7 +519,7 @@ fn evaluate_inner(
         });
     }
     if let Some((k, (a, b))) = self_hit {
-        let (la, lb) = (p.world.body_link(a), p.world.body_link(b));
+        let (la, lb) = (world.body_link(a), world.body_link(b));
         return Err(Reason {
             link: Some(la.to_string()),
             obstacle: Some(lb.to_string()),

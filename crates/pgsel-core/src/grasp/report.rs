@@ -6,8 +6,9 @@ use std::time::Duration;
 use serde::{Deserialize, Deserializer, Serialize};
 
 use super::feasibility::Reason;
+use super::import::GraspSource;
 use super::objective::{Costs, PerObjective, Weights};
-use super::scene::ParamsSpec;
+use super::scene::{InputFile, ParamsSpec};
 use crate::math::Real;
 
 /// The version of the output document's layout, written as `schema_version`. It changes
@@ -64,6 +65,9 @@ pub struct GraspReport {
     pub index: usize,
     /// Name.
     pub id: String,
+    /// The file and row an imported grasp came from, with the detector's score and
+    /// width (`null` for grasps written in the scene).
+    pub source: Option<GraspSource>,
     /// True when every check passed.
     pub feasible: bool,
     /// The first failed check, `null` when feasible.
@@ -122,6 +126,9 @@ pub struct RankReport {
     pub version: String,
     /// SHA-256 of the scene text, hex.
     pub scene_sha256: String,
+    /// Every file the ranking read (scene, URDF, collision meshes, grasp files), with
+    /// its SHA-256.
+    pub inputs: Vec<InputFile>,
     /// Index of the best grasp, `null` when none is feasible.
     pub best: Option<usize>,
     /// The winner of each single objective (smallest raw cost, ties to the lower index).

@@ -8,6 +8,6 @@ pub mod pickle;
 pub mod source;
 pub mod urdf;
 
-pub use file::{file_dir, read_text, ReadTextError, TextFile};
+pub use file::{file_dir, read_text, sha256_hex, ReadTextError, TextFile};
 pub use source::{mid_range_seed, Builtin, RobotSource, PANDA_SEED};
 pub use urdf::{ModelOptions, PackageResolver};

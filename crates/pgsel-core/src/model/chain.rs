@@ -237,6 +237,16 @@ pub struct LockedJoint {
     pub value: Real,
     /// `Some(leader)` when the value comes from a mimic of a locked joint.
     pub mimic_of: Option<String>,
+    /// For a mimic: `value = multiplier · leader + offset`.
+    pub mimic: (Real, Real),
+    /// The link it moves (index into `links` and `frames`).
+    pub child: usize,
+    /// Unit axis in the child link's frame.
+    pub axis: Vec3,
+    /// Prismatic (else revolute or continuous).
+    pub prismatic: bool,
+    /// Position limits `(lower, upper)`.
+    pub limits: (Real, Real),
 }
 
 /// An immutable robot model: the active chain, its bodies, frames and limits.

@@ -9,6 +9,7 @@
 mod chain;
 mod data;
 mod geometry;
+mod locked;
 mod scratch;
 
 pub use chain::{

@@ -12,6 +12,7 @@ subclass of :class:`PgselError`; those caused by bad input also subclass ``Value
 from ._pgsel import (
     ArgumentError,
     FrameError,
+    GraspFileError,
     IkError,
     IkResult,
     InternalError,
@@ -31,6 +32,7 @@ from ._pgsel import (
 __all__ = [
     "ArgumentError",
     "FrameError",
+    "GraspFileError",
     "IkError",
     "IkResult",
     "InternalError",
@@ -44,5 +46,8 @@ __all__ = [
     "SceneError",
     "UrdfError",
     "__version__",
+    "grasps",
     "rank",
 ]
+
+from . import grasps  # noqa: E402  (needs the native module above)

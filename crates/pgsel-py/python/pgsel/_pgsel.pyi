@@ -22,6 +22,9 @@ class UrdfError(PgselError, ValueError):
 class SceneError(PgselError, ValueError):
     """An invalid scene file or dict (the message names the field)."""
 
+class GraspFileError(PgselError, ValueError):
+    """A grasp file that does not hold what its format says (the message names the file and row)."""
+
 class IkError(PgselError, ValueError):
     """Bad input to inverse kinematics (an unreachable pose is not an error)."""
 
@@ -232,3 +235,13 @@ def rank(
     weights: Optional[Union[Mapping[str, float], Sequence[float], ArrayLike]] = None,
 ) -> RankResult:
     """Rank every grasp of the scene; the GIL is released while it computes."""
+
+def _load_grasps(
+    path: str | os.PathLike[str],
+    format: str,
+    hand_to_tcp: ArrayLike | None = None,
+    object_id: int | None = None,
+    segment: int | None = None,
+    min_score: float | None = None,
+    top: int | None = None,
+) -> dict[str, Any]: ...

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::collision::ShapeSpec;
+use crate::grasp::import::GraspFormat;
 use crate::grasp::objective::Weights;
 use crate::grasp::trajectory::Profile;
 use crate::ik::IkSettings;
@@ -25,9 +26,22 @@ pub struct SceneFile {
     pub object: ObjectSpec,
     /// The object's trajectory `T_WC(t)`.
     pub trajectory: TrajectorySpec,
-    /// Candidate grasps `T_CG`.
-    #[serde(default)]
+    /// Candidate grasps `T_CG`, written out.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub grasps: Vec<GraspSpec>,
+    /// Grasp files to import, one or a list (after the inline grasps, in order).
+    #[serde(
+        default,
+        deserialize_with = "one_or_many",
+        skip_serializing_if = "Vec::is_empty"
+    )]
+    #[schemars(with = "OneOrMany<GraspsFileSpec>")]
+    pub grasps_file: Vec<GraspsFileSpec>,
+    /// The gripper: its largest opening and the finger joints a grasp's width sets.
+    /// `builtin:panda` has `{max_width: 0.08, finger_joints: {panda_finger_joint1: 0.5}}`
+    /// when this is omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gripper: Option<GripperSpec>,
     /// Obstacles in the world.
     #[serde(default)]
     pub obstacles: Vec<ObstacleEntry>,
@@ -182,6 +196,115 @@ pub struct GraspSpec {
     /// TCP orientation in `C`, `[x, y, z, w]`.
     #[serde(default = "identity_quaternion")]
     pub quaternion: [Real; 4],
+    /// The gripper's opening for this grasp (m), if known: checked against
+    /// `gripper.max_width` and setting the finger joints.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<Real>,
+}
+
+/// One value or a list of them (the schema of fields written either way).
+#[derive(schemars::JsonSchema)]
+#[serde(untagged)]
+#[allow(dead_code)]
+enum OneOrMany<T> {
+    /// A single value.
+    One(T),
+    /// A list.
+    Many(Vec<T>),
+}
+
+/// Read one value or a list of values into a list, keeping the inner type's error
+/// messages (an untagged enum would replace them with "did not match any variant").
+pub(crate) fn one_or_many<'de, D, T>(d: D) -> Result<Vec<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    struct V<T>(std::marker::PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for V<T> {
+        type Value = Vec<T>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a map or a list of maps")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<Vec<T>, A::Error> {
+            Deserialize::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Vec<T>, A::Error> {
+            let one = T::deserialize(serde::de::value::MapAccessDeserializer::new(map))?;
+            Ok(vec![one])
+        }
+    }
+    d.deserialize_any(V(std::marker::PhantomData))
+}
+
+/// The frame the poses of a grasp file are in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum GraspFrame {
+    /// The object frame `C`: poses are `T_CH`.
+    Object,
+    /// The world: poses are `T_WH`, taken at the object's first pose.
+    World,
+    /// A camera at `camera_pose` (`T_W,cam`): poses are `T_cam,H`, as detectors write
+    /// them.
+    Camera,
+}
+
+/// Which rows of a grasp file to keep.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct SelectSpec {
+    /// `graspnet`: keep the rows of this object id.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object_id: Option<i64>,
+    /// `contact_graspnet`: the segment to read (default `-1`, the whole cloud).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub segment: Option<i64>,
+    /// Keep rows whose score is at least this.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_score: Option<Real>,
+    /// Then keep the `top` best-scoring rows (ties by row), in file order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub top: Option<usize>,
+}
+
+/// A grasp file to import (`docs/grasp-sources.md`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GraspsFileSpec {
+    /// `gpd`, `graspnet`, `contact_graspnet` or `pgsel`.
+    pub format: GraspFormat,
+    /// The file, relative to the scene file.
+    pub path: String,
+    /// The frame its poses are in: `object`, `world` or `camera`. Required for the
+    /// detector formats; `object` by default for `pgsel`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<GraspFrame>,
+    /// `T_W,cam`, for `frame: camera`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera_pose: Option<PoseSpec>,
+    /// Which rows to keep.
+    #[serde(default)]
+    pub select: SelectSpec,
+    /// `T_HG`: the TCP in the format's hand frame (`T_WG = T_WH · T_HG`). Each format has
+    /// a default for the bundled Panda (`docs/grasp-sources.md#hand-frames`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hand_to_tcp: Option<PoseSpec>,
+}
+
+/// The gripper.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct GripperSpec {
+    /// The widest the hand opens (m): a grasp wider than this is infeasible
+    /// (`gripper_width`). None: no limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_width: Option<Real>,
+    /// Finger joints set from a grasp's width for its collision checks: joint name →
+    /// `k`, the joint value being `k · width` (clamped into its limits; mimic joints
+    /// follow). The Panda's fingers each move half the opening: `{panda_finger_joint1:
+    /// 0.5}`.
+    pub finger_joints: BTreeMap<String, Real>,
 }
 
 /// A box (full edge lengths).

@@ -6,7 +6,7 @@ use super::file::SceneFile;
 use super::parse::{parse_scene_text, Format};
 use super::valid::{Scene, SceneSource};
 use super::validate;
-use crate::io::{read_text, ReadTextError};
+use crate::io::{read_text, sha256_hex, ReadTextError};
 
 /// Read, parse and validate a scene file (`.json` is JSON, anything else YAML 1.2).
 ///
@@ -68,10 +68,4 @@ pub fn scene_from_spec(spec: SceneFile, file: &Path, dir: &Path) -> crate::Resul
         dir: dir.to_path_buf(),
     };
     validate::build_scene(spec, source, sha)
-}
-
-fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::Digest;
-    let d = sha2::Sha256::digest(bytes);
-    d.iter().map(|b| format!("{b:02x}")).collect()
 }

@@ -6,8 +6,10 @@
 //! Every problem is a [`SceneIssue`] that names the field path (`grasps[3].quaternion`),
 //! and, where the text allows it, the line, column and byte span of the offending text.
 //! Validation collects every semantic issue it finds before giving up.
+mod collect;
 pub mod error;
 pub mod file;
+mod grasps;
 mod load;
 pub mod parse;
 mod valid;
@@ -17,4 +19,4 @@ pub use error::{SceneError, SceneIssue};
 pub use file::*;
 pub use load::{load_scene, scene_from_spec, scene_from_text};
 pub use parse::{parse_scene_text, Format};
-pub use valid::{Grasp, Object, Scene, SceneSource};
+pub use valid::{Grasp, Gripper, InputFile, Object, Scene, SceneSource};

@@ -6,6 +6,7 @@ use super::file::ParamsSpec;
 use super::file::SceneFile;
 use super::parse::Format;
 use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
+use crate::grasp::import::GraspSource;
 use crate::grasp::objective::Weights;
 use crate::grasp::trajectory::Trajectory;
 use crate::ik::Tcp;
@@ -20,6 +21,32 @@ pub struct Grasp {
     pub id: String,
     /// `T_CG`: the TCP in the object frame.
     pub t_cg: Se3,
+    /// The gripper opening (m), where known (a file's width, or the inline `width`).
+    pub width: Option<Real>,
+    /// The file and row it was imported from (`None` for inline grasps).
+    pub source: Option<GraspSource>,
+}
+
+/// The gripper, validated.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Gripper {
+    /// The widest opening (m), if limited.
+    pub max_width: Option<Real>,
+    /// Finger joints set from a grasp's width: `(joint, k)`, value `k · width`.
+    pub finger_joints: Vec<(String, Real)>,
+}
+
+/// A file a ranking read, with its SHA-256 (the report's `inputs`).
+#[derive(
+    Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
+pub struct InputFile {
+    /// What it is: `scene`, `urdf`, `mesh` or `grasps`.
+    pub role: String,
+    /// The path as read.
+    pub path: String,
+    /// SHA-256 of its bytes, hex.
+    pub sha256: String,
 }
 
 /// The held object, validated.
@@ -74,8 +101,13 @@ pub struct Scene {
     pub object: Object,
     /// The object's trajectory.
     pub trajectory: Trajectory,
-    /// Grasps `T_CG`.
+    /// Grasps `T_CG`: inline ones first, then each file's in order.
     pub grasps: Vec<Grasp>,
+    /// The gripper.
+    pub gripper: Gripper,
+    /// The files the scene read (scene, URDF, grasp files); meshes are added when a
+    /// ranking builds its collision world.
+    pub inputs: Vec<InputFile>,
     /// Obstacles.
     pub obstacles: Vec<ObstacleSpec>,
     /// The scene's objective weights.

@@ -5,51 +5,19 @@ use std::collections::BTreeSet;
 use std::path::Path;
 use std::sync::Arc;
 
-use super::error::{SceneError, SceneIssue};
+use super::collect::{pose, positive, vec3, Collector};
+use super::error::SceneError;
 use super::file::{ObjectSpec, ParamsSpec, RobotSpec, SceneFile, TrajectorySpec};
 use super::parse::PathIndex;
-use super::valid::{Grasp, Object, Scene, SceneSource};
+use super::valid::{InputFile, Object, Scene, SceneSource};
 use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
 use crate::grasp::objective::{WeightIssue, Weights};
 use crate::grasp::trajectory::{Keyframe, Trajectory};
 use crate::ik::Tcp;
 use crate::io::{ModelOptions, RobotSource};
-use crate::math::{Real, UnitQuat, Vec3};
+use crate::math::{Real, Vec3};
 use crate::model::{GeometryModel, Model};
 use crate::spatial::Se3;
-
-/// The issues found so far, and the text's path index to place them.
-struct Collector {
-    issues: Vec<SceneIssue>,
-    index: Option<PathIndex>,
-}
-
-impl Collector {
-    fn push(&mut self, path: &str, message: impl Into<String>) {
-        let pos = self.index.as_ref().and_then(|ix| {
-            // The nearest enclosing path that the text has (defaults are not written).
-            let mut p = path.to_string();
-            loop {
-                if let Some(pos) = ix.find(&p) {
-                    return Some(pos);
-                }
-                let cut = p.rfind(['.', '['])?;
-                p.truncate(cut);
-            }
-        });
-        self.issues.push(SceneIssue {
-            path: path.to_string(),
-            message: message.into(),
-            line: pos.map(|p| p.line),
-            column: pos.map(|p| p.column),
-            span: pos.and_then(|p| p.span),
-        });
-    }
-
-    fn has_issue_under(&self, prefix: &str) -> bool {
-        self.issues.iter().any(|i| i.path.starts_with(prefix))
-    }
-}
 
 /// The robot section, validated.
 struct Robot {
@@ -59,6 +27,7 @@ struct Robot {
     gravity: Vec3,
     tcp: Tcp,
     seed: Vec<Real>,
+    source: RobotSource,
 }
 
 /// Validate `spec` (read from `source`) into a scene.
@@ -84,7 +53,10 @@ pub(super) fn build_scene(
     );
     let object = object(&mut c, &spec.object);
     let trajectory = trajectory(&mut c, &spec.trajectory);
-    let grasps = grasps(&mut c, &spec);
+    let first_pose = trajectory.as_ref().map(|t| t.keyframes()[0].pose);
+    let grasps = super::grasps::grasps(&mut c, &spec, &source.dir, first_pose);
+    let gripper =
+        super::grasps::gripper(&mut c, &spec, robot.as_ref().map(|r| (&r.source, &r.model)));
     let obstacles = obstacles(&mut c, &spec);
     let weights = weights(&mut c, "weights", &Weights::from(spec.weights));
     params(&mut c, &spec.params);
@@ -114,6 +86,21 @@ pub(super) fn build_scene(
             .map(|[a, b]| (a.clone(), b.clone()))
             .collect(),
     };
+    let mut inputs = vec![InputFile {
+        role: "scene".into(),
+        path: source.file.display().to_string(),
+        sha256: sha256.clone(),
+    }];
+    if let RobotSource::Urdf(path) = &robot.source {
+        if let Ok(bytes) = std::fs::read(path) {
+            inputs.push(InputFile {
+                role: "urdf".into(),
+                path: path.display().to_string(),
+                sha256: crate::io::sha256_hex(&bytes),
+            });
+        }
+    }
+    inputs.extend(grasps.inputs);
     Ok(Scene {
         model: Arc::new(robot.model),
         geometry: Arc::new(robot.geometry),
@@ -123,7 +110,9 @@ pub(super) fn build_scene(
         seed: robot.seed,
         object,
         trajectory,
-        grasps,
+        grasps: grasps.grasps,
+        gripper,
+        inputs,
         obstacles,
         weights,
         params: spec.params.clone(),
@@ -132,43 +121,6 @@ pub(super) fn build_scene(
         source,
         spec,
     })
-}
-
-fn quaternion(c: &mut Collector, path: &str, q: &[Real; 4]) -> UnitQuat {
-    let v = nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]);
-    if !q.iter().all(|x| x.is_finite()) {
-        c.push(path, "quaternion has a non-finite entry");
-        return UnitQuat::identity();
-    }
-    let n = v.norm();
-    if n < 1e-6 {
-        c.push(
-            path,
-            format!("quaternion norm {n:e} is below 1e-6 (it must be [x, y, z, w])"),
-        );
-        return UnitQuat::identity();
-    }
-    UnitQuat::from_quaternion(v)
-}
-
-fn vec3(c: &mut Collector, path: &str, p: &[Real; 3]) -> Vec3 {
-    if !p.iter().all(|x| x.is_finite()) {
-        c.push(path, "has a non-finite entry");
-        return Vec3::zeros();
-    }
-    Vec3::from(*p)
-}
-
-fn pose(c: &mut Collector, path: &str, p: &[Real; 3], q: &[Real; 4]) -> Se3 {
-    let t = vec3(c, &format!("{path}.position"), p);
-    let r = quaternion(c, &format!("{path}.quaternion"), q);
-    Se3::from_quaternion(t, &r)
-}
-
-fn positive(c: &mut Collector, path: &str, x: Real) {
-    if !(x.is_finite() && x > 0.0) {
-        c.push(path, format!("must be a finite number > 0, got {x}"));
-    }
 }
 
 /// `robot` (and `gravity`, and the link names that `params` refers to): the model as
@@ -308,6 +260,7 @@ fn robot(
         gravity,
         tcp,
         seed,
+        source,
     })
 }
 
@@ -384,27 +337,6 @@ fn trajectory(c: &mut Collector, t: &TrajectorySpec) -> Option<Trajectory> {
             None
         }
     }
-}
-
-/// `grasps`: ids (default `g<index>`, unique) and `T_CG`.
-fn grasps(c: &mut Collector, spec: &SceneFile) -> Vec<Grasp> {
-    if spec.grasps.is_empty() {
-        c.push("grasps", "the scene has no grasps");
-    }
-    let mut grasps = Vec::with_capacity(spec.grasps.len());
-    let mut seen = BTreeSet::new();
-    for (i, g) in spec.grasps.iter().enumerate() {
-        let path = format!("grasps[{i}]");
-        let id = g.id.clone().unwrap_or_else(|| format!("g{i}"));
-        if !seen.insert(id.clone()) {
-            c.push(&format!("{path}.id"), format!("duplicate grasp id '{id}'"));
-        }
-        grasps.push(Grasp {
-            id,
-            t_cg: pose(c, &path, &g.position, &g.quaternion),
-        });
-    }
-    grasps
 }
 
 /// `obstacles` (ids default `obstacle<index>`, unique; exactly one shape each), and the

@@ -253,6 +253,11 @@ pub(super) fn build(
             name: j.name.clone(),
             value: v,
             mimic_of: None,
+            mimic: (1.0, 0.0),
+            child: link_ix[j.child.link.as_str()],
+            axis: axes[ji],
+            prismatic: matches!(j.joint_type, urdf_rs::JointType::Prismatic),
+            limits: (lim.lower, lim.upper),
         });
     }
     for (ji, j) in robot.joints.iter().enumerate() {
@@ -280,10 +285,18 @@ pub(super) fn build(
         let off = m.offset.unwrap_or(0.0);
         ctx.finite(&el, "multiplier/offset", &[mult, off])?;
         value[ji] = mult * value[leader] + off;
+        let lim = lims[ji]
+            .as_ref()
+            .map_or((Real::NEG_INFINITY, Real::INFINITY), |l| (l.lower, l.upper));
         locked_out.push(LockedJoint {
             name: j.name.clone(),
             value: value[ji],
             mimic_of: Some(m.joint.clone()),
+            mimic: (mult, off),
+            child: link_ix[j.child.link.as_str()],
+            axis: axes[ji],
+            prismatic: matches!(j.joint_type, urdf_rs::JointType::Prismatic),
+            limits: lim,
         });
     }
 

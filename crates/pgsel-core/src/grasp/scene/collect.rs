@@ -1,0 +1,75 @@
+//! The collector of a scene's issues, and the checked conversions every section uses.
+use super::error::SceneIssue;
+use super::parse::PathIndex;
+use crate::math::{Real, UnitQuat, Vec3};
+use crate::spatial::Se3;
+
+/// The issues found so far, and the text's path index to place them.
+pub(super) struct Collector {
+    pub(super) issues: Vec<SceneIssue>,
+    pub(super) index: Option<PathIndex>,
+}
+
+impl Collector {
+    pub(super) fn push(&mut self, path: &str, message: impl Into<String>) {
+        let pos = self.index.as_ref().and_then(|ix| {
+            // The nearest enclosing path that the text has (defaults are not written).
+            let mut p = path.to_string();
+            loop {
+                if let Some(pos) = ix.find(&p) {
+                    return Some(pos);
+                }
+                let cut = p.rfind(['.', '['])?;
+                p.truncate(cut);
+            }
+        });
+        self.issues.push(SceneIssue {
+            path: path.to_string(),
+            message: message.into(),
+            line: pos.map(|p| p.line),
+            column: pos.map(|p| p.column),
+            span: pos.and_then(|p| p.span),
+        });
+    }
+
+    pub(super) fn has_issue_under(&self, prefix: &str) -> bool {
+        self.issues.iter().any(|i| i.path.starts_with(prefix))
+    }
+}
+
+pub(super) fn quaternion(c: &mut Collector, path: &str, q: &[Real; 4]) -> UnitQuat {
+    let v = nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]);
+    if !q.iter().all(|x| x.is_finite()) {
+        c.push(path, "quaternion has a non-finite entry");
+        return UnitQuat::identity();
+    }
+    let n = v.norm();
+    if n < 1e-6 {
+        c.push(
+            path,
+            format!("quaternion norm {n:e} is below 1e-6 (it must be [x, y, z, w])"),
+        );
+        return UnitQuat::identity();
+    }
+    UnitQuat::from_quaternion(v)
+}
+
+pub(super) fn vec3(c: &mut Collector, path: &str, p: &[Real; 3]) -> Vec3 {
+    if !p.iter().all(|x| x.is_finite()) {
+        c.push(path, "has a non-finite entry");
+        return Vec3::zeros();
+    }
+    Vec3::from(*p)
+}
+
+pub(super) fn pose(c: &mut Collector, path: &str, p: &[Real; 3], q: &[Real; 4]) -> Se3 {
+    let t = vec3(c, &format!("{path}.position"), p);
+    let r = quaternion(c, &format!("{path}.quaternion"), q);
+    Se3::from_quaternion(t, &r)
+}
+
+pub(super) fn positive(c: &mut Collector, path: &str, x: Real) {
+    if !(x.is_finite() && x > 0.0) {
+        c.push(path, format!("must be a finite number > 0, got {x}"));
+    }
+}
