@@ -14,20 +14,20 @@ trajectory:
     - {t: 0.0, position: [0.6, -0.15, 0.55]}
     - {t: 2.0, position: [0.6, 0.1, 0.55]}
 grasps:
-  - {id: bar-h0-up, position: [-0.05, 0.3, -0.08], quaternion: [0, 0.707107, 0, 0.707107]}
-  - {id: bar-h0-down, position: [-0.05, 0.3, -0.08], quaternion: [0.707107, 0, 0.707107, 0]}
+  - {id: bar-h0-up, position: [-0.05, 0.3, -0.08], quaternion: [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]}
+  - {id: bar-h0-down, position: [-0.05, 0.3, -0.08], quaternion: [0.7071067811865475, 0.0, 0.7071067811865476, 0.0]}
   - {id: side-h0, position: [-0.05, 0.31, -0.08], quaternion: [-0.5, -0.5, 0.5, -0.5]}
-  - {id: bar-h1-up, position: [-0.05, 0.3, -0.04], quaternion: [0, 0.707107, 0, 0.707107]}
-  - {id: bar-h1-down, position: [-0.05, 0.3, -0.04], quaternion: [0.707107, 0, 0.707107, 0]}
+  - {id: bar-h1-up, position: [-0.05, 0.3, -0.04], quaternion: [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]}
+  - {id: bar-h1-down, position: [-0.05, 0.3, -0.04], quaternion: [0.7071067811865475, 0.0, 0.7071067811865476, 0.0]}
   - {id: side-h1, position: [-0.05, 0.31, -0.04], quaternion: [-0.5, -0.5, 0.5, -0.5]}
-  - {id: bar-h2-up, position: [-0.05, 0.3, 0], quaternion: [0, 0.707107, 0, 0.707107]}
-  - {id: bar-h2-down, position: [-0.05, 0.3, 0], quaternion: [0.707107, 0, 0.707107, 0]}
-  - {id: side-h2, position: [-0.05, 0.31, 0], quaternion: [-0.5, -0.5, 0.5, -0.5]}
-  - {id: bar-h3-up, position: [-0.05, 0.3, 0.04], quaternion: [0, 0.707107, 0, 0.707107]}
-  - {id: bar-h3-down, position: [-0.05, 0.3, 0.04], quaternion: [0.707107, 0, 0.707107, 0]}
+  - {id: bar-h2-up, position: [-0.05, 0.3, 0.0], quaternion: [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]}
+  - {id: bar-h2-down, position: [-0.05, 0.3, 0.0], quaternion: [0.7071067811865475, 0.0, 0.7071067811865476, 0.0]}
+  - {id: side-h2, position: [-0.05, 0.31, 0.0], quaternion: [-0.5, -0.5, 0.5, -0.5]}
+  - {id: bar-h3-up, position: [-0.05, 0.3, 0.04], quaternion: [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]}
+  - {id: bar-h3-down, position: [-0.05, 0.3, 0.04], quaternion: [0.7071067811865475, 0.0, 0.7071067811865476, 0.0]}
   - {id: side-h3, position: [-0.05, 0.31, 0.04], quaternion: [-0.5, -0.5, 0.5, -0.5]}
-  - {id: bar-h4-up, position: [-0.05, 0.3, 0.08], quaternion: [0, 0.707107, 0, 0.707107]}
-  - {id: bar-h4-down, position: [-0.05, 0.3, 0.08], quaternion: [0.707107, 0, 0.707107, 0]}
+  - {id: bar-h4-up, position: [-0.05, 0.3, 0.08], quaternion: [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]}
+  - {id: bar-h4-down, position: [-0.05, 0.3, 0.08], quaternion: [0.7071067811865475, 0.0, 0.7071067811865476, 0.0]}
   - {id: side-h4, position: [-0.05, 0.31, 0.08], quaternion: [-0.5, -0.5, 0.5, -0.5]}
 obstacles:
   - {id: fixed_leaf, box: {size: [0.02, 0.6, 0.9]}, pose: {position: [0.65, -0.4, 0.55]}}

@@ -28,6 +28,8 @@ pub enum Command {
         #[arg(long)]
         output: bool,
     },
+    /// Expand a grasp sampler spec (or a scene's grasps_sample) into grasps.
+    Sample(SampleArgs),
     /// Show a robot model: chain, joints, limits, masses, TCP.
     Inspect {
         /// A URDF path or `builtin:panda`.
@@ -67,4 +69,23 @@ pub struct RankArgs {
     /// Include each grasp's joint trajectory (JSON only).
     #[arg(long)]
     pub trajectories: bool,
+}
+
+/// `pgsel sample` (`docs/sampler.md`).
+#[derive(Debug, clap::Args)]
+pub struct SampleArgs {
+    /// Sampler spec file (YAML or JSON): one spec or a list, each with its `shape`.
+    #[arg(required_unless_present = "scene", conflicts_with = "scene")]
+    pub spec: Option<PathBuf>,
+    /// Expand this scene's `grasps_sample` on its `object.shape` instead.
+    #[arg(long, value_name = "SCENE")]
+    pub scene: Option<PathBuf>,
+    /// Write to this file (atomically) instead of standard output; a grasps file is JSON
+    /// when FILE ends in `.json`, YAML otherwise.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Write the scene instead, with the sampled grasps inline under `grasps:` and
+    /// `grasps_sample` removed (needs --scene).
+    #[arg(long)]
+    pub write_scene: bool,
 }

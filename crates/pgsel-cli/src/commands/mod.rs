@@ -1,6 +1,7 @@
 //! One module per subcommand.
 mod inspect;
 mod rank;
+mod sample;
 mod schema;
 mod validate;
 
@@ -13,6 +14,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Rank(a) => rank::run(&a),
         Command::Validate { scene } => validate::run(&scene),
         Command::Schema { output } => schema::run(output),
+        Command::Sample(a) => sample::run(&a),
         Command::Inspect { urdf, tcp } => inspect::run(&urdf, tcp.as_deref()),
     }
 }

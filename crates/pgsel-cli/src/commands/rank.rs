@@ -69,7 +69,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
 
 /// Write `text` to a temporary file beside `path`, then rename it over `path`: a reader
 /// never sees a partial file, and a failure leaves nothing behind.
-fn write_atomically(path: &Path, text: &str) -> Result<(), Failure> {
+pub(super) fn write_atomically(path: &Path, text: &str) -> Result<(), Failure> {
     let dir = pgsel_core::io::file_dir(path);
     let name = path
         .file_name()

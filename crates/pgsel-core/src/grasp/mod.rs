@@ -14,6 +14,7 @@ pub mod output;
 pub mod pipeline;
 pub mod ranking;
 pub mod report;
+pub mod sample;
 pub mod scene;
 pub mod trajectory;
 
