@@ -1,3 +1,4 @@
+#![allow(clippy::unwrap_used)]
 //! Each grasp format imported against its upstream definition: the fixtures in
 //! `tests/data/grasps/upstream/` were written as GPD, gpd_ros, graspnetAPI and
 //! Contact-GraspNet write them, and `expected.json` holds each grasp's fingertip midpoint,

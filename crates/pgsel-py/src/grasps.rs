@@ -82,3 +82,43 @@ pub fn _load_grasps<'py>(
     d.set_item("ids", ids)?;
     Ok(d)
 }
+
+/// Sample grasps from a sampler spec given as JSON text (private: `pgsel.grasps.sample`
+/// wraps it): `{poses (N, 4, 4) T_CG, ids}`. `shape_json` is an `object.shape` when the
+/// spec names none.
+#[pyfunction]
+#[pyo3(signature = (spec_json, shape_json=None))]
+pub fn _sample_grasps<'py>(
+    py: Python<'py>,
+    spec_json: &str,
+    shape_json: Option<&str>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use pgsel_core::collision::ShapeSpec;
+    use pgsel_core::grasp::sample::SampleSpecs;
+    let specs: SampleSpecs = serde_json::from_str(spec_json)
+        .map_err(|e| new_err(Kind::Argument, format!("spec: {e}")))?;
+    let shape: Option<ShapeSpec> = shape_json
+        .map(serde_json::from_str)
+        .transpose()
+        .map_err(|e| new_err(Kind::Argument, format!("shape: {e}")))?;
+    let grasps = specs
+        .sample(shape.as_ref(), "spec")
+        .map_err(|e| new_err(Kind::Argument, e.to_string()))?;
+    let n = grasps.len();
+    let mut poses = Vec::with_capacity(n * 16);
+    for g in &grasps {
+        let m = g.t_cg.to_homogeneous();
+        for r in 0..4 {
+            for c in 0..4 {
+                poses.push(m[(r, c)]);
+            }
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("poses", PyArray1::from_vec(py, poses).reshape([n, 4, 4])?)?;
+    d.set_item(
+        "ids",
+        grasps.iter().map(|g| g.id.clone()).collect::<Vec<_>>(),
+    )?;
+    Ok(d)
+}

@@ -39,6 +39,7 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ik_result::_ik_result, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_function(wrap_pyfunction!(grasps::_load_grasps, m)?)?;
+    m.add_function(wrap_pyfunction!(grasps::_sample_grasps, m)?)?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<result::PyRankResult>()?;
     m.add_function(wrap_pyfunction!(result::rank, m)?)?;

@@ -11,11 +11,13 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
+import json
+
 import numpy as np
 
 from . import _pgsel
 
-__all__ = ["Grasps", "load", "read_npz", "FORMATS"]
+__all__ = ["Grasps", "Sampled", "load", "read_npz", "sample", "FORMATS"]
 
 FORMATS = ("gpd", "graspnet", "contact_graspnet", "pgsel")
 
@@ -81,3 +83,27 @@ def read_npz(path: str | os.PathLike[str]) -> dict[str, Any]:
     from ._safe_pickle import load_npz
 
     return load_npz(path)
+
+
+@dataclass(frozen=True)
+class Sampled:
+    """Grasps from the sampler: ``poses`` ``(N, 4, 4)`` ``T_CG`` and their ``ids``."""
+
+    poses: np.ndarray
+    ids: list[str]
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+
+def sample(spec: Any, shape: Any = None) -> Sampled:
+    """Sample grasps on a cylinder, box or sphere (``docs/sampler.md``): ``spec`` is a
+    sampler spec dict (or a list of them) as a scene's ``grasps_sample``; ``shape`` an
+    ``object.shape`` dict for specs that name none. Deterministic."""
+    from ._util import json_default
+
+    d = _pgsel._sample_grasps(
+        json.dumps(spec, default=json_default),
+        None if shape is None else json.dumps(shape, default=json_default),
+    )
+    return Sampled(d["poses"], list(d["ids"]))

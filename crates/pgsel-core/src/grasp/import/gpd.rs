@@ -189,6 +189,7 @@ fn read_message(v: &Value) -> Result<Vec<HandGrasp>, ImportError> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -237,6 +237,7 @@ fn apply_score_selection(
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -65,7 +65,7 @@ fn grasp(row: usize, item: &Value) -> Result<HandGrasp, ImportError> {
                     };
                     let quat = nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]);
                     let n = quat.norm();
-                    if !(n > 1e-6) {
+                    if n.is_nan() || n <= 1e-6 {
                         return Err(err(format!(
                             "quaternion norm {n:e} is below 1e-6 (it must be [x, y, z, w])"
                         )));
@@ -154,6 +154,7 @@ fn matrix(row: usize, v: &Value) -> Result<Se3, ImportError> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -37,6 +37,10 @@ pub struct SceneFile {
     )]
     #[schemars(with = "OneOrMany<GraspsFileSpec>")]
     pub grasps_file: Vec<GraspsFileSpec>,
+    /// Grasps sampled on a cylinder, box or sphere at load time (one spec or a list),
+    /// after the files (`docs/sampler.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grasps_sample: Option<crate::grasp::sample::SampleSpecs>,
     /// The gripper: its largest opening and the finger joints a grasp's width sets.
     /// `builtin:panda` has `{max_width: 0.08, finger_joints: {panda_finger_joint1: 0.5}}`
     /// when this is omitted.

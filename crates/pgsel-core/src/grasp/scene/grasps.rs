@@ -58,6 +58,17 @@ pub(super) fn grasps(
             inputs.push(input);
         }
     }
+    if let Some(specs) = &spec.grasps_sample {
+        match specs.sample(spec.object.shape.as_ref(), "grasps_sample") {
+            Ok(sampled) => grasps.extend(sampled.into_iter().map(|g| Grasp {
+                id: g.id,
+                t_cg: g.t_cg,
+                width: None,
+                source: None,
+            })),
+            Err(e) => c.push(&e.field, e.message),
+        }
+    }
     if grasps.is_empty() && !c.has_issue_under("grasps") {
         c.push("grasps", "the scene has no grasps");
     }
@@ -65,7 +76,8 @@ pub(super) fn grasps(
     for (i, g) in grasps.iter().enumerate() {
         if !seen.insert(g.id.clone()) {
             let at = match &g.source {
-                None => format!("grasps[{i}].id"),
+                None if i < spec.grasps.len() => format!("grasps[{i}].id"),
+                None => "grasps_sample".to_string(),
                 Some(_) => "grasps_file".to_string(),
             };
             c.push(&at, format!("duplicate grasp id '{}'", g.id));
