@@ -1,5 +1,5 @@
 //! `pgsel sample`: grasps files (YAML and JSON, full precision), `--scene` and
-//! `--write-scene` reproducing the bundled mug scene, errors (exit 2 naming the file and
+//! `--write-scene` reproducing the bundled cylinder scene, errors (exit 2 naming the file and
 //! field) and atomic `--out`.
 #![allow(clippy::unwrap_used)]
 
@@ -104,22 +104,21 @@ fn spec_to_yaml_and_json_grasps_files() {
     assert_eq!(yaml_grasps(&String::from_utf8_lossy(&o.stdout)), y);
 }
 
-/// The bundled mug scene with its 43 grasps replaced by the `grasps_sample` that makes
-/// them.
-fn mug_with_sampler() -> (String, String) {
+/// The bundled cylinder scene with its 25 grasps replaced by the `grasps_sample` that
+/// makes them (the mug scene reads its grasps from a GPD file).
+fn cylinder_with_sampler() -> (String, String) {
     let bundled =
-        std::fs::read_to_string(root().join("assets/scenes/mug_line_obstacle.yaml")).unwrap();
+        std::fs::read_to_string(root().join("assets/scenes/cylinder_pick_place.yaml")).unwrap();
     let mut out = String::new();
     let mut in_grasps = false;
     for line in bundled.split_inclusive('\n') {
         if line.starts_with("grasps:") {
             in_grasps = true;
             out.push_str(
-                "grasps_sample:   # 39 around the body, 4 from the top
+                "grasps_sample:   # 5 heights x 5 angles on the side
   side:
-    heights: [-0.02, 0, 0.02]
-    angles: [90, 105, 120, 135, 150, 165, 180, 195, 210, 225, 240, 255, 270]
-  top: {yaws: [0, 45, 90, -45]}
+    heights: [-0.03, -0.015, 0, 0.015, 0.03]
+    angles: [120, 150, 180, 210, 240]
 ",
             );
             continue;
@@ -149,15 +148,15 @@ fn close(a: &[G], b: &[G]) {
 }
 
 #[test]
-fn scene_grasps_sample_reproduces_the_bundled_mug() {
-    let (bundled, sampler) = mug_with_sampler();
-    let scene = tmp("mug.yaml", &sampler);
+fn scene_grasps_sample_reproduces_the_bundled_cylinder() {
+    let (bundled, sampler) = cylinder_with_sampler();
+    let scene = tmp("cylinder.yaml", &sampler);
     let o = pgsel(&["sample", "--scene", s(&scene)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let want = scene_grasps(&bundled);
     close(&yaml_grasps(&String::from_utf8_lossy(&o.stdout)), &want);
     // --write-scene: the bundled scene again (every other line byte for byte), valid.
-    let out = dir().join("mug_written.yaml");
+    let out = dir().join("cylinder_written.yaml");
     let o = pgsel(&[
         "sample",
         "--scene",
@@ -179,7 +178,7 @@ fn scene_grasps_sample_reproduces_the_bundled_mug() {
     assert!(!written.contains("grasps_sample"));
     let o = pgsel(&["validate", s(&out)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("43 grasps"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("25 grasps"));
 }
 
 #[test]
