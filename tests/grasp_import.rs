@@ -294,3 +294,42 @@ fn bad_files_name_file_and_row() {
     }
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// A grasp's width opens the fingers for its collision checks: a small sphere beside the
+/// left fingertip (0.055 m along the TCP's y, where the open finger's pad is and the closed
+/// one's is not) is hit with the fingers at 0.08 m and cleared by 2 cm with them closed;
+/// a width above `gripper.max_width` is `gripper_width` before any IK.
+#[test]
+fn finger_width_sets_the_fingers_for_collision() {
+    use pgsel_core::grasp::scene::{scene_from_text, Format};
+    use pgsel_core::prelude::{rank, RankOptions, ReasonCode};
+    let scene = |width: f64| {
+        let text = format!(
+            "robot: {{urdf: 'builtin:panda'}}\n\
+             object: {{mass: 0.1, inertia: {{ixx: 1e-5, iyy: 1e-5, izz: 1e-5}}}}\n\
+             trajectory:\n  dt: 0.1\n  keyframes:\n    - {{t: 0, position: [0.5, 0, 0.3]}}\n    - {{t: 1, position: [0.505, 0, 0.3]}}\n\
+             grasps:\n  - {{id: top, quaternion: [0, 1, 0, 0], width: {width}}}\n\
+             obstacles:\n  - {{id: pebble, sphere: {{radius: 0.004}}, pose: {{position: [0.5, 0.055, 0.3]}}}}\n\
+             params: {{allowed_self_contacts: [[panda_link5, panda_link7]]}}\n"
+        );
+        scene_from_text(&text, Format::Yaml, "fingers.yaml".as_ref(), &dir()).unwrap()
+    };
+    let open = rank(&scene(0.08), &RankOptions::default()).unwrap();
+    let g = &open.grasps[0];
+    let r = g
+        .reason
+        .as_ref()
+        .expect("the open finger touches the pebble");
+    assert_eq!(r.code, ReasonCode::Collision, "{r:?}");
+    assert_eq!(r.link.as_deref(), Some("panda_leftfinger"), "{r:?}");
+    assert_eq!(r.sample, Some(0));
+    let closed = rank(&scene(0.0), &RankOptions::default()).unwrap();
+    let g = &closed.grasps[0];
+    assert!(g.feasible, "{:?}", g.reason);
+    assert!(g.min_clearance.unwrap() > 0.015, "{:?}", g.min_clearance);
+    let wide = rank(&scene(0.09), &RankOptions::default()).unwrap();
+    assert_eq!(
+        wide.grasps[0].reason.as_ref().unwrap().code,
+        ReasonCode::GripperWidth
+    );
+}

@@ -120,13 +120,19 @@ fn unknown_fields_are_errors_with_path_and_line() {
     let (m, line) = issue_at(&t, "robot.colour");
     assert!(m.contains("unknown field `colour`"), "{m}");
     assert_eq!(line, Some(3));
-    // The importers and extras of later versions are unknown fields too.
+    // Inside grasps_file too, with its line; and every problem of an entry at once.
+    let t = format!("{BASE}grasps_file: {{format: gpd, path: g.txt, frmae: world}}\n");
+    let (m, line) = issue_at(&t, "grasps_file.frmae");
+    assert!(m.contains("unknown field `frmae`"), "{m}");
+    assert_eq!(line, Some(13));
     let t = format!("{BASE}grasps_file: {{format: gpd, path: g.txt}}\n");
-    let (m, _) = issue_at(&t, "grasps_file");
-    assert!(m.contains("unknown field"), "{m}");
-    let t = BASE.replace("{id: a,", "{id: a, width: 0.08,");
+    let (m, _) = issue_at(&t, "grasps_file.frame");
+    assert!(m.contains("is required for format gpd"), "{m}");
+    let (m, _) = issue_at(&t, "grasps_file.path");
+    assert!(m.contains("cannot read") && m.contains("g.txt"), "{m}");
+    let t = BASE.replace("{id: a,", "{id: a, width: -0.08,");
     let (m, line) = issue_at(&t, "grasps[0].width");
-    assert!(m.contains("unknown field `width`"), "{m}");
+    assert!(m.contains(">= 0"), "{m}");
     assert_eq!(line, Some(12));
 }
 

@@ -61,7 +61,9 @@ def test_ik_is_deterministic():
 def test_ik_releases_the_gil():
     r = pgsel.Robot.panda()
     t = np.eye(4)
-    t[:3, 3] = [3.0, 0.0, 0.5]  # unreachable: every restart runs until it stalls
+    # 1.02 m above the shoulder: inside the chain's reach bound (so the solver searches)
+    # but beyond the Panda's real reach (~0.86 m), so every restart runs until it stalls.
+    t[:3, 3] = [0.0, 0.0, 1.35]
     # One solve gives up within ~1 ms, shorter than the time the OS may take to wake the
     # counter thread on a loaded machine; 100 of them leave it ample chances (a call that
     # held the GIL would still give exactly 0).

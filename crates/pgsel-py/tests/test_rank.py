@@ -75,6 +75,31 @@ def nan_none(x):
     return np.nan if x is None else x
 
 
+def gpd_file_grasps(scene_path, sd):
+    """T_CG of a scene's world-frame GPD grasps file, computed here from GPD's layout
+    (position, axis, approach, binormal, width; frame [approach, binormal, axis]), the
+    default hand_to_tcp (R_y(90°), 0.06 m along the approach) and the first keyframe,
+    with the rotation projected onto SO(3) as docs/grasp-sources.md says."""
+    gf = sd.get("grasps_file")
+    if not gf:
+        return []
+    if isinstance(gf, list):  # the scene dict writes one entry as a list of one
+        (gf,) = gf
+    assert gf["format"] == "gpd" and gf["frame"] == "world" and "hand_to_tcp" not in gf
+    k0 = sd["trajectory"]["keyframes"][0]
+    t_wc0 = pose_matrix(k0)
+    t_hg = np.array([[0, 0, 1, 0.06], [0, 1, 0, 0], [-1, 0, 0, 0], [0, 0, 0, 1]], float)
+    out = []
+    for line in (scene_path.parent / gf["path"]).read_text().splitlines():
+        v = np.array([float(x) for x in line.split(",") if x])
+        r = np.column_stack([v[6:9], v[9:12], v[3:6]])
+        u, _, vt = np.linalg.svd(r)
+        t_wh = np.eye(4)
+        t_wh[:3, :3], t_wh[:3, 3] = u @ vt, v[0:3]
+        out.append(np.linalg.inv(t_wc0) @ t_wh @ t_hg)
+    return out
+
+
 # ----------------------------------------------------------------------------- CLI parity
 def test_rank_equals_cli_json(scene_path, ranked):
     _, res = ranked
@@ -233,11 +258,12 @@ def test_costs_against_pinocchio(scene_path, ranked, pin):
     d = res.to_dict()
     p_c = np.array(d["object_trajectory"]["position"])
     dt = res.dt
-    grasps = sd["grasps"]
+    t_cgs = [pose_matrix(g) for g in sd.get("grasps") or []] + gpd_file_grasps(scene_path, sd)
+    assert len(t_cgs) == len(res.ids)
     checked = 0
     for i in np.flatnonzero(res.feasible):
         _, q = res.trajectory(int(i))
-        t_cg = pose_matrix(grasps[i])
+        t_cg = t_cgs[i]
         t_lc = t_lg @ np.linalg.inv(t_cg)
         mp = model.copy()
         fr = mp.frames[fid]
@@ -304,6 +330,9 @@ def test_from_dict_roundtrip(scene_path, ranked):
     s2 = pgsel.Scene.from_dict(scene.to_dict(), base_dir=scene_path.parent)
     a, b = pgsel.rank(s2).to_dict(), res.to_dict()
     a.pop("scene_sha256"), b.pop("scene_sha256")
+    # The scene itself is the dict's JSON now; every other input is the same file.
+    ia, ib = a.pop("inputs"), b.pop("inputs")
+    assert ia[0]["role"] == ib[0]["role"] == "scene" and ia[1:] == ib[1:]
     assert a == b
 
 

@@ -192,7 +192,8 @@ fn parse<T: for<'de> Deserialize<'de>>(
                     message: msg.to_string(),
                     line: Some(line),
                     column: Some(column),
-                    span: offset(text, line, column).map(|o| (o.saturating_sub(1), 1)),
+                    span: pgsel_core::grasp::scene::parse::byte_offset(text, line, column)
+                        .map(|o| (o.saturating_sub(1), 1)),
                 }
             }
         },
@@ -206,7 +207,9 @@ fn parse<T: for<'de> Deserialize<'de>>(
                 let line = loc.as_ref().map(|l| l.line() as usize);
                 let column = loc.as_ref().map(|l| l.column() as usize);
                 let span = match (line, column) {
-                    (Some(l), Some(c)) => offset(text, l, c).map(|o| (o, 1)),
+                    (Some(l), Some(c)) => {
+                        pgsel_core::grasp::scene::parse::byte_offset(text, l, c).map(|o| (o, 1))
+                    }
                     _ => None,
                 };
                 SceneIssue {
@@ -220,22 +223,6 @@ fn parse<T: for<'de> Deserialize<'de>>(
         },
     };
     Err(failure(file, text, issue))
-}
-
-/// Byte offset of a 1-based (line, column-in-characters) position.
-fn offset(text: &str, line: usize, column: usize) -> Option<usize> {
-    let mut off = 0;
-    for (i, l) in text.split_inclusive('\n').enumerate() {
-        if i + 1 == line {
-            let c = l
-                .char_indices()
-                .nth(column.saturating_sub(1))
-                .map_or(l.len(), |(b, _)| b);
-            return Some(off + c);
-        }
-        off += l.len();
-    }
-    None
 }
 
 /// The scene's inline grasps with their ids and defaults made explicit.

@@ -452,6 +452,26 @@ impl IkSolver {
             stall_check: true,
             centring: true,
         };
+        // A target farther from the first joint than the chain can reach fails at once
+        // (no configuration comes within `distance − reach` of it): the seed is returned
+        // as the best configuration, with its errors.
+        if out_of_reach(model, tcp, target, s.position_tolerance).is_some() {
+            let seed = self.seed.clone();
+            let (position_error, orientation_error) = match forward_kinematics(model, data, &seed) {
+                Ok(()) => {
+                    let (_, p, r) = pose_error(target, &tcp_placement(model, data, tcp));
+                    (p, r)
+                }
+                Err(_) => (Real::NAN, Real::NAN),
+            };
+            return Err(IkFailure {
+                reason: IkFailureReason::Unreachable,
+                best_q: seed,
+                position_error,
+                orientation_error,
+                iterations: 0,
+            });
+        }
         let restarts = s.restarts;
         let mut rng = ChaCha8Rng::seed_from_u64(rng_seed);
         let mut total = 0usize;
@@ -489,6 +509,35 @@ impl IkSolver {
             iterations: total,
         })
     }
+}
+
+/// `Some(d − R)` when the target position lies farther than the chain's reach `R` (plus
+/// `tolerance`) from the first joint's origin `o₀`, `d = ‖p_target − o₀‖`. Every joint
+/// only rotates about an axis or slides along one, so by the triangle inequality
+/// `‖p_TCP − o₀‖ ≤ Σ ‖placement translations after joint 0‖ + Σ prismatic strokes +
+/// ‖TCP offset in its body‖` for every configuration (a rotation about an axis through
+/// `o₀` keeps the distance to `o₀`).
+fn out_of_reach(model: &Model, tcp: &Tcp, target: &Se3, tolerance: Real) -> Option<Real> {
+    let frame = model.frames.get(tcp.frame)?;
+    let body = frame.body?;
+    let first = model.joints.first()?;
+    let stroke = |j: &crate::model::Joint| {
+        if matches!(j.kind, JointKind::Prismatic) {
+            j.lower.abs().max(j.upper.abs())
+        } else {
+            0.0
+        }
+    };
+    let mut reach = frame.placement.mul(&tcp.offset).trans.norm();
+    for (i, j) in model.joints.iter().enumerate().take(body + 1) {
+        reach += stroke(j);
+        if i > 0 {
+            reach += j.placement.trans.norm();
+        }
+    }
+    let origin = model.base.mul(&first.placement).trans;
+    let d = (target.trans - origin).norm();
+    (reach.is_finite() && d > reach + tolerance).then_some(d - reach)
 }
 
 impl IkSolver {
@@ -551,6 +600,44 @@ mod tests {
     use super::*;
     use crate::math::{Mat3, Vec3};
     use crate::model::Model;
+
+    /// The reach bound never rejects a reachable point: every TCP position over random
+    /// configurations lies within it, and a target just beyond it fails without a single
+    /// iteration.
+    #[test]
+    #[allow(clippy::unwrap_used)]
+    fn reach_bound_holds_and_short_circuits() {
+        let m = Model::panda();
+        let tcp = Tcp::of_model(&m);
+        let mut data = Data::new(&m);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let origin = m.base.mul(&m.joints[0].placement).trans;
+        let mut farthest: Real = 0.0;
+        for _ in 0..20_000 {
+            let q: Vec<Real> = m
+                .joints
+                .iter()
+                .map(|j| rng.random_range(j.lower..=j.upper))
+                .collect();
+            forward_kinematics(&m, &mut data, &q).unwrap();
+            let p = tcp_placement(&m, &data, &tcp).trans;
+            farthest = farthest.max((p - origin).norm());
+            let probe = Se3::from_translation(p);
+            assert!(out_of_reach(&m, &tcp, &probe, 0.0).is_none(), "{p}");
+        }
+        let far = Se3::from_translation(origin + Vec3::new(2.0, 0.0, 0.0));
+        let short = out_of_reach(&m, &tcp, &far, 1e-5).unwrap();
+        assert!(
+            short > 0.0 && short < 2.0 - farthest + 1e-9,
+            "{short} {farthest}"
+        );
+        let mut solver = IkSolver::new(&m, &IkSettings::default());
+        let seed = crate::io::PANDA_SEED.to_vec();
+        let f = solver
+            .solve(&m, &mut data, &tcp, &far, &seed, 0)
+            .unwrap_err();
+        assert_eq!((f.reason, f.iterations), (IkFailureReason::Unreachable, 0));
+    }
 
     /// The unrolled normal equations give the same bits as the general ones.
     #[test]

@@ -69,9 +69,14 @@ fn reproduces_cylinder_pick_place() {
     assert_eq!(sample(&with_shape, None).unwrap(), got);
 }
 
+/// The mug scene reads its 43 grasps from a GPD file that generate_scenes.py writes from
+/// these sampled grasps plus seeded detector noise (σ 1.5 mm per axis, σ 1.5° turn): row
+/// k of the file is sampled grasp k within 5σ.
 #[test]
-fn reproduces_mug_line_obstacle() {
-    let file = scene("mug_line_obstacle");
+fn mug_gpd_file_is_the_sampler_plus_noise() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenes/mug_line_obstacle.yaml");
+    let scene = crate::grasp::scene::load_scene(&path).unwrap();
     let angles: Vec<String> = (90..=270).step_by(15).map(|d| d.to_string()).collect();
     let s = spec(&format!(
         "side: {{heights: [-0.02, 0, 0.02], angles: [{}]}}
@@ -79,11 +84,20 @@ top: {{yaws: [0, 45, 90, -45]}}
 ",
         angles.join(", ")
     ));
-    let got = sample(&s, file.object.shape.as_ref()).unwrap();
+    let got = sample(&s, scene.object.shape.as_ref()).unwrap();
     assert_eq!(got.len(), 43);
     assert_eq!(got.iter().filter(|g| g.id.starts_with("top-")).count(), 4);
-    let (worst, exact) = compare(&file, &got, 1e-12);
-    println!("mug_line_obstacle: largest difference {worst:e}, {exact}/301 numbers bit-identical");
+    assert_eq!(scene.grasps.len(), 43);
+    let (mut dp, mut da) = (0.0_f64, 0.0_f64);
+    for (k, (file, sampled)) in scene.grasps.iter().zip(&got).enumerate() {
+        assert_eq!(file.source.as_ref().unwrap().row, k);
+        dp = dp.max((file.t_cg.trans - sampled.t_cg.trans).norm());
+        let r = file.t_cg.rot * sampled.t_cg.rot.transpose();
+        da = da.max(((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos());
+    }
+    assert!(dp <= 5.0 * 0.0015 * 3f64.sqrt(), "position noise {dp}");
+    assert!(da <= 5.0 * 1.5f64.to_radians(), "rotation noise {da}");
+    assert!(dp > 1e-4 && da > 1e-3, "the file carries noise");
 }
 
 /// Every grasp of a few specs on the three shapes, for the geometric checks.

@@ -187,7 +187,7 @@ fn walk(node: &Spanned, path: String, text: &str, out: &mut Vec<(String, Pos)>) 
 }
 
 /// Byte offset of a 1-based (line, column-in-characters) position.
-fn byte_offset(text: &str, line: usize, column: usize) -> Option<usize> {
+pub fn byte_offset(text: &str, line: usize, column: usize) -> Option<usize> {
     let mut off = 0usize;
     for (i, l) in text.split_inclusive('\n').enumerate() {
         if i + 1 == line {
