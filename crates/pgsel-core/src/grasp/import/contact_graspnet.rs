@@ -4,7 +4,7 @@
 //! of it). The pickles are read by pgsel's restricted unpickler, which rebuilds numpy
 //! arrays and scalars and refuses everything else. Poses are its gripper frame (z
 //! approach, x closing, origin `gripper_depth` = 0.1034 m behind the contact line, its
-//! `build_6d_grasp`). `docs/grasp-sources.md#contact-graspnet`.
+//! `build_6d_grasp`). `docs/grasp-sources.md#contact_graspnet`.
 use super::types::{checked_rotation, finite, width, HandGrasp, ImportError};
 use crate::io::npy::{read_npz, NdArray, NpzEntry, PyValue};
 use crate::math::{Mat3, Vec3};
