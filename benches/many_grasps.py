@@ -17,6 +17,7 @@ import json
 import math
 import os
 import random
+import re
 import statistics
 import subprocess
 import sys
@@ -57,7 +58,7 @@ def write_gpd(grasps, path, start, rng):
         f.write("\n".join(lines) + "\n")
 
 
-def scene_text(gpd, start, wall=True):
+def scene_text(gpd, start, wall=True, fingers=True):
     obstacles = (
         "  - {id: wall_left, box: {size: [0.3, 0.04, 0.5]}, pose: {position: [0.6, 0.33, 0.25]}}\n"
         if wall
@@ -79,7 +80,7 @@ obstacles:
 {obstacles}  - {{id: table, box: {{size: [0.6, 1.2, 0.04]}}, pose: {{position: [0.55, 0, -0.02]}}}}
 params:
   allowed_self_contacts: [[panda_link5, panda_link7]]
-"""
+""" + ("" if fingers else "gripper: {max_width: 0.08}\n")
 
 
 def run(binary, scene, threads):
@@ -102,16 +103,22 @@ def main():
     d = tempfile.mkdtemp(prefix="pgsel-many-")
     start = (0.35, -0.15, 0.25)
     grasps = detections(a.n, rng)
-    variants = {"reachable": start, "unreachable at sample 0": (1.6, 0.0, 0.25)}
+    variants = {
+        "reachable": (start, True),
+        "reachable, fingers fixed": (start, False),
+        "unreachable at sample 0": ((1.6, 0.0, 0.25), True),
+        "unreachable, within bound": ((0.0, 0.0, 1.3), True),
+    }
     scenes = {}
-    for name, s in variants.items():
-        # The same detections, shifted with the object: out of the arm's reach for the
-        # second variant, so every grasp fails IK at sample 0 (or its width first).
-        path = os.path.join(d, name.replace(" ", "_") + ".txt")
+    for name, (s, fingers) in variants.items():
+        # The same detections, shifted with the object: beyond the reach bound (IK fails
+        # before iterating) or above the arm, inside the bound but out of its real reach
+        # (IK runs every restart), so grasps fail at sample 0 (or on their width first).
+        path = os.path.join(d, re.sub(r"\W+", "_", name) + ".txt")
         write_gpd(grasps, path, s, random.Random(7))
-        scenes[name] = os.path.join(d, name.replace(" ", "_") + ".yaml")
+        scenes[name] = os.path.join(d, re.sub(r"\W+", "_", name) + ".yaml")
         with open(scenes[name], "w") as f:
-            f.write(scene_text(path, s))
+            f.write(scene_text(path, s, fingers=fingers))
     times = {(v, t): [] for v in scenes for t in (1, 2)}
     reasons = {}
     for _ in range(a.rounds):
@@ -133,7 +140,11 @@ def main():
     r1 = statistics.median(times[("reachable", 1)])
     r2 = statistics.median(times[("reachable", 2)])
     u1 = statistics.median(times[("unreachable at sample 0", 1)])
-    print(f"  2 threads / 1 thread: {r1 / r2:.2f}x faster; an unreachable grasp costs {u1 / r1:.2f} of a reachable one's share")
+    w1 = statistics.median(times[("unreachable, within bound", 1)])
+    f1 = statistics.median(times[("reachable, fingers fixed", 1)])
+    print(f"  2 threads / 1 thread: {r1 / r2:.2f}x faster")
+    print(f"  a grasp failing at sample 0 costs {u1 / r1:.2f} (beyond the bound) / {w1 / r1:.2f} (within it) of a reachable one's share")
+    print(f"  fingers set per width (one collision world per distinct width) / fingers fixed: {r1 / f1:.2f}")
 
 
 if __name__ == "__main__":
