@@ -1371,3 +1371,59 @@ fn erd_panda_meshes_match_coal() {
     }
     assert!(checked > 100);
 }
+
+/// A world re-placed for moved fingers (`with_moved_frames`) is the world built from the
+/// moved model: the same field, clearances and self-collision answers over random
+/// configurations, and the open fingers change them.
+#[test]
+fn moved_frames_match_a_rebuilt_world() {
+    use pgsel_core::collision::{CollisionOptions, CollisionWorld, ObstacleSpec, ShapeSpec};
+    use pgsel_core::spatial::Se3;
+    let (model, geometry) = pgsel_core::io::urdf::panda_with_geometry(&Default::default()).unwrap();
+    let obstacles = vec![ObstacleSpec {
+        id: "ball".into(),
+        shape: ShapeSpec::Sphere { radius: 0.05 },
+        pose: Se3::from_translation(pgsel_core::math::Vec3::new(0.45, 0.1, 0.35)),
+    }];
+    let opts = CollisionOptions::default();
+    let base = CollisionWorld::new(&model, &geometry, &obstacles, &opts).unwrap();
+    let moved = model
+        .with_locked_values(&[("panda_finger_joint1".into(), 0.035)])
+        .unwrap();
+    let rebuilt = CollisionWorld::new(&moved, &geometry, &obstacles, &opts).unwrap();
+    let fast = base.with_moved_frames(&model, &moved);
+    let mut data = pgsel_core::model::Data::new(&model);
+    let (mut s1, mut s2, mut s0) = (rebuilt.scratch(), fast.scratch(), base.scratch());
+    let mut rng = 12345u64;
+    let mut differs = 0;
+    for _ in 0..300 {
+        let q: Vec<f64> = model
+            .joints
+            .iter()
+            .map(|j| {
+                rng = rng
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                j.lower + (j.upper - j.lower) * ((rng >> 11) as f64 / (1u64 << 53) as f64)
+            })
+            .collect();
+        pgsel_core::algorithm::forward_kinematics(&model, &mut data, &q).unwrap();
+        s1.reset();
+        s2.reset();
+        s0.reset();
+        let a = rebuilt.sample(&model, &data, &mut s1, 0.01);
+        let b = fast.sample(&model, &data, &mut s2, 0.01);
+        let c = base.sample(&model, &data, &mut s0, 0.01);
+        assert!(
+            (a.cost - b.cost).abs() <= 1e-9 * a.cost.abs(),
+            "{} {}",
+            a.cost,
+            b.cost
+        );
+        assert!((a.min_clearance - b.min_clearance).abs() <= 1e-12);
+        assert_eq!(a.closest, b.closest);
+        assert_eq!(a.contact, b.contact);
+        differs += usize::from((a.cost - c.cost).abs() > 1e-9 * a.cost.abs());
+    }
+    assert!(differs > 0, "opening the fingers never changed the field");
+}

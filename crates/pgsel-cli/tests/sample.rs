@@ -338,12 +338,15 @@ fn bad_input_exits_2_naming_file_and_field() {
         }
         assert!(!out.exists(), "{args:?} left {}", out.display());
     }
+    // No temporary file of `never.yaml` either (other tests of this binary write their
+    // own outputs into the same directory at the same time).
     let leftovers: Vec<_> = std::fs::read_dir(dir())
         .unwrap()
         .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".never.yaml.") && n.ends_with(".tmp"))
         .collect();
-    assert!(leftovers.is_empty());
+    assert!(leftovers.is_empty(), "{leftovers:?}");
     // Argument errors.
     let spec = tmp("ok.yaml", SPEC);
     for (args, needle) in [

@@ -14,7 +14,7 @@ use crate::spatial::Se3;
 
 /// The immutable collision world: robot bodies (those an active joint moves, then those
 /// fixed to the base), obstacles, and the pair filters.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct CollisionWorld {
     /// Moving bodies first (`0..num_moving`), then the base-fixed ones.
     pub(super) bodies: Vec<Body>,
@@ -354,6 +354,57 @@ impl CollisionWorld {
             field_rows,
             self_rows,
         })
+    }
+
+    /// This world with the collision bodies re-placed for `moved`, a copy of `model` (the
+    /// model this world was built from) whose link frames differ, such as
+    /// [`Model::with_locked_values`] makes when a gripper's fingers open: each body of a
+    /// moved link is carried by its link's motion `P_after · P_before⁻¹`, and everything
+    /// derived from the bodies' placements (rigid groups, self-collision levers, the
+    /// field's rows) is derived again. Shapes, meshes and obstacles are shared as built, so
+    /// this is much cheaper than [`CollisionWorld::new`] and gives the same world up to
+    /// rounding.
+    pub fn with_moved_frames(&self, model: &Model, moved: &Model) -> CollisionWorld {
+        let mut w = self.clone();
+        let mut any = false;
+        for b in &mut w.bodies {
+            let (Some(lb), Some(la)) =
+                (model.links.get(b.link_index), moved.links.get(b.link_index))
+            else {
+                continue;
+            };
+            let before = model.frames[lb.frame].placement;
+            let after = moved.frames[la.frame].placement;
+            if before == after {
+                continue;
+            }
+            any = true;
+            let k = after.mul(&before.inverse());
+            b.offset = k.mul(&b.offset);
+            b.center = k.act_point(&b.center);
+            b.axis = k.rot * b.axis;
+        }
+        if !any {
+            return w;
+        }
+        w.fixed_poses = w.bodies[w.num_moving..]
+            .iter()
+            .map(|b| moved.base.mul(&b.offset))
+            .collect();
+        let (groups, group_of) = rigid_groups(&w.bodies);
+        for row in &mut w.self_rows {
+            let lever = |j: usize| {
+                let b = &w.bodies[j];
+                (b.center - groups[group_of[j]].center).norm() + b.shape.bound_radius
+                    - b.shape.radius
+            };
+            row.lever_x = lever(row.x);
+            row.lever_y = lever(row.y);
+        }
+        w.groups = groups;
+        w.group_of = group_of;
+        w.field_rows = field_rows(&w.bodies[..w.num_moving], &w.obstacles, &w.skip);
+        w
     }
 
     /// Per-thread scratch for this world.

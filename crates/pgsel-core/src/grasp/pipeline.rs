@@ -240,7 +240,7 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
         (Some(s), true) => Some(ObjectShape::new(s)?),
         _ => None,
     };
-    let (finger_worlds, world_of) = finger_worlds(scene, &model)?;
+    let (finger_worlds, world_of) = finger_worlds(scene, &model, &world)?;
     Ok(Prepared {
         scene,
         model,
@@ -255,10 +255,12 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
 }
 
 /// The collision worlds of the grasps whose width sets the fingers: one per distinct
-/// width, built from the model with its finger joints moved (`docs/grasp-sources.md#the-gripper`).
+/// width, `base` with its bodies re-placed for the model with the finger joints moved
+/// (`docs/grasp-sources.md#the-gripper`).
 fn finger_worlds(
     scene: &Scene,
     model: &Model,
+    base: &CollisionWorld,
 ) -> crate::Result<(Vec<CollisionWorld>, Vec<Option<usize>>)> {
     let fingers = &scene.gripper.finger_joints;
     let mut widths: Vec<Real> = Vec::new();
@@ -282,7 +284,7 @@ fn finger_worlds(
             let values: Vec<(String, Real)> =
                 fingers.iter().map(|(j, k)| (j.clone(), k * w)).collect();
             let moved = model.with_locked_values(&values)?;
-            CollisionWorld::new(&moved, &scene.geometry, &scene.obstacles, &scene.collision)
+            Ok(base.with_moved_frames(model, &moved))
         })
         .collect::<crate::Result<Vec<_>>>()?;
     Ok((worlds, world_of))
