@@ -333,3 +333,39 @@ fn finger_width_sets_the_fingers_for_collision() {
         ReasonCode::GripperWidth
     );
 }
+
+/// Sources travel into every output: the table (width column, the best's file and row),
+/// the CSV's source columns and the JSON's `source`, for the mug scene on its GPD file.
+#[test]
+fn sources_in_table_csv_and_json() {
+    use pgsel_core::grasp::output::{to_csv, to_table};
+    use pgsel_core::prelude::{load_scene, rank, RankOptions};
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenes/mug_line_obstacle.yaml");
+    let r = rank(&load_scene(&path).unwrap(), &RankOptions::default()).unwrap();
+    let table = to_table(&r);
+    let header = table.lines().next().unwrap();
+    assert!(
+        header.ends_with("width") && !header.contains("det_score"),
+        "{header}"
+    );
+    assert!(
+        table.contains("mug_line_obstacle_gpd.txt row 41"),
+        "{table}"
+    );
+    let csv = to_csv(&r);
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .ends_with("source_file,source_row,source_score,source_width"));
+    let first = lines.next().unwrap();
+    assert!(
+        first.ends_with(",mug_line_obstacle_gpd.txt,0,,7.8855e-2")
+            || first.contains(",mug_line_obstacle_gpd.txt,0,,"),
+        "{first}"
+    );
+    let j = r.to_json(false);
+    assert_eq!(j["grasps"][41]["source"]["row"], 41);
+    assert_eq!(j["grasps"][41]["source"]["format"], "gpd");
+}

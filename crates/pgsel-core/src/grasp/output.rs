@@ -28,6 +28,22 @@ pub fn to_table(report: &RankReport) -> String {
     header.extend(Objective::ALL.map(|o| format!("J_{}", o.symbol())));
     header.extend(Objective::ALL.map(|o| format!("z_{}", o.symbol())));
     header.push("score".into());
+    // Imported grasps: the detector's score and the width, where the files give them.
+    let source = |g: &super::report::GraspReport| g.source.clone();
+    let has_score = report
+        .grasps
+        .iter()
+        .any(|g| source(g).and_then(|s| s.score).is_some());
+    let has_width = report
+        .grasps
+        .iter()
+        .any(|g| source(g).and_then(|s| s.width).is_some());
+    if has_score {
+        header.push("det_score".into());
+    }
+    if has_width {
+        header.push("width".into());
+    }
     for g in report.order() {
         let res = &report.grasps[g];
         let mark = format!(
@@ -55,6 +71,19 @@ pub fn to_table(report: &RankReport) -> String {
             row.push(fmt_z(res.zscores.map(|z| z[o])));
         }
         row.push(fmt_z(res.score));
+        let src = res.source.as_ref();
+        if has_score {
+            row.push(
+                src.and_then(|s| s.score)
+                    .map_or("-".into(), |x| format!("{x:.4}")),
+            );
+        }
+        if has_width {
+            row.push(
+                src.and_then(|s| s.width)
+                    .map_or("-".into(), |x| format!("{x:.4}")),
+            );
+        }
         rows.push(row);
     }
     let mut width: Vec<usize> = header.iter().map(|h| h.len()).collect();
@@ -99,10 +128,18 @@ pub fn to_table(report: &RankReport) -> String {
         report.dt
     ));
     match report.best {
-        Some(b) => s.push_str(&format!(
-            "best: {} (index {b}); * best, P Pareto front\n",
-            report.grasps[b].id
-        )),
+        Some(b) => {
+            let from = report.grasps[b]
+                .source
+                .as_ref()
+                .map_or(String::new(), |src| {
+                    format!(", {} row {}", src.file, src.row)
+                });
+            s.push_str(&format!(
+                "best: {} (index {b}{from}); * best, P Pareto front\n",
+                report.grasps[b].id
+            ))
+        }
         None => s.push_str("best: none (no feasible grasp)\n"),
     }
     for res in report.grasps.iter().filter(|g| !g.feasible) {
