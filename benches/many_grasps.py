@@ -119,6 +119,12 @@ def main():
         scenes[name] = os.path.join(d, re.sub(r"\W+", "_", name) + ".yaml")
         with open(scenes[name], "w") as f:
             f.write(scene_text(path, s, fingers=fingers))
+    # The fixed cost of a process (start, scene, robot, collision world, output): one grasp.
+    one = os.path.join(d, "one.txt")
+    write_gpd(grasps[:1], one, start, random.Random(7))
+    scenes["one grasp (fixed cost)"] = os.path.join(d, "one.yaml")
+    with open(scenes["one grasp (fixed cost)"], "w") as f:
+        f.write(scene_text(one, start))
     times = {(v, t): [] for v in scenes for t in (1, 2)}
     reasons = {}
     for _ in range(a.rounds):
@@ -135,16 +141,20 @@ def main():
     for v in scenes:
         for t in (1, 2):
             m = statistics.median(times[(v, t)])
-            print(f"  {v:26s} {t} thread{'s' if t > 1 else ' '}  {m * 1e3:8.1f} ms   {m / a.n * 1e6:7.1f} us/grasp")
+            per = "" if v.startswith("one") else f"   {m / a.n * 1e6:7.1f} us/grasp"
+            print(f"  {v:26s} {t} thread{'s' if t > 1 else ' '}  {m * 1e3:8.1f} ms{per}")
         print(f"    outcomes: {dict(sorted(reasons[v].items()))}")
     r1 = statistics.median(times[("reachable", 1)])
     r2 = statistics.median(times[("reachable", 2)])
-    u1 = statistics.median(times[("unreachable at sample 0", 1)])
-    w1 = statistics.median(times[("unreachable, within bound", 1)])
-    f1 = statistics.median(times[("reachable, fingers fixed", 1)])
+    o1 = statistics.median(times[("one grasp (fixed cost)", 1)])
+    r1, r2 = r1 - o1, r2 - statistics.median(times[("one grasp (fixed cost)", 2)])
+    u1 = statistics.median(times[("unreachable at sample 0", 1)]) - o1
+    w1 = statistics.median(times[("unreachable, within bound", 1)]) - o1
+    f1 = statistics.median(times[("reachable, fingers fixed", 1)]) - o1
+    print(f"  without the fixed cost ({o1 * 1e3:.1f} ms): reachable {r1 / a.n * 1e6:.1f} us/grasp at 1 thread")
     print(f"  2 threads / 1 thread: {r1 / r2:.2f}x faster")
     print(f"  a grasp failing at sample 0 costs {u1 / r1:.2f} (beyond the bound) / {w1 / r1:.2f} (within it) of a reachable one's share")
-    print(f"  fingers set per width (one collision world per distinct width) / fingers fixed: {r1 / f1:.2f}")
+    print(f"  fingers set per width (a re-placed collision world per distinct width) / fingers fixed: {r1 / f1:.2f}")
 
 
 if __name__ == "__main__":
