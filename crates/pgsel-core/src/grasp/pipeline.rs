@@ -268,6 +268,10 @@ fn finger_worlds(
     if !fingers.is_empty() {
         for (i, g) in scene.grasps.iter().enumerate() {
             let Some(w) = g.width else { continue };
+            // A grasp wider than the gripper is rejected before any collision check.
+            if scene.gripper.max_width.is_some_and(|max| w > max) {
+                continue;
+            }
             let k = match widths.iter().position(|x| x.to_bits() == w.to_bits()) {
                 Some(k) => k,
                 None => {
