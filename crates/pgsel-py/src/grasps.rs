@@ -45,19 +45,7 @@ pub fn _load_grasps<'py>(
         .detach(|| guard_core("grasps.load", || read_file(&p, fmt, &select)))
         .map_err(PyErr::from)?;
     let n = grasps.len();
-    let mut poses = Vec::with_capacity(n * 16);
-    for g in &grasps {
-        let m = (g.pose * t_hg).to_homogeneous();
-        for r in 0..4 {
-            for c in 0..4 {
-                poses.push(m[(r, c)]);
-            }
-        }
-    }
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "grasps".into());
+    let poses = rows_of_poses(grasps.iter().map(|g| g.pose * t_hg));
     let d = PyDict::new(py);
     let poses = PyArray1::from_vec(py, poses).reshape([n, 4, 4])?;
     let _: &Bound<'py, PyArray3<f64>> = &poses;
@@ -75,10 +63,7 @@ pub fn _load_grasps<'py>(
         "rows",
         PyArray1::from_vec(py, grasps.iter().map(|g| g.row as i64).collect()),
     )?;
-    let ids: Vec<String> = grasps
-        .iter()
-        .map(|g| g.id.clone().unwrap_or_else(|| format!("{stem}-{}", g.row)))
-        .collect();
+    let ids: Vec<String> = grasps.iter().map(|g| g.id_in(&path)).collect();
     d.set_item("ids", ids)?;
     Ok(d)
 }
@@ -105,15 +90,7 @@ pub fn _sample_grasps<'py>(
         .sample(shape.as_ref(), "spec")
         .map_err(|e| new_err(Kind::Argument, e.to_string()))?;
     let n = grasps.len();
-    let mut poses = Vec::with_capacity(n * 16);
-    for g in &grasps {
-        let m = g.t_cg.to_homogeneous();
-        for r in 0..4 {
-            for c in 0..4 {
-                poses.push(m[(r, c)]);
-            }
-        }
-    }
+    let poses = rows_of_poses(grasps.iter().map(|g| g.t_cg));
     let d = PyDict::new(py);
     d.set_item("poses", PyArray1::from_vec(py, poses).reshape([n, 4, 4])?)?;
     d.set_item(
@@ -121,4 +98,18 @@ pub fn _sample_grasps<'py>(
         grasps.iter().map(|g| g.id.clone()).collect::<Vec<_>>(),
     )?;
     Ok(d)
+}
+
+/// 4×4 homogeneous matrices, row-major one after the other (an `(N, 4, 4)` array's data).
+fn rows_of_poses(poses: impl Iterator<Item = pgsel_core::spatial::Se3>) -> Vec<f64> {
+    let mut out = Vec::new();
+    for t in poses {
+        let m = t.to_homogeneous();
+        for r in 0..4 {
+            for c in 0..4 {
+                out.push(m[(r, c)]);
+            }
+        }
+    }
+    out
 }

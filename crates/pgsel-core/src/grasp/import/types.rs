@@ -28,6 +28,18 @@ pub struct HandGrasp {
     pub width: Option<Real>,
 }
 
+impl HandGrasp {
+    /// Its id in a scene: the name the file gives it, else `<file stem>-<row>`.
+    pub fn id_in(&self, file: &std::path::Path) -> String {
+        self.id.clone().unwrap_or_else(|| {
+            let stem = file
+                .file_stem()
+                .map_or_else(|| "grasps".into(), |s| s.to_string_lossy().into_owned());
+            format!("{stem}-{}", self.row)
+        })
+    }
+}
+
 /// A problem in a grasp file, with the row (and line) it is in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImportError {

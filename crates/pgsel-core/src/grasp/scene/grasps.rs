@@ -177,13 +177,9 @@ fn grasps_file(
         GraspFrame::Camera => first_pose.zip(camera).map(|(t, cam)| t.inverse() * cam),
     };
     let t_cf = t_cf?;
-    let stem = file
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "grasps".into());
     for g in imported {
         out.push(Grasp {
-            id: g.id.clone().unwrap_or_else(|| format!("{stem}-{}", g.row)),
+            id: g.id_in(&file),
             t_cg: t_cf * g.pose * hand_to_tcp,
             width: g.width,
             source: Some(GraspSource {
