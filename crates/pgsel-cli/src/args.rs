@@ -66,9 +66,25 @@ pub struct RankArgs {
     /// Write the output to this file (atomically) instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Include each grasp's joint trajectory (JSON only).
+    /// Include each grasp's joint trajectory and per-sample series (JSON only).
     #[arg(long)]
     pub trajectories: bool,
+    /// Write a Foxglove recording (MCAP) of the chosen grasps' motions
+    /// (`docs/visualization.md`).
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
+    /// Which grasps the recording replays: `all`, `best:N` or comma-separated ids.
+    #[arg(long, value_name = "all|best:N|ID,...", default_value = "best:5")]
+    pub mcap_grasps: String,
+    /// Write the standard-score bar charts (the paper's figure) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Add a scatter of two raw objectives with the Pareto front to the --plot figure.
+    #[arg(long, value_name = "O1,O2", requires = "plot")]
+    pub plot_pareto: Option<String>,
+    /// Write a self-contained HTML report (table, charts, reasons).
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
 }
 
 /// `pgsel sample` (`docs/sampler.md`).

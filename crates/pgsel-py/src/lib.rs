@@ -10,6 +10,7 @@ mod errors;
 mod grasps;
 mod ik_result;
 mod payload;
+mod pictures;
 mod pool;
 mod result;
 mod robot;

@@ -1,9 +1,10 @@
 //! `pgsel.rank` and `pgsel.RankResult`: the typed core report behind numpy arrays.
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
-use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Weights};
+use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Scene, Weights};
 use pgsel_core::math::Real;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -67,7 +68,10 @@ pub fn rank(
             })
         })
         .map_err(PyErr::from)?;
-    PyRankResult::new(report).map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))
+    let mut result = PyRankResult::new(report)
+        .map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))?;
+    result.scene = Some(s);
+    Ok(result)
 }
 
 /// `(t, q)` of one grasp.
@@ -80,6 +84,8 @@ type Trajectory<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
 pub struct PyRankResult {
     report: Arc<RankReport>,
     order: Vec<usize>,
+    /// The scene it was ranked from (`None` once unpickled): the recording draws it.
+    scene: Option<Arc<Scene>>,
 }
 
 /// A value per objective as a row, `NaN` for `None`.
@@ -100,6 +106,7 @@ impl PyRankResult {
         Ok(Self {
             order: report.order(),
             report: Arc::new(report),
+            scene: None,
         })
     }
 
@@ -268,6 +275,101 @@ impl PyRankResult {
         }
         let flat: Vec<Real> = tr.q.iter().flatten().copied().collect();
         Ok((vec_out(py, &tr.t), mat_out(py, tr.q.len(), dof, flat)?))
+    }
+
+    /// Grasp ``i``'s per-sample series (``docs/output.md#series``): a dict of ``t``,
+    /// ``clearance``, ``torque_norm``, ``effort_ratio``, ``effective_mass`` and
+    /// ``manipulability`` arrays of shape ``(N,)`` (``NaN`` where a stage was not
+    /// reached), and ``clearance_link`` / ``clearance_obstacle`` lists.
+    ///
+    /// Raises:
+    ///     IndexError: ``i`` out of range.
+    fn series<'py>(&self, py: Python<'py>, i: isize) -> PyResult<Bound<'py, PyDict>> {
+        let i = self.check_index(i)?;
+        crate::pictures::series(py, &self.report.grasps[i], &self.report.object_trajectory.t)
+    }
+
+    /// The standard-score bar charts as SVG text (``pgsel rank --plot``); with ``path``
+    /// also written there. ``pareto``: two objective names (``"collision,torque"`` or a
+    /// pair) for the Pareto scatter panel (``--plot-pareto``).
+    ///
+    /// Raises:
+    ///     ArgumentError: a bad ``pareto``.
+    ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
+    #[pyo3(signature = (path=None, pareto=None))]
+    fn plot_svg(
+        &self,
+        path: Option<PathBuf>,
+        pareto: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<String> {
+        let svg = crate::pictures::svg(&self.report, &crate::pictures::read_pareto(pareto)?)?;
+        if let Some(p) = path {
+            crate::pictures::write(&p, svg.as_bytes())?;
+        }
+        Ok(svg)
+    }
+
+    /// Write a Foxglove recording (MCAP) of the grasps' motions (``pgsel rank --mcap``;
+    /// ``docs/visualization.md``). ``grasps``: ``"all"``, ``"best:N"`` or comma-separated
+    /// ids. Returns the time windows, one dict per grasp (``grasp``, ``id``, ``start``,
+    /// ``end`` in seconds, ``samples``). ``scene``: the scene this result was ranked from,
+    /// needed only for a result rebuilt from a pickle.
+    ///
+    /// Raises:
+    ///     ArgumentError: bad ``grasps``, an unknown id, or no scene.
+    ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
+    #[pyo3(signature = (path, grasps="best:5", scene=None))]
+    fn write_mcap<'py>(
+        &self,
+        py: Python<'py>,
+        path: PathBuf,
+        grasps: &str,
+        scene: Option<&Bound<'_, PyScene>>,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let scene = match (scene, &self.scene) {
+            (Some(s), _) => s.get().scene().clone(),
+            (None, Some(s)) => s.clone(),
+            (None, None) => {
+                return Err(new_err(
+                    Kind::Argument,
+                    "write_mcap: this result was rebuilt without its scene; pass scene=",
+                ))
+            }
+        };
+        crate::pictures::mcap(py, &scene, &self.report, grasps, &path)
+    }
+
+    /// Write the self-contained HTML report (``pgsel rank --report``): the sortable
+    /// table, the charts, the reasons and the scene's summary.
+    ///
+    /// Raises:
+    ///     ArgumentError: a bad ``pareto``, or no scene.
+    ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
+    #[pyo3(signature = (path, pareto=None, scene=None))]
+    fn write_report(
+        &self,
+        path: PathBuf,
+        pareto: Option<&Bound<'_, PyAny>>,
+        scene: Option<&Bound<'_, PyScene>>,
+    ) -> PyResult<()> {
+        let scene = match (scene, &self.scene) {
+            (Some(s), _) => s.get().scene().clone(),
+            (None, Some(s)) => s.clone(),
+            (None, None) => {
+                return Err(new_err(
+                    Kind::Argument,
+                    "write_report: this result was rebuilt without its scene; pass scene=",
+                ))
+            }
+        };
+        let svg = crate::pictures::svg(&self.report, &crate::pictures::read_pareto(pareto)?)?;
+        let page = pgsel_viz::html::ReportPage {
+            report: &self.report,
+            scene: &scene,
+            scene_path: Some(&scene.source.file),
+            charts: vec![svg],
+        };
+        crate::pictures::write(&path, pgsel_viz::html::report_html(&page).as_bytes())
     }
 
     /// The CLI's JSON document as a dict (``pgsel rank SCENE --format json``; with

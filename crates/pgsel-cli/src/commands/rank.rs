@@ -1,8 +1,11 @@
-//! `pgsel rank SCENE`: rank the grasps and print or write the result.
-use std::io::{IsTerminal, Write};
-use std::path::Path;
+//! `pgsel rank SCENE`: rank the grasps and print or write the result, with the pictures
+//! (`--mcap`, `--plot`, `--report`, `docs/visualization.md`).
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 
 use pgsel_core::grasp::{load_scene, output, rank_with_progress, RankOptions, Weights};
+use pgsel_viz::mcap::{mcap_bytes, Attachment, GraspChoice, McapOptions};
+use pgsel_viz::plot::{parse_objective_pair, scores_svg, PlotOptions};
 
 use crate::args::{OutputFormat, RankArgs};
 use crate::diagnostics::{bad_input, emit, from_core, Failure};
@@ -32,10 +35,24 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
     if a.trajectories && a.format != OutputFormat::Json {
         return Err(bad_input("--trajectories needs --format json"));
     }
+    let plot_options = PlotOptions {
+        pareto: a
+            .plot_pareto
+            .as_deref()
+            .map(parse_objective_pair)
+            .transpose()
+            .map_err(|e| bad_input(format!("--plot-pareto: {e}")))?,
+    };
+    let choice: GraspChoice = a
+        .mcap_grasps
+        .parse()
+        .map_err(|e: pgsel_viz::mcap::McapError| bad_input(e.to_string()))?;
+    check_outputs(a)?;
     let scene = load_scene(&a.scene).map_err(from_core)?;
     let options = RankOptions {
         weights,
-        trajectories: a.trajectories,
+        // The recording replays the joint trajectories.
+        trajectories: a.trajectories || a.mcap.is_some(),
     };
     let n = scene.grasps.len();
     let work = n as f64 * scene.trajectory.sample_count() as f64;
@@ -61,33 +78,110 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         OutputFormat::Json => report.to_json_string(a.trajectories),
         OutputFormat::Csv => output::to_csv(&report),
     };
-    match &a.out {
-        Some(path) => write_atomically(path, &text),
-        None => emit(&text),
-    }
-}
 
-/// Write `text` to a temporary file beside `path`, then rename it over `path`: a reader
-/// never sees a partial file, and a failure leaves nothing behind.
-pub(super) fn write_atomically(path: &Path, text: &str) -> Result<(), Failure> {
-    let dir = pgsel_core::io::file_dir(path);
-    let name = path
-        .file_name()
-        .ok_or_else(|| bad_input(format!("--out: '{}' is not a file name", path.display())))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(bad_input(format!("--out {}: {e}", path.display())));
+    // Every picture is rendered in memory first; the files are written together at the
+    // end, so a failure leaves none of them behind.
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let chart = if a.plot.is_some() || a.report.is_some() {
+        Some(scores_svg(&report, &plot_options).map_err(|e| bad_input(format!("--plot: {e}")))?)
+    } else {
+        None
+    };
+    if let (Some(path), Some(svg)) = (&a.plot, &chart) {
+        files.push((path.clone(), svg.clone().into_bytes()));
+    }
+    if let Some(path) = &a.mcap {
+        let mcap_options = McapOptions {
+            grasps: choice,
+            attachments: vec![
+                Attachment {
+                    name: scene
+                        .source
+                        .file
+                        .file_name()
+                        .map_or_else(|| "scene".into(), |f| f.to_string_lossy().into_owned()),
+                    media_type: match scene.source.format {
+                        pgsel_core::grasp::scene::Format::Json => "application/json".into(),
+                        pgsel_core::grasp::scene::Format::Yaml => "application/yaml".into(),
+                    },
+                    data: scene.source.text.clone().into_bytes(),
+                },
+                Attachment {
+                    name: "ranking.json".into(),
+                    media_type: "application/json".into(),
+                    data: serde_json::to_vec(&report.to_json(true)).unwrap_or_default(),
+                },
+            ],
+        };
+        let (bytes, rec) = mcap_bytes(&scene, &report, &mcap_options)
+            .map_err(|e| bad_input(format!("--mcap {}: {e}", path.display())))?;
+        for w in &rec.warnings {
+            eprintln!("warning: --mcap: {w}");
+        }
+        files.push((path.clone(), bytes));
+    }
+    if let Some(path) = &a.report {
+        let page = pgsel_viz::html::ReportPage {
+            report: &report,
+            scene: &scene,
+            scene_path: Some(&a.scene),
+            charts: chart.iter().cloned().collect(),
+        };
+        files.push((path.clone(), pgsel_viz::html::report_html(&page).into_bytes()));
+    }
+    if let Some(path) = &a.out {
+        files.push((path.clone(), text.clone().into_bytes()));
+    }
+    let refs: Vec<(&Path, &[u8])> = files
+        .iter()
+        .map(|(p, b)| (p.as_path(), b.as_slice()))
+        .collect();
+    pgsel_core::io::write_files_atomically(&refs)
+        .map_err(|e| bad_input(format!("{}: {}", e.path.display(), e.message)))?;
+    if a.out.is_none() {
+        emit(&text)?;
     }
     Ok(())
+}
+
+/// Output files must differ from each other and from the scene (which they would
+/// overwrite).
+fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
+    let outs: Vec<(&str, &PathBuf)> = [
+        ("--out", a.out.as_ref()),
+        ("--mcap", a.mcap.as_ref()),
+        ("--plot", a.plot.as_ref()),
+        ("--report", a.report.as_ref()),
+    ]
+    .into_iter()
+    .filter_map(|(f, p)| p.map(|p| (f, p)))
+    .collect();
+    let same = |x: &Path, y: &Path| {
+        x == y
+            || matches!((std::fs::canonicalize(x), std::fs::canonicalize(y)), (Ok(a), Ok(b)) if a == b)
+    };
+    for (i, (f, p)) in outs.iter().enumerate() {
+        if same(p, &a.scene) {
+            return Err(bad_input(format!(
+                "{f} {}: that is the scene file; it would be overwritten",
+                p.display()
+            )));
+        }
+        for (g, q) in &outs[..i] {
+            if same(p, q) {
+                return Err(bad_input(format!(
+                    "{f} and {g} name the same file {}",
+                    p.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Write `text` to `path` atomically (a temporary file beside it, then a rename): a
+/// reader never sees a partial file, and a failure leaves nothing behind.
+pub(super) fn write_atomically(path: &Path, text: &str) -> Result<(), Failure> {
+    pgsel_core::io::write_files_atomically(&[(path, text.as_bytes())])
+        .map_err(|e| bad_input(format!("--out {}: {}", e.path.display(), e.message)))
 }

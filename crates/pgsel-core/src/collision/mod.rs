@@ -33,6 +33,7 @@
 
 mod bodies;
 mod closest;
+mod describe;
 mod distance;
 mod distance_ball_ball;
 mod distance_ball_capsule;
@@ -58,6 +59,7 @@ mod spec;
 mod warm;
 mod world;
 
+pub use describe::{hull_triangles, ShapeDescription};
 pub use distance::{distance, distance_warm, PairDistance};
 pub use hull::MAX_MESH_VERTICES;
 pub use mesh::{load_mesh_hull, load_mesh_vertices};

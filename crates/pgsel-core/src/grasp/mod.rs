@@ -17,6 +17,7 @@ pub mod ranking;
 pub mod report;
 pub mod sample;
 pub mod scene;
+pub mod series;
 pub mod trajectory;
 
 pub use feasibility::{Reason, ReasonCode};
@@ -31,4 +32,5 @@ pub use scene::{
     load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, Scene, SceneError,
     SceneFile, SceneIssue, SceneSource,
 };
+pub use series::{SampleClearance, SampleSeries};
 pub use trajectory::{Keyframe, ObjectTrajectory, Profile, Trajectory};

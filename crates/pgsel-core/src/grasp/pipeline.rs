@@ -15,6 +15,7 @@ use super::report::{
     Closest, GraspReport, JointTrajectory, RankReport, SampledPoses, Timings, SCHEMA_VERSION,
 };
 use super::scene::{InputFile, Scene};
+use super::series::{self, Filled, SampleClearance, SampleSeries};
 use super::trajectory::{hand_targets, joint_differences, ObjectTrajectory};
 use crate::algorithm::{
     compute_joint_jacobians, effective_mass, forward_kinematics, rnea, Payload,
@@ -61,6 +62,9 @@ struct Worker {
     a: Vec<Real>,
     m: Vec<Option<Real>>,
     jac: Jacobian,
+    /// Per sample, the nearest body and obstacle (kept only with trajectories).
+    clear: Vec<Option<SampleClearance>>,
+    filled: Filled,
     time: Timings,
 }
 
@@ -81,6 +85,8 @@ impl Worker {
             a: vec![0.0; n],
             m: vec![None; n],
             jac: Jacobian::zeros(nq),
+            clear: vec![None; n],
+            filled: Filled::default(),
             time: Timings::default(),
         }
     }
@@ -153,10 +159,11 @@ pub fn rank_with_progress(
             closest: e.closest,
             trajectory: options.trajectories.then(|| {
                 e.trajectory.map(|q| JointTrajectory {
-                    t: object.t.clone(),
+                    t: object.t[..q.len()].to_vec(),
                     q,
                 })
             }),
+            series: e.series,
         })
         .collect();
     Ok(RankReport {
@@ -226,6 +233,7 @@ struct Evaluation {
     min_clearance: Option<Real>,
     closest: Option<Closest>,
     trajectory: Option<Vec<Vec<Real>>>,
+    series: Option<SampleSeries>,
 }
 
 fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
@@ -301,8 +309,13 @@ fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Ev
         min_clearance: None,
         closest: None,
         trajectory: None,
+        series: None,
     };
-    match evaluate_inner(p, w, g, &mut out) {
+    w.filled = Filled::default();
+    if keep_trajectory {
+        w.clear.fill(None);
+    }
+    match evaluate_inner(p, w, g, keep_trajectory, &mut out) {
         Ok(costs) => {
             if costs.iter().all(|(_, c)| c.is_finite()) {
                 out.costs = Some(costs);
@@ -321,13 +334,22 @@ fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Ev
         }
         Err(reason) => out.reason = Some(reason),
     }
-    if keep_trajectory
-        && !matches!(
-            out.reason.as_ref().map(|r| r.code),
-            Some(ReasonCode::GripperWidth | ReasonCode::IkFailed | ReasonCode::JointStep)
-        )
-    {
-        out.trajectory = Some(w.q.clone());
+    if keep_trajectory {
+        // IK gives the samples before the one it failed at (none when that is sample 0).
+        let solved = match out.reason.as_ref() {
+            Some(r) if r.code == ReasonCode::GripperWidth => 0,
+            Some(r) if matches!(r.code, ReasonCode::IkFailed | ReasonCode::JointStep) => {
+                r.sample.unwrap_or(0)
+            }
+            _ => w.q.len(),
+        };
+        if solved > 0 {
+            out.trajectory = Some(w.q[..solved].to_vec());
+        }
+        let n = p.object.len();
+        out.series = Some(series::collect(
+            &p.model, n, &w.clear, &w.tau, &w.a, &w.m, w.filled,
+        ));
     }
     if out.min_clearance.is_some_and(|c| !c.is_finite()) {
         out.min_clearance = None;
@@ -340,6 +362,7 @@ fn evaluate_inner(
     p: &Prepared,
     w: &mut Worker,
     g: usize,
+    keep_series: bool,
     out: &mut Evaluation,
 ) -> Result<Costs, Reason> {
     let scene = p.scene;
@@ -435,6 +458,7 @@ fn evaluate_inner(
         )
         .map_err(|e| Reason::new(ReasonCode::NonFinite, e.to_string(), Some(k)))?;
         w.tau[k].copy_from_slice(tau.as_slice());
+        w.filled.tau = k + 1;
     }
     w.time.dynamics += t0.elapsed();
     if params.checks.effort_limit {
@@ -462,6 +486,15 @@ fn evaluate_inner(
         }
         let f = world.sample(model, &w.data, &mut w.coll, params.delta);
         j_c += f.cost;
+        if keep_series {
+            if let Some((b, h)) = f.closest {
+                w.clear[k] = Some(SampleClearance {
+                    distance: f.min_clearance,
+                    link: world.body_link(b).to_string(),
+                    obstacle: world.obstacle_id(h).to_string(),
+                });
+            }
+        }
         if f.min_clearance < min_c {
             min_c = f.min_clearance;
             if let Some((b, h)) = f.closest {
@@ -553,6 +586,7 @@ fn evaluate_inner(
             ));
         }
         w.a[k] = a;
+        w.filled.a = k + 1;
     }
     let j_m = manipulability_cost(&w.a, dt);
     for k in 0..n {
@@ -578,6 +612,7 @@ fn evaluate_inner(
             })?;
             Some(m)
         };
+        w.filled.m = k + 1;
     }
     let j_s = safety_cost(&w.m);
     w.time.dynamics += t0.elapsed();

@@ -9,6 +9,7 @@ use super::feasibility::Reason;
 use super::import::GraspSource;
 use super::objective::{Costs, PerObjective, Weights};
 use super::scene::{InputFile, ParamsSpec};
+use super::series::SampleSeries;
 use crate::math::Real;
 
 /// The version of the output document's layout, written as `schema_version`. It changes
@@ -88,7 +89,9 @@ pub struct GraspReport {
     /// Where that was.
     pub closest: Option<Closest>,
     /// The joint trajectory: absent unless asked for (`--trajectories`), `null` when IK
-    /// did not give one.
+    /// did not solve sample 0 (or the grasp failed `gripper_width`). For a grasp whose IK
+    /// failed at sample `k > 0` (`ik_failed`, `joint_step`) it holds samples `0..k`, the
+    /// ones solved, so `t` and `q` can be shorter than the object trajectory.
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
@@ -96,6 +99,10 @@ pub struct GraspReport {
     )]
     #[schemars(with = "Option<JointTrajectory>")]
     pub trajectory: Option<Option<JointTrajectory>>,
+    /// Per-sample clearance, torque, effort, effective mass and manipulability: absent
+    /// unless asked for (`--trajectories`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub series: Option<SampleSeries>,
 }
 
 /// A field that is present deserialises to `Some`, even when it is `null`.
@@ -175,7 +182,7 @@ impl RankReport {
         self.object_trajectory.len()
     }
 
-    /// The document as JSON; without `trajectories`, the grasps' `trajectory` fields are
+    /// The document as JSON; without `trajectories`, the grasps' `trajectory` and `series` fields are
     /// left out (as `pgsel rank` without `--trajectories`).
     pub fn to_json(&self, trajectories: bool) -> serde_json::Value {
         let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
@@ -183,6 +190,7 @@ impl RankReport {
             if let Some(gs) = v.get_mut("grasps").and_then(|g| g.as_array_mut()) {
                 for g in gs.iter_mut().filter_map(|g| g.as_object_mut()) {
                     g.remove("trajectory");
+                    g.remove("series");
                 }
             }
         }

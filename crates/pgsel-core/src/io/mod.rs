@@ -8,6 +8,9 @@ pub mod pickle;
 pub mod source;
 pub mod urdf;
 
-pub use file::{file_dir, read_text, sha256_hex, ReadTextError, TextFile};
+pub use file::{
+    file_dir, read_text, sha256_hex, write_files_atomically, ReadTextError, TextFile,
+    WriteFilesError,
+};
 pub use source::{mid_range_seed, Builtin, RobotSource, PANDA_SEED};
 pub use urdf::{ModelOptions, PackageResolver};

@@ -1,0 +1,223 @@
+//! `pgsel rank --mcap --plot --report` on every bundled scene: the recording read back by
+//! Foxglove's own TypeScript reader and checked against Foxglove's published schemas
+//! (`tests/mcap-check`, `PGSEL_MCAP_CHECK`), and nothing written when pgsel fails.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn pgsel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_pgsel"))
+        .args(args)
+        .current_dir(root())
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap()
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("pgsel-pictures-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The checker's JSON summary, or `None` when it is not installed (allowed only when the
+/// reference tools are not required).
+fn mcap_check(file: &Path, extra: &[&str]) -> Option<Value> {
+    let Ok(check) = std::env::var("PGSEL_MCAP_CHECK") else {
+        assert!(
+            std::env::var("PGSEL_REQUIRE_REFERENCES").is_err(),
+            "PGSEL_MCAP_CHECK is not set (scripts/test installs tests/mcap-check)"
+        );
+        eprintln!("skipping the @mcap/core check: PGSEL_MCAP_CHECK is not set");
+        return None;
+    };
+    let o = Command::new("node")
+        .arg(check)
+        .arg(file)
+        .args(extra)
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!(
+            "check.mjs printed no JSON ({e}); stderr: {}",
+            String::from_utf8_lossy(&o.stderr)
+        )
+    });
+    assert!(
+        o.status.success(),
+        "check.mjs found {} errors in {}: {:#}",
+        v["errorCount"],
+        file.display(),
+        v["errors"]
+    );
+    Some(v)
+}
+
+fn channel<'a>(summary: &'a Value, topic: &str) -> &'a Value {
+    summary["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["topic"] == topic)
+        .unwrap_or_else(|| panic!("no channel {topic}"))
+}
+
+#[test]
+fn every_bundled_scene_records_plots_and_reports() {
+    for scene in [
+        "cylinder_pick_place.yaml",
+        "mug_line_obstacle.yaml",
+        "sliding_door.yaml",
+    ] {
+        let dir = out_dir(scene);
+        let (mcap, svg, html, json) = (
+            dir.join("out.mcap"),
+            dir.join("out.svg"),
+            dir.join("out.html"),
+            dir.join("out.json"),
+        );
+        let path = format!("assets/scenes/{scene}");
+        let o = pgsel(&[
+            "rank",
+            &path,
+            "--format",
+            "json",
+            "--out",
+            json.to_str().unwrap(),
+            "--mcap",
+            mcap.to_str().unwrap(),
+            "--mcap-grasps",
+            "all",
+            "--plot",
+            svg.to_str().unwrap(),
+            "--report",
+            html.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{scene}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let report: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        // --trajectories was not asked for: the JSON has none, though the recording did.
+        assert!(report["grasps"][0].get("trajectory").is_none());
+        let svg_text = std::fs::read_to_string(&svg).unwrap();
+        assert!(svg_text.contains("<svg"), "{scene}: not an SVG");
+        let html_text = std::fs::read_to_string(&html).unwrap();
+        assert!(html_text.contains("<svg"), "{scene}: the report has no chart");
+
+        let Some(sum) = mcap_check(&mcap, &["--sample", "/tf", "0"]) else {
+            continue;
+        };
+        assert!(sum["library"].as_str().unwrap().starts_with("pgsel "));
+        let grasps = report["grasps"].as_array().unwrap();
+        // One transform message per replayed sample; every grasp is replayed, an
+        // infeasible one up to the sample it failed at (a grasp failing at sample 0 has
+        // one message for its object).
+        let samples = report["object_trajectory"]["t"].as_array().unwrap().len() as u64;
+        let mut expected = 0;
+        for g in grasps {
+            expected += match (&g["feasible"], g["reason"]["code"].as_str()) {
+                (Value::Bool(true), _) => samples,
+                (_, Some("ik_failed" | "joint_step")) => {
+                    g["reason"]["sample"].as_u64().unwrap().max(1)
+                }
+                (_, Some("gripper_width")) => 1,
+                _ => samples,
+            };
+        }
+        let count = |t: &str| channel(&sum, t)["count"].as_u64().unwrap();
+        assert_eq!(count("/tf"), expected, "{scene}: /tf messages");
+        assert_eq!(count("/pgsel/robot"), 1);
+        for t in ["/pgsel/obstacles", "/pgsel/object", "/pgsel/grasp"] {
+            assert_eq!(count(t), grasps.len() as u64, "{scene}: {t}");
+        }
+        assert_eq!(channel(&sum, "/tf")["schema"], "foxglove.FrameTransforms");
+        assert_eq!(channel(&sum, "/pgsel/grasp")["schema"], "foxglove.SceneUpdate");
+        assert_eq!(channel(&sum, "/pgsel/series")["schema"], "pgsel.Sample");
+        let names: Vec<&str> = sum["attachments"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(names, [scene, "ranking.json"]);
+        let windows = sum["metadata"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|m| m["name"] == "pgsel.window")
+            .count();
+        assert_eq!(windows, grasps.len());
+        // The first transform message: the first window's grasp is the best one, its
+        // first transform is world -> the root link at time 0.
+        let tf0 = &sum["samples"][0]["data"]["transforms"][0];
+        assert_eq!(tf0["parent_frame_id"], "world");
+        assert_eq!(tf0["timestamp"]["sec"], 0);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// A failure at any point leaves no output file: a bad --mcap-grasps id (found after
+/// ranking), an output in a directory that does not exist (found when writing).
+#[test]
+fn a_failure_leaves_no_file() {
+    let dir = out_dir("fail");
+    let (mcap, svg, html, json) = (
+        dir.join("out.mcap"),
+        dir.join("out.svg"),
+        dir.join("out.html"),
+        dir.join("out.json"),
+    );
+    let scene = "assets/scenes/cylinder_pick_place.yaml";
+    let o = pgsel(&[
+        "rank",
+        scene,
+        "--out",
+        json.to_str().unwrap(),
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--mcap-grasps",
+        "no-such-grasp",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--report",
+        html.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no-such-grasp"), "{err}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "files left behind");
+
+    let missing = dir.join("no-dir").join("out.html");
+    let o = pgsel(&[
+        "rank",
+        scene,
+        "--out",
+        json.to_str().unwrap(),
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+        "--report",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("out.html"), "{err}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "files left behind");
+
+    // An output naming the scene itself is refused before anything runs.
+    let o = pgsel(&["rank", scene, "--plot", scene]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("overwritten"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
