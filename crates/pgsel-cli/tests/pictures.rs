@@ -112,7 +112,10 @@ fn every_bundled_scene_records_plots_and_reports() {
         let svg_text = std::fs::read_to_string(&svg).unwrap();
         assert!(svg_text.contains("<svg"), "{scene}: not an SVG");
         let html_text = std::fs::read_to_string(&html).unwrap();
-        assert!(html_text.contains("<svg"), "{scene}: the report has no chart");
+        assert!(
+            html_text.contains("<svg"),
+            "{scene}: the report has no chart"
+        );
 
         let Some(sum) = mcap_check(&mcap, &["--sample", "/tf", "0"]) else {
             continue;
@@ -141,7 +144,10 @@ fn every_bundled_scene_records_plots_and_reports() {
             assert_eq!(count(t), grasps.len() as u64, "{scene}: {t}");
         }
         assert_eq!(channel(&sum, "/tf")["schema"], "foxglove.FrameTransforms");
-        assert_eq!(channel(&sum, "/pgsel/grasp")["schema"], "foxglove.SceneUpdate");
+        assert_eq!(
+            channel(&sum, "/pgsel/grasp")["schema"],
+            "foxglove.SceneUpdate"
+        );
         assert_eq!(channel(&sum, "/pgsel/series")["schema"], "pgsel.Sample");
         let names: Vec<&str> = sum["attachments"]
             .as_array()
@@ -195,7 +201,11 @@ fn a_failure_leaves_no_file() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("no-such-grasp"), "{err}");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "files left behind");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "files left behind"
+    );
 
     let missing = dir.join("no-dir").join("out.html");
     let o = pgsel(&[
@@ -213,7 +223,11 @@ fn a_failure_leaves_no_file() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("out.html"), "{err}");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "files left behind");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "files left behind"
+    );
 
     // An output naming the scene itself is refused before anything runs.
     let o = pgsel(&["rank", scene, "--plot", scene]);

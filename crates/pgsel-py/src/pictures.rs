@@ -1,7 +1,7 @@
 //! The pictures of a `RankResult` (`docs/visualization.md`): per-sample series, the SVG
 //! charts, the Foxglove recording and the HTML report, as the CLI's `--trajectories`,
 //! `--plot`, `--mcap` and `--report` make them.
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use numpy::PyArray1;
 use pgsel_core::grasp::{GraspReport, RankReport, Scene};
@@ -30,8 +30,8 @@ pub fn read_pareto(p: Option<&Bound<'_, PyAny>>) -> PyResult<PlotOptions> {
         })?;
         format!("{a},{b}")
     };
-    let pair = parse_objective_pair(&text)
-        .map_err(|e| new_err(Kind::Argument, format!("pareto: {e}")))?;
+    let pair =
+        parse_objective_pair(&text).map_err(|e| new_err(Kind::Argument, format!("pareto: {e}")))?;
     Ok(PlotOptions { pareto: Some(pair) })
 }
 
@@ -42,12 +42,8 @@ pub fn svg(report: &RankReport, options: &PlotOptions) -> PyResult<String> {
 
 /// Write one output file atomically.
 pub fn write(path: &Path, bytes: &[u8]) -> PyResult<()> {
-    pgsel_core::io::write_files_atomically(&[(path, bytes)]).map_err(|e| {
-        new_err(
-            Kind::Io,
-            format!("{}: {}", e.path.display(), e.message),
-        )
-    })
+    pgsel_core::io::write_files_atomically(&[(path, bytes)])
+        .map_err(|e| new_err(Kind::Io, format!("{}: {}", e.path.display(), e.message)))
 }
 
 /// The recording's bytes and its windows as dicts.
@@ -56,7 +52,7 @@ pub fn mcap<'py>(
     scene: &Scene,
     report: &RankReport,
     grasps: &str,
-    path: &PathBuf,
+    path: &Path,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let choice: GraspChoice = grasps
         .parse()
@@ -116,11 +112,22 @@ pub fn series<'py>(py: Python<'py>, g: &GraspReport, t: &[Real]) -> PyResult<Bou
         vec_out(py, &x)
     };
     d.set_item("t", vec_out(py, t))?;
-    let c: Vec<Option<Real>> = s.clearance.iter().map(|c| c.as_ref().map(|c| c.distance)).collect();
+    let c: Vec<Option<Real>> = s
+        .clearance
+        .iter()
+        .map(|c| c.as_ref().map(|c| c.distance))
+        .collect();
     d.set_item("clearance", col(&c))?;
-    let link: Vec<Option<String>> = s.clearance.iter().map(|c| c.as_ref().map(|c| c.link.clone())).collect();
-    let obstacle: Vec<Option<String>> =
-        s.clearance.iter().map(|c| c.as_ref().map(|c| c.obstacle.clone())).collect();
+    let link: Vec<Option<String>> = s
+        .clearance
+        .iter()
+        .map(|c| c.as_ref().map(|c| c.link.clone()))
+        .collect();
+    let obstacle: Vec<Option<String>> = s
+        .clearance
+        .iter()
+        .map(|c| c.as_ref().map(|c| c.obstacle.clone()))
+        .collect();
     d.set_item("clearance_link", link)?;
     d.set_item("clearance_obstacle", obstacle)?;
     d.set_item("torque_norm", col(&s.torque_norm))?;

@@ -106,14 +106,16 @@ def test_write_mcap_reads_back_with_the_mcap_package(scene_a, tmp_path):
     tr = next(x for x in tf[k].transforms if x.child_frame_id == link)
     assert tr.parent_frame_id == "world"
     got_p = np.array([tr.translation.x, tr.translation.y, tr.translation.z])
-    # The scene's base placement is applied by pgsel on top of the URDF's root.
-    base = scene.to_dict()["robot"].get("base")
-    if base is None:
-        np.testing.assert_allclose(got_p, want.translation, atol=1e-12)
-        quat = pin.Quaternion(want.rotation)
-        got_q = np.array([tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w])
-        want_q = np.array([quat.x, quat.y, quat.z, quat.w])
-        assert min(np.abs(got_q - want_q).max(), np.abs(got_q + want_q).max()) < 1e-12
+    # pgsel places the URDF's root at the scene's base pose: world = base * Pinocchio's.
+    base = scene.to_dict()["robot"].get("base") or {"position": [0, 0, 0], "quaternion": [0, 0, 0, 1]}
+    bq = base["quaternion"]
+    B = pin.SE3(pin.Quaternion(bq[3], bq[0], bq[1], bq[2]).matrix(), np.array(base["position"], float))
+    want = B * want
+    np.testing.assert_allclose(got_p, want.translation, atol=1e-12)
+    quat = pin.Quaternion(want.rotation)
+    got_q = np.array([tr.rotation.x, tr.rotation.y, tr.rotation.z, tr.rotation.w])
+    want_q = np.array([quat.x, quat.y, quat.z, quat.w])
+    assert min(np.abs(got_q - want_q).max(), np.abs(got_q + want_q).max()) < 1e-12
     # Per-sample series: JSON, one per sample, as RankResult.series gives them.
     series = [m[4] for m in msgs if m[0] == "/pgsel/series"][:n]
     s = r.series(g)

@@ -8,7 +8,9 @@ use pgsel_core::grasp::{load_scene, rank, RankOptions, Scene};
 use pgsel_viz::mcap::{mcap_bytes, GraspChoice, McapError, McapOptions, GAP};
 
 fn scene(name: &str) -> Scene {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes").join(name);
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenes")
+        .join(name);
     load_scene(&p).unwrap()
 }
 
@@ -49,7 +51,11 @@ fn two_threads_write_the_same_bytes_as_one() {
     }
     let n = r.samples();
     let duration = ((r.object_trajectory.t[n - 1] - r.object_trajectory.t[0]) * 1e9).round() as u64;
-    let feasible = rec.windows.iter().find(|w| r.grasps[w.grasp].feasible).unwrap();
+    let feasible = rec
+        .windows
+        .iter()
+        .find(|w| r.grasps[w.grasp].feasible)
+        .unwrap();
     assert_eq!(feasible.samples, n);
     assert_eq!(feasible.end_ns - feasible.start_ns, duration);
 }
@@ -84,7 +90,10 @@ fn choices_and_errors() {
         "best:x".parse::<GraspChoice>(),
         Err(McapError::Choice(_))
     ));
-    assert!(matches!("a,,b".parse::<GraspChoice>(), Err(McapError::Choice(_))));
+    assert!(matches!(
+        "a,,b".parse::<GraspChoice>(),
+        Err(McapError::Choice(_))
+    ));
     assert_eq!("all".parse::<GraspChoice>().unwrap(), GraspChoice::All);
     let unknown = McapOptions {
         grasps: GraspChoice::Ids(vec!["nope".into()]),

@@ -127,7 +127,10 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
             scene_path: Some(&a.scene),
             charts: chart.iter().cloned().collect(),
         };
-        files.push((path.clone(), pgsel_viz::html::report_html(&page).into_bytes()));
+        files.push((
+            path.clone(),
+            pgsel_viz::html::report_html(&page).into_bytes(),
+        ));
     }
     if let Some(path) = &a.out {
         files.push((path.clone(), text.clone().into_bytes()));

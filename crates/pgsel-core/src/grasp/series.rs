@@ -84,7 +84,9 @@ pub(super) fn collect(
                 .zip(&model.joints)
                 .filter(|(_, j)| j.effort_limit.is_finite() && j.effort_limit > 0.0)
                 .map(|(x, j)| x.abs() / j.effort_limit)
-                .fold(None, |acc: Option<Real>, r| Some(acc.map_or(r, |a| a.max(r))))
+                .fold(None, |acc: Option<Real>, r| {
+                    Some(acc.map_or(r, |a| a.max(r)))
+                })
         })
         .collect();
     let mut clearance = clearance.to_vec();

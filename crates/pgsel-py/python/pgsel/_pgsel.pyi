@@ -225,6 +225,27 @@ class RankResult:
     def joint_names(self) -> list[str]: ...
     def trajectory(self, i: int) -> Tuple[F64Array, F64Array]:
         """(t, q): t of shape (N,), q of shape (N, dof)."""
+    def series(self, i: int) -> dict[str, Any]:
+        """Per-sample clearance, torque_norm, effort_ratio, effective_mass and
+        manipulability arrays of shape (N,) (NaN where not computed), with t and the
+        clearance_link / clearance_obstacle lists."""
+    def plot_svg(
+        self,
+        path: Optional[PathLike] = None,
+        pareto: Optional[Union[str, Tuple[str, str]]] = None,
+    ) -> str:
+        """The standard-score bar charts as SVG text (pgsel rank --plot)."""
+    def write_mcap(
+        self, path: PathLike, grasps: str = "best:5", scene: Optional[Scene] = None
+    ) -> list[dict[str, Any]]:
+        """Write a Foxglove recording (pgsel rank --mcap); returns the time windows."""
+    def write_report(
+        self,
+        path: PathLike,
+        pareto: Optional[Union[str, Tuple[str, str]]] = None,
+        scene: Optional[Scene] = None,
+    ) -> None:
+        """Write the self-contained HTML report (pgsel rank --report)."""
     def to_dict(self, trajectories: bool = False) -> dict[str, Any]: ...
     def to_json(self, trajectories: bool = False) -> str: ...
     def __len__(self) -> int: ...

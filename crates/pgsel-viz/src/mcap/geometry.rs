@@ -2,8 +2,8 @@
 use std::path::Path;
 
 use foxglove::messages::{
-    Color, CubePrimitive, CylinderPrimitive, ModelPrimitive, Point3, Pose, Quaternion,
-    SceneEntity, SpherePrimitive, TriangleListPrimitive, Vector3,
+    Color, CubePrimitive, CylinderPrimitive, ModelPrimitive, Point3, Pose, Quaternion, SceneEntity,
+    SpherePrimitive, TriangleListPrimitive, Vector3,
 };
 use pgsel_core::collision::{hull_triangles, ConvexShape, ShapeDescription};
 use pgsel_core::math::{Real, Vec3};
@@ -170,8 +170,8 @@ fn stl(path: &Path) -> Result<Vec<u8>, String> {
         .load(path)
         .map_err(|e| format!("cannot load mesh {}: {e}", path.display()))?;
     let count: usize = scene.meshes.iter().map(|m| m.faces.len()).sum();
-    let count32 = u32::try_from(count)
-        .map_err(|_| format!("mesh {}: too many triangles", path.display()))?;
+    let count32 =
+        u32::try_from(count).map_err(|_| format!("mesh {}: too many triangles", path.display()))?;
     let mut out = Vec::with_capacity(84 + 50 * count);
     let mut header = [0u8; 80];
     let tag = b"pgsel: converted with mesh-loader";
@@ -181,10 +181,9 @@ fn stl(path: &Path) -> Result<Vec<u8>, String> {
     for m in &scene.meshes {
         for f in &m.faces {
             let v = |i: u32| -> Result<[f32; 3], String> {
-                m.vertices
-                    .get(i as usize)
-                    .copied()
-                    .ok_or_else(|| format!("mesh {}: a face names a missing vertex", path.display()))
+                m.vertices.get(i as usize).copied().ok_or_else(|| {
+                    format!("mesh {}: a face names a missing vertex", path.display())
+                })
             };
             let (a, b, c) = (v(f[0])?, v(f[1])?, v(f[2])?);
             let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
@@ -219,8 +218,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("pgsel-stl-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("t.obj");
-        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
-            .unwrap();
+        std::fs::write(
+            &p,
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+        )
+        .unwrap();
         let s = stl(&p).unwrap();
         assert_eq!(s.len(), 84 + 4 * 50);
         assert_eq!(u32::from_le_bytes(s[80..84].try_into().unwrap()), 4);

@@ -4,11 +4,11 @@ use plotters::style::RGBColor;
 
 use super::axes::{fmt_tick, Scale};
 use super::canvas::{Anchor, Canvas};
-use super::text::Metrics;
-use super::{
+use super::style::{
     fmt_weight, objective_label, PlotError, GRID, INFEASIBLE, INFEASIBLE_BAND, OTHER, TEXT, WINNER,
     ZERO_LINE,
 };
+use super::text::Metrics;
 
 /// Font sizes (CSS px).
 pub(crate) const FONT_TITLE: f64 = 14.0;

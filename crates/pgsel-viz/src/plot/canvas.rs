@@ -5,8 +5,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontTransform;
 
+use super::style::{PlotError, FRAME, SVG_FONT_FAMILY};
 use super::text::Metrics;
-use super::{PlotError, FRAME, SVG_FONT_FAMILY};
 
 /// plotters writes `font-size` as its size / 1.24; sizes here are CSS pixels.
 const PLOTTERS_FONT_SCALE: f64 = 1.24;

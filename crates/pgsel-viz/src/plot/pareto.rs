@@ -7,8 +7,8 @@ use super::bars::{
     legend, Swatch, FONT_BODY, FONT_TICK, FONT_TITLE, MARGIN_R, PANEL_GAP, TITLE_H, Y_DESC_X,
 };
 use super::canvas::{Anchor, Canvas};
+use super::style::{objective_label, PlotError, GRID, OTHER, PARETO, TEXT, WINNER};
 use super::text::Metrics;
-use super::{objective_label, PlotError, GRID, OTHER, PARETO, TEXT, WINNER};
 
 const LEGEND_H: i32 = 26;
 const PLOT_H: i32 = 300;

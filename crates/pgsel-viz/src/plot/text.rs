@@ -4,7 +4,7 @@ use std::sync::OnceLock;
 
 use ab_glyph::{Font, FontRef};
 
-use super::{font_bytes, PlotError, SVG_FONT_FAMILY};
+use super::style::{font_bytes, PlotError, SVG_FONT_FAMILY};
 
 /// Advance widths and line height of the bundled font, in CSS pixels for a font size in
 /// CSS pixels (the `font-size` of the SVG).

@@ -10,7 +10,7 @@ use crate::spatial::Se3;
 /// Gravity used when none is given, `[0, 0, -9.81]`.
 pub const DEFAULT_GRAVITY: [Real; 3] = [0.0, 0.0, -9.81];
 
-/// How to turn a URDF into a [`Model`].
+/// How to turn a URDF into a [`Model`](crate::Model).
 #[derive(Clone, Debug)]
 pub struct ModelOptions {
     /// The TCP link: the active joints are the chain from the root to it. `None` takes
