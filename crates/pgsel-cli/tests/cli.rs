@@ -2,21 +2,11 @@
 //! name the file, field and problem, atomic `--out`, and the output formats.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+use common::{pgsel, root};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn pgsel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pgsel"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap()
-}
+use std::process::Output;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -3,23 +3,13 @@
 //! (`tests/mcap-check`, `PGSEL_MCAP_CHECK`), and nothing written when pgsel fails.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+use common::pgsel;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn pgsel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pgsel"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap()
-}
 
 fn out_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("pgsel-pictures-{}-{name}", std::process::id()));
@@ -123,17 +113,18 @@ fn every_bundled_scene_records_plots_and_reports() {
         assert!(sum["library"].as_str().unwrap().starts_with("pgsel "));
         let grasps = report["grasps"].as_array().unwrap();
         // One transform message per replayed sample; every grasp is replayed, an
-        // infeasible one up to the sample it failed at (a grasp failing at sample 0 has
-        // one message for its object).
+        // infeasible one up to the sample it failed at: IK's samples before it, another
+        // check's up to and including it (a grasp with no solved sample has one message,
+        // for its object).
         let samples = report["object_trajectory"]["t"].as_array().unwrap().len() as u64;
         let mut expected = 0;
         for g in grasps {
-            expected += match (&g["feasible"], g["reason"]["code"].as_str()) {
-                (Value::Bool(true), _) => samples,
-                (_, Some("ik_failed" | "joint_step")) => {
-                    g["reason"]["sample"].as_u64().unwrap().max(1)
-                }
-                (_, Some("gripper_width")) => 1,
+            let at = g["reason"]["sample"].as_u64();
+            expected += match (&g["feasible"], g["reason"]["code"].as_str(), at) {
+                (Value::Bool(true), _, _) => samples,
+                (_, Some("ik_failed" | "joint_step"), Some(k)) => k.max(1),
+                (_, Some("gripper_width"), _) => 1,
+                (_, _, Some(k)) => k + 1,
                 _ => samples,
             };
         }

@@ -3,30 +3,12 @@
 //! field) and atomic `--out`.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+use common::{pgsel, root, stderr};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde::Deserialize;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn pgsel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pgsel"))
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap()
-}
-
-/// Standard error with miette's line wrapping undone.
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr)
-        .replace("-\n  │ ", "-")
-        .replace("\n  │ ", " ")
-}
 
 fn dir() -> PathBuf {
     let d = std::env::temp_dir().join(format!("pgsel-cli-sample-{}", std::process::id()));

@@ -6,7 +6,7 @@ use std::path::Path;
 use numpy::PyArray1;
 use pgsel_core::grasp::{GraspReport, RankReport, Scene};
 use pgsel_core::math::Real;
-use pgsel_viz::mcap::{mcap_bytes, Attachment, GraspChoice, McapOptions};
+use pgsel_viz::mcap::{mcap_bytes, options_with_inputs, GraspChoice};
 use pgsel_viz::plot::{parse_objective_pair, scores_svg, PlotOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -57,25 +57,7 @@ pub fn mcap<'py>(
     let choice: GraspChoice = grasps
         .parse()
         .map_err(|e: pgsel_viz::mcap::McapError| new_err(Kind::Argument, e.to_string()))?;
-    let options = McapOptions {
-        grasps: choice,
-        attachments: vec![
-            Attachment {
-                name: scene
-                    .source
-                    .file
-                    .file_name()
-                    .map_or_else(|| "scene".into(), |f| f.to_string_lossy().into_owned()),
-                media_type: "text/plain".into(),
-                data: scene.source.text.clone().into_bytes(),
-            },
-            Attachment {
-                name: "ranking.json".into(),
-                media_type: "application/json".into(),
-                data: serde_json::to_vec(&report.to_json(true)).unwrap_or_default(),
-            },
-        ],
-    };
+    let options = options_with_inputs(choice, scene, report);
     let (bytes, rec) = py
         .detach(|| mcap_bytes(scene, report, &options))
         .map_err(|e| new_err(Kind::Argument, format!("write_mcap: {e}")))?;

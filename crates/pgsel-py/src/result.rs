@@ -123,6 +123,18 @@ impl PyRankResult {
         mat_out(py, g.len(), 4, g.iter().flat_map(f).collect())
     }
 
+    /// The scene to draw: `scene` when given, else the one this result was ranked from.
+    fn scene_for(&self, scene: Option<&Bound<'_, PyScene>>, what: &str) -> PyResult<Arc<Scene>> {
+        match (scene, &self.scene) {
+            (Some(s), _) => Ok(s.get().scene().clone()),
+            (None, Some(s)) => Ok(s.clone()),
+            (None, None) => Err(new_err(
+                Kind::Argument,
+                format!("{what}: this result was rebuilt without its scene; pass scene="),
+            )),
+        }
+    }
+
     fn check_index(&self, i: isize) -> PyResult<usize> {
         let n = self.report.grasps.len() as isize;
         let j = if i < 0 { i + n } else { i };
@@ -326,16 +338,7 @@ impl PyRankResult {
         grasps: &str,
         scene: Option<&Bound<'_, PyScene>>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        let scene = match (scene, &self.scene) {
-            (Some(s), _) => s.get().scene().clone(),
-            (None, Some(s)) => s.clone(),
-            (None, None) => {
-                return Err(new_err(
-                    Kind::Argument,
-                    "write_mcap: this result was rebuilt without its scene; pass scene=",
-                ))
-            }
-        };
+        let scene = self.scene_for(scene, "write_mcap")?;
         crate::pictures::mcap(py, &scene, &self.report, grasps, &path)
     }
 
@@ -352,16 +355,7 @@ impl PyRankResult {
         pareto: Option<&Bound<'_, PyAny>>,
         scene: Option<&Bound<'_, PyScene>>,
     ) -> PyResult<()> {
-        let scene = match (scene, &self.scene) {
-            (Some(s), _) => s.get().scene().clone(),
-            (None, Some(s)) => s.clone(),
-            (None, None) => {
-                return Err(new_err(
-                    Kind::Argument,
-                    "write_report: this result was rebuilt without its scene; pass scene=",
-                ))
-            }
-        };
+        let scene = self.scene_for(scene, "write_report")?;
         let svg = crate::pictures::svg(&self.report, &crate::pictures::read_pareto(pareto)?)?;
         let page = pgsel_viz::html::ReportPage {
             report: &self.report,

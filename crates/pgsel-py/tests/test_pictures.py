@@ -191,6 +191,8 @@ def test_infeasible_grasps_replay_up_to_their_failure(tmp_path):
             assert w["samples"] == reason["sample"]
         elif reason is not None and reason["code"] == "gripper_width":
             assert w["samples"] == 0
+        elif reason is not None and reason["sample"] is not None:
+            assert w["samples"] == reason["sample"] + 1
         else:
             assert w["samples"] == len(r.trajectory(g)[0])
     r.write_report(tmp_path / "mug.html")

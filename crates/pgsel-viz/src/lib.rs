@@ -8,5 +8,6 @@
 //! Every writer renders into memory; [`pgsel_core::io::write_files_atomically`] puts the
 //! files in place only when all of them rendered.
 pub mod html;
+mod markup;
 pub mod mcap;
 pub mod plot;

@@ -9,7 +9,7 @@
 //!
 //! Each chosen grasp is replayed in its own time window, one after the other, with a
 //! [`GAP`] between windows; an infeasible grasp is replayed up to the sample where it
-//! failed, its failing link highlighted. Topics:
+//! failed ([`replayed`]), its failing link highlighted. Topics:
 //!
 //! | topic | schema | what |
 //! |---|---|---|
@@ -30,7 +30,7 @@ use std::io::{Cursor, Seek, Write};
 use foxglove::messages::FrameTransforms;
 use pgsel_core::algorithm::{forward_kinematics, update_frame_placements};
 use pgsel_core::collision::CollisionWorld;
-use pgsel_core::grasp::{GraspReport, RankReport, Scene};
+use pgsel_core::grasp::{GraspReport, RankReport, ReasonCode, Scene};
 use pgsel_core::math::{Real, Vec3};
 use pgsel_core::model::Data;
 use pgsel_core::spatial::Se3;
@@ -45,6 +45,35 @@ pub use series::{sample_schema, SAMPLE_SCHEMA_NAME};
 pub use types::{
     Attachment, GraspChoice, McapError, McapOptions, Recording, Window, GAP, WORLD_FRAME,
 };
+
+/// The options `pgsel rank --mcap` uses: these grasps, and the scene file and the
+/// ranking's JSON document (with trajectories and series, compact) attached.
+pub fn options_with_inputs(grasps: GraspChoice, scene: &Scene, report: &RankReport) -> McapOptions {
+    let name = scene
+        .source
+        .file
+        .file_name()
+        .map_or_else(|| "scene".into(), |f| f.to_string_lossy().into_owned());
+    let media_type = match scene.source.format {
+        pgsel_core::grasp::scene::Format::Json => "application/json",
+        pgsel_core::grasp::scene::Format::Yaml => "application/yaml",
+    };
+    McapOptions {
+        grasps,
+        attachments: vec![
+            Attachment {
+                name,
+                media_type: media_type.into(),
+                data: scene.source.text.clone().into_bytes(),
+            },
+            Attachment {
+                name: "ranking.json".into(),
+                media_type: "application/json".into(),
+                data: serde_json::to_vec(&report.to_json(true)).unwrap_or_default(),
+            },
+        ],
+    }
+}
 
 /// The recording as bytes (see [`write_mcap`]).
 ///
@@ -95,7 +124,7 @@ pub fn write_mcap<W: Write + Seek>(
             rec.windows.push(window);
             continue;
         };
-        let n = traj.q.len().min(traj.t.len());
+        let n = replayed(gr, traj.q.len().min(traj.t.len()));
         let times: Vec<u64> = traj.t[..n].iter().map(|&t| start + secs(t)).collect();
         let end = *times.last().unwrap_or(&start);
         let life = end - start + secs(GAP);
@@ -139,6 +168,18 @@ pub fn write_mcap<W: Write + Seek>(
     }
     w.finish(scene, report, options, &rec)?;
     Ok(rec)
+}
+
+/// How many of a grasp's `solved` samples are replayed: all of a feasible grasp's; an
+/// infeasible one's up to and including the sample its check failed at (an IK failure's
+/// trajectory already ends before that sample).
+pub fn replayed(g: &GraspReport, solved: usize) -> usize {
+    match &g.reason {
+        Some(r) if !matches!(r.code, ReasonCode::IkFailed | ReasonCode::JointStep) => {
+            r.sample.map_or(solved, |k| solved.min(k + 1))
+        }
+        _ => solved,
+    }
 }
 
 /// The grasps to replay, as report indices.

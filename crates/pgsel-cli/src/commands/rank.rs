@@ -4,7 +4,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use pgsel_core::grasp::{load_scene, output, rank_with_progress, RankOptions, Weights};
-use pgsel_viz::mcap::{mcap_bytes, Attachment, GraspChoice, McapOptions};
+use pgsel_viz::mcap::{mcap_bytes, options_with_inputs, GraspChoice};
 use pgsel_viz::plot::{parse_objective_pair, scores_svg, PlotOptions};
 
 use crate::args::{OutputFormat, RankArgs};
@@ -91,28 +91,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         files.push((path.clone(), svg.clone().into_bytes()));
     }
     if let Some(path) = &a.mcap {
-        let mcap_options = McapOptions {
-            grasps: choice,
-            attachments: vec![
-                Attachment {
-                    name: scene
-                        .source
-                        .file
-                        .file_name()
-                        .map_or_else(|| "scene".into(), |f| f.to_string_lossy().into_owned()),
-                    media_type: match scene.source.format {
-                        pgsel_core::grasp::scene::Format::Json => "application/json".into(),
-                        pgsel_core::grasp::scene::Format::Yaml => "application/yaml".into(),
-                    },
-                    data: scene.source.text.clone().into_bytes(),
-                },
-                Attachment {
-                    name: "ranking.json".into(),
-                    media_type: "application/json".into(),
-                    data: serde_json::to_vec(&report.to_json(true)).unwrap_or_default(),
-                },
-            ],
-        };
+        let mcap_options = options_with_inputs(choice, &scene, &report);
         let (bytes, rec) = mcap_bytes(&scene, &report, &mcap_options)
             .map_err(|e| bad_input(format!("--mcap {}: {e}", path.display())))?;
         for w in &rec.warnings {

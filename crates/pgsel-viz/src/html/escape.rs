@@ -4,18 +4,7 @@
 /// `s` as HTML text or as a (double- or single-quoted) attribute value: `&`, `<`, `>`,
 /// `"` and `'` become character references.
 pub(crate) fn text(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
+    crate::markup::escape(s)
 }
 
 /// A JSON text made safe to sit inside `<script type="application/json">`: `<`, `>`
