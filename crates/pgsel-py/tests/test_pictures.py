@@ -14,21 +14,12 @@ import numpy as np
 import pytest
 
 import pgsel
-from conftest import REPO, REQUIRE, erd, needs_ik  # noqa: F401 (erd is a fixture)
+from conftest import REPO, REQUIRE, _reference, erd, needs_ik  # noqa: F401 (erd is a fixture)
 
 SCENE_A = REPO / "assets/scenes/cylinder_pick_place.yaml"
 MUG = REPO / "assets/scenes/mug_line_obstacle.yaml"
 
 pytestmark = [needs_ik, pytest.mark.skipif(not hasattr(pgsel, "rank"), reason="pgsel.rank not built")]
-
-
-def _need(module: str):
-    try:
-        return __import__(module)
-    except ImportError:
-        if REQUIRE:
-            raise
-        pytest.skip(f"{module} is not installed")
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +29,8 @@ def scene_a():
 
 
 def _read(path: Path):
-    _need("mcap")
-    _need("mcap_protobuf")
+    _reference("mcap")
+    _reference("mcap_protobuf")
     from mcap.reader import make_reader
     from mcap_protobuf.decoder import DecoderFactory
 
@@ -91,7 +82,7 @@ def test_write_mcap_reads_back_with_the_mcap_package(scene_a, tmp_path):
     assert dict(metadata)["pgsel"]["best"] == r.ids[r.best]
 
     # One link pose against Pinocchio's FK of the same joint values.
-    pin = _need("pinocchio")
+    pin = _reference("pinocchio")
     model = pin.buildModelFromUrdf(str(REPO / "assets/robots/panda/panda.urdf"))
     data = model.createData()
     g = windows[0]["grasp"]
@@ -212,7 +203,7 @@ def test_erd_panda_recording_embeds_its_meshes(erd, tmp_path):
     r = pgsel.rank(scene)
     path = tmp_path / "erd.mcap"
     r.write_mcap(path, grasps="all")
-    _need("mcap")
+    _reference("mcap")
     from mcap.reader import make_reader
     from mcap_protobuf.decoder import DecoderFactory
 

@@ -340,13 +340,7 @@ pub(crate) fn panel(
         0.08,
         (f64::from(py1), f64::from(py0)),
     );
-    let (ticks, decimals) = s.ticks(5);
-    for v in &ticks {
-        let y = s.pxi(*v);
-        c.rect((px0, y), (px1, y + 1), GRID)?;
-        let label = fmt_tick(*v, decimals);
-        c.text(&label, (px0 - 6, y), FONT_TICK, TEXT, Anchor::Right, false)?;
-    }
+    y_grid(c, &s, px0, px1)?;
     let desc = match panel {
         Panel::Objective(_) => "z-score",
         Panel::Score => "score S",
@@ -454,6 +448,25 @@ fn x_labels(c: &mut Canvas, r: &RankReport, l: &Layout, py1: i32) -> Result<(), 
             let y = py1 + 5 + (0.7 * FONT_LABEL).ceil() as i32;
             c.text(text, (x, y), FONT_LABEL, color, Anchor::Middle, false)?;
         }
+    }
+    Ok(())
+}
+
+/// About five round y ticks of `s`: a grid line across `px0..px1` and a label left of
+/// the plot area at each.
+pub(crate) fn y_grid(c: &mut Canvas, s: &Scale, px0: i32, px1: i32) -> Result<(), PlotError> {
+    let (ticks, decimals) = s.ticks(5);
+    for v in &ticks {
+        let y = s.pxi(*v);
+        c.rect((px0, y), (px1, y + 1), GRID)?;
+        c.text(
+            &fmt_tick(*v, decimals),
+            (px0 - 6, y),
+            FONT_TICK,
+            TEXT,
+            Anchor::Right,
+            false,
+        )?;
     }
     Ok(())
 }

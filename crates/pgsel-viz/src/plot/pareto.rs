@@ -4,7 +4,8 @@ use pgsel_core::grasp::{Objective, RankReport};
 
 use super::axes::{fmt_tick, Scale};
 use super::bars::{
-    legend, Swatch, FONT_BODY, FONT_TICK, FONT_TITLE, MARGIN_R, PANEL_GAP, TITLE_H, Y_DESC_X,
+    legend, y_grid, Swatch, FONT_BODY, FONT_TICK, FONT_TITLE, MARGIN_R, PANEL_GAP, TITLE_H,
+    Y_DESC_X,
 };
 use super::canvas::{Anchor, Canvas};
 use super::style::{objective_label, PlotError, GRID, OTHER, PARETO, TEXT, WINNER};
@@ -84,19 +85,7 @@ pub(crate) fn panel(
     );
 
     // y ticks, and x ticks thinned until their labels fit side by side.
-    let (ticks, decimals) = sy.ticks(5);
-    for v in &ticks {
-        let y = sy.pxi(*v);
-        c.rect((px0, y), (px1, y + 1), GRID)?;
-        c.text(
-            &fmt_tick(*v, decimals),
-            (px0 - 6, y),
-            FONT_TICK,
-            TEXT,
-            Anchor::Right,
-            false,
-        )?;
-    }
+    y_grid(c, &sy, px0, px1)?;
     let mut target = 6;
     let (ticks, decimals) = loop {
         let (t, d) = sx.ticks(target);
