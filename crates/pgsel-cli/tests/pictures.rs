@@ -220,9 +220,49 @@ fn a_failure_leaves_no_file() {
         "files left behind"
     );
 
-    // An output naming the scene itself is refused before anything runs.
+    // An output naming the scene itself, or a file it reads, is refused before anything
+    // runs, and the file is untouched.
     let o = pgsel(&["rank", scene, "--plot", scene]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("overwritten"));
+    let mug = "assets/scenes/mug_line_obstacle.yaml";
+    let grasps = "assets/scenes/mug_line_obstacle_gpd.txt";
+    let before = std::fs::read(common::root().join(grasps)).unwrap();
+    let o = pgsel(&["rank", mug, "--out", grasps]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("grasps") && err.contains("overwritten"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(common::root().join(grasps)).unwrap(), before);
+
+    // A symbolic link as --out: the file it names is replaced, the link stays.
+    let real = dir.join("real.csv");
+    std::fs::write(&real, "old").unwrap();
+    let link = dir.join("link.csv");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    let o = pgsel(&[
+        "rank",
+        scene,
+        "--format",
+        "csv",
+        "--out",
+        link.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&real).unwrap().starts_with("index,id,"));
+    // /dev/full: a clear error (exit 2), the device untouched as a device.
+    if Path::new("/dev/full").exists() {
+        let o = pgsel(&["rank", scene, "--out", "/dev/full"]);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("/dev/full") && err.contains("space"), "{err}");
+        assert!(!std::fs::metadata("/dev/full").unwrap().is_file());
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

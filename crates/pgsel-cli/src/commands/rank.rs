@@ -49,6 +49,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .map_err(|e: pgsel_viz::mcap::McapError| bad_input(e.to_string()))?;
     check_outputs(a)?;
     let scene = load_scene(&a.scene).map_err(from_core)?;
+    check_not_inputs(a, &scene)?;
     let options = RankOptions {
         weights,
         // The recording replays the joint trajectories.
@@ -126,10 +127,9 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Output files must differ from each other and from the scene (which they would
-/// overwrite).
-fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
-    let outs: Vec<(&str, &PathBuf)> = [
+/// The output files given, with their flags.
+fn outputs(a: &RankArgs) -> Vec<(&'static str, &PathBuf)> {
+    [
         ("--out", a.out.as_ref()),
         ("--mcap", a.mcap.as_ref()),
         ("--plot", a.plot.as_ref()),
@@ -137,11 +137,19 @@ fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
     ]
     .into_iter()
     .filter_map(|(f, p)| p.map(|p| (f, p)))
-    .collect();
-    let same = |x: &Path, y: &Path| {
-        x == y
-            || matches!((std::fs::canonicalize(x), std::fs::canonicalize(y)), (Ok(a), Ok(b)) if a == b)
-    };
+    .collect()
+}
+
+/// Whether two paths name the same file (after links).
+fn same(x: &Path, y: &Path) -> bool {
+    x == y
+        || matches!((std::fs::canonicalize(x), std::fs::canonicalize(y)), (Ok(a), Ok(b)) if a == b)
+}
+
+/// Output files must differ from each other and from the scene (which they would
+/// overwrite).
+fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
+    let outs = outputs(a);
     for (i, (f, p)) in outs.iter().enumerate() {
         if same(p, &a.scene) {
             return Err(bad_input(format!(
@@ -156,6 +164,20 @@ fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
                     p.display()
                 )));
             }
+        }
+    }
+    Ok(())
+}
+
+/// No output may overwrite a file the scene reads (its URDF, its grasp files).
+fn check_not_inputs(a: &RankArgs, scene: &pgsel_core::grasp::Scene) -> Result<(), Failure> {
+    for (f, p) in outputs(a) {
+        if let Some(input) = scene.inputs.iter().find(|i| same(p, Path::new(&i.path))) {
+            return Err(bad_input(format!(
+                "{f} {}: that is the scene's {} file; it would be overwritten",
+                p.display(),
+                input.role
+            )));
         }
     }
     Ok(())

@@ -64,19 +64,58 @@ pub struct WriteFilesError {
     pub message: String,
 }
 
-/// Write several output files so that none is ever seen half-written: every file goes to
-/// a temporary file beside its target first (`.NAME.PID.tmp`, synced); only when all of
-/// them are written are they renamed over their targets, in order. On any failure every
-/// temporary file is removed and no target has been touched (a rename that fails part
-/// way leaves the earlier targets complete and the later ones untouched).
+/// Where an output goes: an existing symbolic link is followed to the file it names; an
+/// existing file that is not a regular file (a device such as `/dev/null`, a FIFO) is
+/// written in place, never replaced.
+enum Target {
+    /// A regular file (or a new one): replaced by renaming a temporary file over it.
+    Replace(PathBuf),
+    /// A device or FIFO: written in place.
+    InPlace(PathBuf),
+}
+
+fn target(path: &Path) -> std::io::Result<Target> {
+    let resolved = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => match std::fs::canonicalize(path) {
+            Ok(p) => p,
+            // A dangling link: create the file it names.
+            Err(_) => {
+                let link = std::fs::read_link(path)?;
+                if link.is_absolute() {
+                    link
+                } else {
+                    file_dir(path).join(link)
+                }
+            }
+        },
+        _ => path.to_path_buf(),
+    };
+    Ok(match std::fs::metadata(&resolved) {
+        Ok(m) if m.is_dir() => {
+            return Err(std::io::Error::other("is a directory"));
+        }
+        Ok(m) if !m.is_file() => Target::InPlace(resolved),
+        _ => Target::Replace(resolved),
+    })
+}
+
+/// Write several output files so that none is ever seen half-written: every regular file
+/// goes to a temporary file beside its target first (`.NAME.PID.tmp`, synced); only when
+/// all of them are written are they renamed over their targets, in order. A symbolic link
+/// is followed and the file it names is replaced the same way (the link stays); a device
+/// or FIFO is written in place, last (it cannot be staged). On any failure every
+/// temporary file is removed and no regular target has been touched (a rename that fails
+/// part way leaves the earlier targets complete and the later ones untouched).
 ///
 /// # Errors
-/// [`WriteFilesError`] naming the file that could not be written or renamed.
+/// [`WriteFilesError`] naming the file that could not be written or renamed (a
+/// directory, a missing directory, a full disk, no permission).
 pub fn write_files_atomically(files: &[(&Path, &[u8])]) -> Result<(), WriteFilesError> {
     use std::io::Write;
-    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
-    let cleanup = |temps: &[PathBuf]| {
-        for t in temps {
+    let mut staged: Vec<(PathBuf, PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let mut in_place: Vec<(PathBuf, &[u8], &Path)> = Vec::new();
+    let cleanup = |staged: &[(PathBuf, PathBuf, &Path)]| {
+        for (t, _, _) in staged {
             let _ = std::fs::remove_file(t);
         }
     };
@@ -85,11 +124,22 @@ pub fn write_files_atomically(files: &[(&Path, &[u8])]) -> Result<(), WriteFiles
             path: path.to_path_buf(),
             message,
         };
-        let Some(name) = path.file_name() else {
-            cleanup(&temps);
+        let dest = match target(path) {
+            Ok(Target::InPlace(p)) => {
+                in_place.push((p, bytes, path));
+                continue;
+            }
+            Ok(Target::Replace(p)) => p,
+            Err(e) => {
+                cleanup(&staged);
+                return Err(fail(e.to_string()));
+            }
+        };
+        let Some(name) = dest.file_name() else {
+            cleanup(&staged);
             return Err(fail("not a file name".into()));
         };
-        let tmp = file_dir(path).join(format!(
+        let tmp = file_dir(&dest).join(format!(
             ".{}.{}.tmp",
             name.to_string_lossy(),
             std::process::id()
@@ -101,14 +151,26 @@ pub fn write_files_atomically(files: &[(&Path, &[u8])]) -> Result<(), WriteFiles
         })();
         if let Err(e) = written {
             let _ = std::fs::remove_file(&tmp);
-            cleanup(&temps);
+            cleanup(&staged);
             return Err(fail(e.to_string()));
         }
-        temps.push(tmp);
+        staged.push((tmp, dest, path));
     }
-    for (i, (path, _)) in files.iter().enumerate() {
-        if let Err(e) = std::fs::rename(&temps[i], path) {
-            cleanup(&temps[i..]);
+    for (i, (tmp, dest, path)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, dest) {
+            cleanup(&staged[i..]);
+            return Err(WriteFilesError {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            });
+        }
+    }
+    for (dest, bytes, path) in in_place {
+        let written = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&dest)
+            .and_then(|mut f| f.write_all(bytes).and_then(|()| f.flush()));
+        if let Err(e) = written {
             return Err(WriteFilesError {
                 path: path.to_path_buf(),
                 message: e.to_string(),
@@ -139,6 +201,62 @@ mod tests {
         assert_eq!(std::fs::read(&a).unwrap(), b"one");
         assert_eq!(std::fs::read(&c).unwrap(), b"three");
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_are_followed_and_special_files_written_in_place() {
+        let dir = std::env::temp_dir().join(format!("pgsel-atomic-special-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        // A symbolic link: the file it names is replaced, the link stays a link.
+        let real = dir.join("real.txt");
+        std::fs::write(&real, "old").unwrap();
+        let link = dir.join("link.txt");
+        std::os::unix::fs::symlink("real.txt", &link).unwrap();
+        write_files_atomically(&[(&link, b"new")]).unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(std::fs::read(&real).unwrap(), b"new");
+        // A dangling link: the file it names is created.
+        let dangling = dir.join("dangling.txt");
+        std::os::unix::fs::symlink("made.txt", &dangling).unwrap();
+        write_files_atomically(&[(&dangling, b"made")]).unwrap();
+        assert_eq!(std::fs::read(dir.join("made.txt")).unwrap(), b"made");
+        // A device: written in place, still a device.
+        write_files_atomically(&[(Path::new("/dev/null"), b"gone")]).unwrap();
+        assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+        // A full device: a clear error naming it, and the regular file beside it, staged
+        // first, is in place (a device cannot be staged, so it is written last).
+        if Path::new("/dev/full").exists() {
+            let other = dir.join("other.txt");
+            let e = write_files_atomically(&[(Path::new("/dev/full"), b"x"), (&other, b"y")])
+                .unwrap_err();
+            assert_eq!(e.path, Path::new("/dev/full"));
+            assert!(e.message.contains("space"), "{}", e.message);
+            assert!(!std::fs::metadata("/dev/full").unwrap().is_file());
+        }
+        // A FIFO: written in place to its reader.
+        let fifo = dir.join("fifo");
+        if std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .is_ok_and(|s| s.success())
+        {
+            let reader = {
+                let fifo = fifo.clone();
+                std::thread::spawn(move || std::fs::read(&fifo).unwrap())
+            };
+            write_files_atomically(&[(&fifo, b"through")]).unwrap();
+            assert_eq!(reader.join().unwrap(), b"through");
+            assert!(!std::fs::metadata(&fifo).unwrap().is_file());
+        }
+        // A directory is refused by name.
+        let e = write_files_atomically(&[(&dir, b"x")]).unwrap_err();
+        assert!(e.message.contains("directory"), "{}", e.message);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
