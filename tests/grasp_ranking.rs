@@ -102,3 +102,64 @@ fn dominance_needs_one_strict() {
     assert!(!d([1.0; 4], [1.0; 4]));
     assert!(!d([0.0, 2.0, 0.0, 0.0], [1.0, 1.0, 1.0, 1.0]));
 }
+
+/// Hostile ids (issue 15): a 65,536-character id and one holding a newline and a terminal
+/// escape sequence. The table never panics, shows control characters escaped and long ids
+/// shortened; the CSV quotes such fields and keeps them whole.
+#[test]
+fn hostile_ids_in_table_and_csv() {
+    use pgsel_core::grasp::output::{to_csv, to_table, TABLE_ID_CHARS};
+    use pgsel_core::prelude::{load_scene, rank, RankOptions};
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/scenes/cylinder_pick_place.yaml");
+    let mut r = rank(&load_scene(&path).unwrap(), &RankOptions::default()).unwrap();
+    let long = format!("{}end", "x".repeat(65_533));
+    let evil = "a\nb\u{1b}[31mred,\"q\"".to_string();
+    r.grasps[0].id = long.clone();
+    r.grasps[1].id = evil.clone();
+    let table = to_table(&r);
+    assert!(
+        !table.contains('\u{1b}'),
+        "a raw escape character in the table"
+    );
+    assert!(table.contains("a\\nb\\u{1b}[31mred"), "{table}");
+    let shown = format!("…{}end", "x".repeat(TABLE_ID_CHARS - 4));
+    assert!(table.contains(&shown), "the long id is not shortened");
+    assert!(table.lines().all(|l| l.chars().count() < 400));
+    let csv = to_csv(&r);
+    assert!(csv.contains(&format!(",{long},")));
+    assert!(
+        csv.contains("\"a\nb\u{1b}[31mred,\"\"q\"\"\""),
+        "the CSV field is not quoted"
+    );
+    // RFC 4180 round trip: a quoted field may span lines.
+    let rows = csv_rows(&csv);
+    assert_eq!(rows.len(), r.grasps.len() + 1);
+    assert_eq!(rows[2][1], evil);
+    assert_eq!(rows[1][1], long);
+}
+
+/// A minimal RFC 4180 reader, for the test above.
+fn csv_rows(s: &str) -> Vec<Vec<String>> {
+    let (mut rows, mut row, mut field) = (Vec::new(), Vec::new(), String::new());
+    let mut chars = s.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                field.push('"');
+            }
+            (true, '"') => quoted = false,
+            (true, c) => field.push(c),
+            (false, '"') => quoted = true,
+            (false, ',') => row.push(std::mem::take(&mut field)),
+            (false, '\n') => {
+                row.push(std::mem::take(&mut field));
+                rows.push(std::mem::take(&mut row));
+            }
+            (false, c) => field.push(c),
+        }
+    }
+    rows
+}

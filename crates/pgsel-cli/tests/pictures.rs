@@ -255,7 +255,9 @@ fn a_failure_leaves_no_file() {
         .unwrap()
         .file_type()
         .is_symlink());
-    assert!(std::fs::read_to_string(&real).unwrap().starts_with("index,id,"));
+    assert!(std::fs::read_to_string(&real)
+        .unwrap()
+        .starts_with("index,id,"));
     // /dev/full: a clear error (exit 2), the device untouched as a device.
     if Path::new("/dev/full").exists() {
         let o = pgsel(&["rank", scene, "--out", "/dev/full"]);

@@ -61,7 +61,7 @@ pub fn to_table(report: &RankReport) -> String {
         let mut row = vec![
             res.rank.map_or("-".into(), |k| k.to_string()),
             mark,
-            res.id.clone(),
+            table_text(&res.id),
             status,
         ];
         for o in Objective::ALL {
@@ -97,10 +97,12 @@ pub fn to_table(report: &RankReport) -> String {
             .iter()
             .enumerate()
             .map(|(i, c)| {
+                // Padded by hand: `format!`'s width is capped at 65,535.
+                let pad = " ".repeat(width[i].saturating_sub(c.chars().count()));
                 if i == 2 || i == 3 {
-                    format!("{c:<w$}", w = width[i])
+                    format!("{c}{pad}")
                 } else {
-                    format!("{c:>w$}", w = width[i])
+                    format!("{pad}{c}")
                 }
             })
             .collect::<Vec<_>>()
@@ -137,21 +139,61 @@ pub fn to_table(report: &RankReport) -> String {
                 });
             s.push_str(&format!(
                 "best: {} (index {b}{from}); * best, P Pareto front\n",
-                report.grasps[b].id
+                table_text(&report.grasps[b].id)
             ))
         }
         None => s.push_str("best: none (no feasible grasp)\n"),
     }
     for res in report.grasps.iter().filter(|g| !g.feasible) {
         if let Some(x) = &res.reason {
-            s.push_str(&format!("  {}: {}\n", res.id, x.message));
+            s.push_str(&format!(
+                "  {}: {}\n",
+                table_text(&res.id),
+                escape_controls(&x.message)
+            ));
         }
     }
     s
 }
 
+/// The longest id the table shows whole; longer ones keep their last
+/// `TABLE_ID_CHARS - 1` characters after a `…` (the JSON and CSV have them whole).
+pub const TABLE_ID_CHARS: usize = 64;
+
+/// Control characters (newlines, escape sequences) as `\n`, `\u{1b}`: a table for a
+/// terminal never carries them raw.
+fn escape_controls(s: &str) -> String {
+    if !s.chars().any(char::is_control) {
+        return s.to_string();
+    }
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+/// An id as the table shows it: control characters escaped, shortened at the start to
+/// [`TABLE_ID_CHARS`].
+fn table_text(id: &str) -> String {
+    let e = escape_controls(id);
+    let n = e.chars().count();
+    if n <= TABLE_ID_CHARS {
+        e
+    } else {
+        let tail: String = e.chars().skip(n - (TABLE_ID_CHARS - 1)).collect();
+        format!("…{tail}")
+    }
+}
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, a quote, a line break or any
+/// other control character, quotes doubled; the content itself is kept.
 fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
+    if s.contains([',', '"']) || s.chars().any(char::is_control) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
         s.to_string()
