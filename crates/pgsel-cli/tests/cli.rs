@@ -47,6 +47,15 @@ fn bad_input_exits_2_with_a_message() {
             vec!["robot.colour", "unknown field", ":3:3"],
         ),
         (
+            // A TCP fixed to the root: no joint moves the hand (issue 15).
+            "zero_joints.yaml",
+            BASE.replace(
+                "  urdf: builtin:panda\n",
+                "  urdf: builtin:panda\n  tcp: panda_link0\n",
+            ),
+            vec!["robot.tcp", "panda_link0", "no active joint"],
+        ),
+        (
             "grasps_file_frame.yaml",
             format!("{BASE}grasps_file: {{format: gpd, path: x.txt}}\n"),
             vec!["grasps_file.frame", "is required"],

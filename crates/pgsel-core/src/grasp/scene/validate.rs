@@ -187,6 +187,21 @@ fn robot(
             return None;
         }
     };
+    if model.nq() == 0 {
+        // The TCP is the root link or fixed to it: nothing can move the hand.
+        let tcp = model
+            .frames
+            .get(model.tcp_frame)
+            .map_or("the TCP", |f| f.name.as_str());
+        c.push(
+            "robot.tcp",
+            format!(
+                "'{tcp}' is fixed to the robot's root: the chain from the root to it has no \
+                 active joint (name a link further out)"
+            ),
+        );
+        return None;
+    }
     let seed = r
         .seed
         .clone()
