@@ -3,14 +3,9 @@
 #![allow(clippy::unwrap_used)]
 
 mod common;
-use common::{pgsel, root};
+use common::{pgsel, root, stderr};
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn tmp(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("pgsel-cli-test-{}", std::process::id()));
@@ -45,6 +40,12 @@ fn bad_input_exits_2_with_a_message() {
                 "  urdf: builtin:panda\n  colour: red\n",
             ),
             vec!["robot.colour", "unknown field", ":3:3"],
+        ),
+        (
+            // A duplicate key: what is wrong, not the YAML library's advice (issue 15).
+            "duplicate_key.yaml",
+            BASE.replace("  mass: 0.4\n", "  mass: 0.4\n  mass: 0.5\n"),
+            vec!["'mass' appears twice", ":5:3"],
         ),
         (
             // A TCP fixed to the root: no joint moves the hand (issue 15).

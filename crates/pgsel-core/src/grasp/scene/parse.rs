@@ -297,5 +297,12 @@ fn yaml_message(e: &serde_saphyr::Error) -> String {
         Some(i) => &first[..i],
         None => first,
     };
-    first.trim_start_matches("error: ").to_string()
+    let first = first.trim_start_matches("error: ");
+    // The library's advice to its programmer ("set DuplicateKeyPolicy in Options") means
+    // nothing to a scene's author: say what is wrong in the file instead.
+    if let Some(rest) = first.strip_prefix("duplicate mapping key: ") {
+        let key = rest.split(", set ").next().unwrap_or(rest).trim();
+        return format!("the key '{key}' appears twice in this mapping; each key may appear once");
+    }
+    first.to_string()
 }
