@@ -73,9 +73,11 @@ pub fn emit(text: &str) -> Result<(), Failure> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Failure::Internal(format!(
-            "cannot write to standard output: {e}"
-        ))),
+        // A full disk or a closed terminal is the environment's problem, not pgsel's: exit
+        // 2 with what happened (a reader that went away, `| head`, is no error at all).
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(bad_input(format!("cannot write to standard output: {e}")))
+        }
         _ => Ok(()),
     }
 }

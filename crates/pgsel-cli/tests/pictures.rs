@@ -265,6 +265,24 @@ fn a_failure_leaves_no_file() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains("/dev/full") && err.contains("space"), "{err}");
         assert!(!std::fs::metadata("/dev/full").unwrap().is_file());
+        // Standard output on a full device: exit 2, not an internal error.
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_pgsel"))
+            .args(["rank", scene])
+            .current_dir(common::root())
+            .env("NO_COLOR", "1")
+            .stdout(full)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("standard output") && !err.contains("internal"),
+            "{err}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
