@@ -7,6 +7,10 @@ use clap::{Parser, Subcommand, ValueEnum};
 #[derive(Debug, Parser)]
 #[command(name = "pgsel", version, about)]
 pub struct Cli {
+    /// Raise (or lower) a limit of docs/limits.md, e.g. `--limit samples=5000000`;
+    /// repeatable; overrides `PGSEL_LIMIT_<NAME>`.
+    #[arg(long, global = true, value_name = "NAME=VALUE")]
+    pub limit: Vec<String>,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,

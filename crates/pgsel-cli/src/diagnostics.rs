@@ -10,6 +10,8 @@ pub enum Failure {
     BadInput(Report),
     /// A bug or an environment problem (exit 1).
     Internal(String),
+    /// Interrupted (Ctrl-C): exit 130, nothing written.
+    Cancelled,
 }
 
 /// A scene error with its source text.
@@ -24,8 +26,11 @@ struct SceneDiagnostic {
 }
 
 /// Turn a core error into a failure by its [`pgsel_core::ErrorKind`]: the input kinds
-/// are exit 2, [`pgsel_core::ErrorKind::Internal`] exit 1.
+/// are exit 2, [`pgsel_core::ErrorKind::Internal`] exit 1, a cancellation exit 130.
 pub fn from_core(e: pgsel_core::Error) -> Failure {
+    if e.kind() == pgsel_core::ErrorKind::Cancelled {
+        return Failure::Cancelled;
+    }
     if !e.kind().is_input() {
         return Failure::Internal(e.to_string());
     }

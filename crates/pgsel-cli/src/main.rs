@@ -23,8 +23,12 @@ enum ExitStatus {
     Internal = 1,
     /// The input is wrong: a bad argument, scene, URDF or mesh, an input file that
     /// cannot be read, an output file that cannot be written, or a numerical failure
-    /// caused by the input (e.g. a mass matrix that is not positive definite).
+    /// caused by the input (e.g. a mass matrix that is not positive definite), an input
+    /// over a limit (`docs/limits.md`).
     BadInput = 2,
+    /// Interrupted by Ctrl-C (SIGINT) or SIGTERM: stopped, no output file written
+    /// (128 + SIGINT, as shells report it).
+    Interrupted = 130,
 }
 
 impl From<ExitStatus> for ExitCode {
@@ -46,12 +50,20 @@ fn main() -> ExitCode {
             return status.into();
         }
     };
+    if let Err(e) = apply_limits(&cli.limit) {
+        eprintln!("pgsel: {e}");
+        return ExitStatus::BadInput.into();
+    }
     let outcome = std::panic::catch_unwind(|| commands::run(cli));
     let status = match outcome {
         Ok(Ok(())) => ExitStatus::Success,
         Ok(Err(Failure::BadInput(report))) => {
             eprintln!("{report:?}");
             ExitStatus::BadInput
+        }
+        Ok(Err(Failure::Cancelled)) => {
+            eprintln!("pgsel: interrupted; no output written");
+            ExitStatus::Interrupted
         }
         Ok(Err(Failure::Internal(msg))) => {
             eprintln!("pgsel: internal error: {msg}");
@@ -63,4 +75,15 @@ fn main() -> ExitCode {
         }
     };
     status.into()
+}
+
+/// The limits of `docs/limits.md`: the defaults, then `PGSEL_LIMIT_*`, then each
+/// `--limit NAME=VALUE` in order.
+fn apply_limits(assignments: &[String]) -> pgsel_core::Result<()> {
+    let mut limits = pgsel_core::limits::from_env()?;
+    for a in assignments {
+        pgsel_core::limits::apply_assignment(&mut limits, a)?;
+    }
+    pgsel_core::limits::set(limits);
+    Ok(())
 }

@@ -95,6 +95,23 @@ pub enum Error {
         /// The issues.
         error: Box<crate::grasp::SceneError>,
     },
+    /// An input exceeds one of the limits of [`crate::limits`] (`docs/limits.md`).
+    #[error("{what}: {}", crate::limits::message(name, *value, *max, unit))]
+    Limit {
+        /// The input (file, field) that exceeds it.
+        what: String,
+        /// The limit's name, as in `--limit NAME=VALUE`.
+        name: &'static str,
+        /// The input's value.
+        value: u64,
+        /// The limit.
+        max: u64,
+        /// The unit of both.
+        unit: &'static str,
+    },
+    /// The work was cancelled (Ctrl-C, Python's `KeyboardInterrupt`) before it finished.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// What kind of failure an [`Error`] is. Every front end derives its reaction from this
@@ -119,15 +136,21 @@ pub enum ErrorKind {
     /// A numerical failure on the given input, e.g. a mass matrix that is not positive
     /// definite because of the model's inertias.
     Numerical,
+    /// An input exceeds a limit of [`crate::limits`].
+    Limit,
+    /// The work was cancelled by the user (not an input fault: the CLI exits 130, Python
+    /// raises `KeyboardInterrupt`).
+    Cancelled,
     /// A bug in pgsel.
     Internal,
 }
 
 impl ErrorKind {
-    /// True for failures caused by the input (everything but [`ErrorKind::Internal`]):
+    /// True for failures caused by the input (everything but [`ErrorKind::Internal`] and
+    /// [`ErrorKind::Cancelled`]):
     /// unreadable input files and numerical failures on the input included.
     pub fn is_input(self) -> bool {
-        !matches!(self, ErrorKind::Internal)
+        !matches!(self, ErrorKind::Internal | ErrorKind::Cancelled)
     }
 }
 
@@ -151,6 +174,8 @@ impl Error {
             Error::NotPositiveDefinite { .. } => ErrorKind::Numerical,
             Error::Scene { .. } => ErrorKind::Scene,
             Error::GraspFile { .. } => ErrorKind::GraspFile,
+            Error::Limit { .. } => ErrorKind::Limit,
+            Error::Cancelled => ErrorKind::Cancelled,
         }
     }
 }

@@ -25,6 +25,7 @@ pub mod error;
 pub mod grasp;
 pub mod ik;
 pub mod io;
+pub mod limits;
 pub mod math;
 pub mod model;
 mod simd;

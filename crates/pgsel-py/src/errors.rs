@@ -6,12 +6,14 @@
 //! ├── SceneError(PgselError, ValueError)      scene files and dicts
 //! ├── GraspFileError(PgselError, ValueError)  grasp files (detector output): file and row
 //! ├── IkError(PgselError, ValueError)         bad input to inverse kinematics
+//! ├── LimitError(PgselError, ValueError)      an input over a limit (docs/limits.md)
 //! ├── ArgumentError(PgselError, ValueError)   wrong shape, non-finite, out of domain
 //! │   └── FrameError(ArgumentError)           unknown frame / link name
 //! ├── PgselIOError(PgselError, OSError)       a file cannot be read
 //! ├── NumericalError(PgselError)              e.g. a mass matrix that is not positive definite
 //! └── InternalError(PgselError)               a bug in pgsel (a Rust panic), never a crash
 //! ```
+//! A cancelled computation (Ctrl-C) raises Python's own `KeyboardInterrupt`.
 //! The classes are made with Python's `type()` so that the input-fault ones can also
 //! subclass `ValueError` (PyO3's `create_exception!` takes one base only).
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -35,6 +37,8 @@ pub enum Kind {
     GraspFile,
     /// `IkError`.
     Ik,
+    /// `LimitError`.
+    Limit,
     /// `ArgumentError`.
     Argument,
     /// `FrameError`.
@@ -47,7 +51,7 @@ pub enum Kind {
     Internal,
 }
 
-const KINDS: [(Kind, &str, &str); 10] = [
+const KINDS: [(Kind, &str, &str); 11] = [
     (
         Kind::Base,
         "PgselError",
@@ -72,6 +76,11 @@ const KINDS: [(Kind, &str, &str); 10] = [
         Kind::Ik,
         "IkError",
         "Bad input to inverse kinematics (an unreachable pose is not an error).",
+    ),
+    (
+        Kind::Limit,
+        "LimitError",
+        "An input over a limit of docs/limits.md (the message says how to raise it).",
     ),
     (
         Kind::Argument,
@@ -108,7 +117,12 @@ fn make_classes(py: Python<'_>) -> PyResult<Vec<Py<PyType>>> {
         };
         let bases: Bound<'_, PyTuple> = match kind {
             Kind::Base => PyTuple::new(py, [py.get_type::<PyException>().into_any()])?,
-            Kind::Urdf | Kind::Scene | Kind::GraspFile | Kind::Ik | Kind::Argument => PyTuple::new(
+            Kind::Urdf
+            | Kind::Scene
+            | Kind::GraspFile
+            | Kind::Ik
+            | Kind::Limit
+            | Kind::Argument => PyTuple::new(
                 py,
                 [base(Kind::Base), py.get_type::<PyValueError>().into_any()],
             )?,
@@ -163,6 +177,7 @@ pub fn kind_of(e: &Error) -> Kind {
         ErrorKind::Argument => Kind::Argument,
         ErrorKind::Frame => Kind::Frame,
         ErrorKind::Numerical => Kind::Numerical,
+        ErrorKind::Limit => Kind::Limit,
         ErrorKind::Internal => Kind::Internal,
         _ => Kind::Base,
     }
@@ -170,6 +185,9 @@ pub fn kind_of(e: &Error) -> Kind {
 
 /// A core error as a Python exception of the matching class.
 pub fn to_py(e: Error) -> PyErr {
+    if e.kind() == ErrorKind::Cancelled {
+        return pyo3::exceptions::PyKeyboardInterrupt::new_err("pgsel: cancelled");
+    }
     new_err(kind_of(&e), e.to_string())
 }
 

@@ -9,6 +9,7 @@ mod convert;
 mod errors;
 mod grasps;
 mod ik_result;
+mod limits;
 mod payload;
 mod pictures;
 mod pool;
@@ -39,6 +40,8 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robot::_robot_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(ik_result::_ik_result, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    m.add_function(wrap_pyfunction!(limits::limits, m)?)?;
+    m.add_function(wrap_pyfunction!(limits::set_limits, m)?)?;
     m.add_function(wrap_pyfunction!(grasps::_load_grasps, m)?)?;
     m.add_function(wrap_pyfunction!(grasps::_sample_grasps, m)?)?;
     m.add_class::<scene::PyScene>()?;

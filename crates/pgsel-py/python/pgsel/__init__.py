@@ -16,6 +16,7 @@ from ._pgsel import (
     IkError,
     IkResult,
     InternalError,
+    LimitError,
     NumericalError,
     Payload,
     PgselError,
@@ -26,7 +27,9 @@ from ._pgsel import (
     SceneError,
     UrdfError,
     __version__,
+    limits,
     rank,
+    set_limits,
 )
 
 __all__ = [
@@ -36,6 +39,7 @@ __all__ = [
     "IkError",
     "IkResult",
     "InternalError",
+    "LimitError",
     "NumericalError",
     "Payload",
     "PgselError",
@@ -47,7 +51,9 @@ __all__ = [
     "UrdfError",
     "__version__",
     "grasps",
+    "limits",
     "rank",
+    "set_limits",
 ]
 
 from . import grasps  # noqa: E402  (needs the native module above)

@@ -28,6 +28,9 @@ class GraspFileError(PgselError, ValueError):
 class IkError(PgselError, ValueError):
     """Bad input to inverse kinematics (an unreachable pose is not an error)."""
 
+class LimitError(PgselError, ValueError):
+    """An input over a limit of docs/limits.md (the message says how to raise it)."""
+
 class ArgumentError(PgselError, ValueError):
     """An argument of the wrong shape, with non-finite numbers, or outside its domain."""
 
@@ -268,3 +271,10 @@ def _load_grasps(
 ) -> dict[str, Any]: ...
 
 def _sample_grasps(spec_json: str, shape_json: str | None = None) -> dict[str, Any]: ...
+
+def limits() -> dict[str, int]:
+    """The limits in force (docs/limits.md), name -> value."""
+
+def set_limits(*, reset: bool = False, **values: int) -> None:
+    """Set limits for this process, e.g. ``set_limits(samples=5_000_000)``; ``reset=True``
+    restores the defaults (with the ``PGSEL_LIMIT_*`` environment variables applied)."""
