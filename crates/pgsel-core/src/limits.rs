@@ -95,9 +95,9 @@ limits! {
     /// Obstacles of one scene.
     obstacles = 10_000, "obstacles", "obstacles in one scene";
     /// IK restarts.
-    ik_restarts = 10_000, "restarts", "params.ik.restarts";
+    ik_restarts = 10_000, "restarts", "`params.ik.restarts`";
     /// IK iterations per solve.
-    ik_iterations = 100_000, "iterations", "params.ik.max_iterations";
+    ik_iterations = 100_000, "iterations", "`params.ik.max_iterations`";
     /// Grasps × samples.
     work = 100_000_000, "grasp-samples", "grasps × samples: the work of one ranking";
 }
@@ -262,5 +262,35 @@ mod tests {
             e.contains("--limit samples=N or PGSEL_LIMIT_SAMPLES"),
             "{e}"
         );
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod doc_tests {
+    use super::*;
+
+    /// `docs/limits.md` lists every limit with its default, unit and what it bounds.
+    #[test]
+    fn the_docs_table_is_the_table() {
+        let doc =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/limits.md"))
+                .unwrap();
+        let rows: Vec<&str> = doc.lines().filter(|l| l.starts_with("| `")).collect();
+        assert_eq!(rows.len(), TABLE.len(), "one row per limit");
+        for (row, info) in rows.iter().zip(TABLE) {
+            let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+            assert_eq!(cells[1], format!("`{}`", info.name));
+            // "64 Mi (67,108,864) bytes" or "64 levels": the exact number is the one in
+            // parentheses when there is one.
+            let number = match cells[2].split_once('(') {
+                Some((_, rest)) => rest.split(')').next().unwrap(),
+                None => cells[2].split(' ').next().unwrap(),
+            };
+            let number: u64 = number.replace(',', "").parse().unwrap();
+            assert_eq!(number, info.default, "{row}");
+            assert!(cells[2].ends_with(info.unit), "{row}: unit {}", info.unit);
+            assert_eq!(cells[3], info.bounds, "{row}");
+        }
     }
 }
