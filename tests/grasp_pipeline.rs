@@ -3,7 +3,8 @@
 //! J_C), each objective moving the right way, every feasibility reason triggered by a
 //! purpose-built scene, bit-identical results on 1 and 2 threads, and the golden output
 //! outputs of every bundled scene (`assets/scenes/*.yaml`, recorded before issue 12's
-//! typed report and unchanged by it).
+//! typed report and unchanged by it; re-recorded with `PGSEL_BLESS=1` in issue 15, when
+//! IK restarts came to be seeded from each grasp's pose instead of its index).
 #![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};

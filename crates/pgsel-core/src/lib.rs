@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod algorithm;
+pub mod cancel;
 pub mod collision;
 pub mod error;
 pub mod grasp;
@@ -31,6 +32,7 @@ pub mod model;
 mod simd;
 pub mod spatial;
 
+pub use cancel::Cancel;
 pub use error::{Error, ErrorKind, Result};
 pub use model::{Data, Model};
 

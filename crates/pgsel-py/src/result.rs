@@ -63,6 +63,7 @@ pub fn rank(
                 let options = RankOptions {
                     weights,
                     trajectories: true,
+                    ..RankOptions::default()
                 };
                 grasp::rank(&s, &options)
             })

@@ -697,6 +697,7 @@ impl PyRobot {
             settings.max_iterations = v;
         }
         settings.validate().map_err(|m| new_err(Kind::Ik, m))?;
+        settings.check_limits().map_err(crate::errors::to_py)?;
         let tcp = self.tcp;
         let model = &self.model;
         let pool = &self.pool;
@@ -724,6 +725,9 @@ impl PyRobot {
                     }
                     pgsel_core::ik::IkFailureReason::Unreachable => "unreachable",
                     pgsel_core::ik::IkFailureReason::Singular => "singular",
+                    pgsel_core::ik::IkFailureReason::Cancelled => {
+                        return Err(crate::errors::to_py(pgsel_core::Error::Cancelled))
+                    }
                 };
                 Ok(PyIkResult {
                     q: f.best_q,

@@ -54,6 +54,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         weights,
         // The recording replays the joint trajectories.
         trajectories: a.trajectories || a.mcap.is_some(),
+        ..RankOptions::default()
     };
     let n = scene.grasps.len();
     let work = n as f64 * scene.trajectory.sample_count() as f64;

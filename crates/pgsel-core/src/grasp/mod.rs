@@ -17,6 +17,7 @@ pub mod ranking;
 pub mod report;
 pub mod sample;
 pub mod scene;
+pub mod seed;
 pub mod series;
 pub mod trajectory;
 

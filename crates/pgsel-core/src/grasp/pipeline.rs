@@ -1,7 +1,9 @@
 //! The whole ranking of a scene: per grasp, eq. (1), trajectory IK, finite differences,
 //! the feasibility checks and the four objectives; then the ranking. Grasps are scored in
 //! parallel (rayon, one [`Data`], [`IkSolver`] and [`CollisionScratch`] per thread); the
-//! result does not depend on the thread count.
+//! result does not depend on the thread count, nor on the order of the grasps (each
+//! grasp's IK restarts are seeded from its pose, [`super::seed`]). A [`Cancel`] flag in
+//! [`RankOptions`] stops it between grasps and within one IK iteration or trajectory sample.
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -15,11 +17,13 @@ use super::report::{
     Closest, GraspReport, JointTrajectory, RankReport, SampledPoses, Timings, SCHEMA_VERSION,
 };
 use super::scene::{InputFile, Scene};
+use super::seed::restart_seed;
 use super::series::{self, Filled, SampleClearance, SampleSeries};
 use super::trajectory::{hand_targets, joint_differences, ObjectTrajectory};
 use crate::algorithm::{
     compute_joint_jacobians, effective_mass, forward_kinematics, rnea, Payload,
 };
+use crate::cancel::Cancel;
 use crate::collision::{CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter};
 use crate::ik::{IkSolver, TrajectoryFailure};
 use crate::math::{Jacobian, Real, Vec3};
@@ -33,6 +37,10 @@ pub struct RankOptions {
     pub weights: Option<Weights>,
     /// Keep each grasp's joint trajectory in the report.
     pub trajectories: bool,
+    /// Set it (from another thread, a signal handler) to stop the ranking: it returns
+    /// [`crate::Error::Cancelled`] within one IK iteration or trajectory sample of any
+    /// grasp under way. Never set by default.
+    pub cancel: Cancel,
 }
 
 /// Everything shared by the grasps of one scene.
@@ -69,13 +77,15 @@ struct Worker {
 }
 
 impl Worker {
-    fn new(p: &Prepared) -> Self {
+    fn new(p: &Prepared, cancel: &Cancel) -> Self {
         let model = &p.model;
         let n = p.object.len();
         let nq = model.nq();
+        let mut ik = IkSolver::new(model, &p.scene.params.ik);
+        ik.cancel = cancel.clone();
         Self {
             data: Data::new(model),
-            ik: IkSolver::new(model, &p.scene.params.ik),
+            ik,
             coll: p.world.scratch(),
             targets: Vec::with_capacity(n),
             q: vec![vec![0.0; nq]; n],
@@ -95,8 +105,9 @@ impl Worker {
 /// Rank every grasp of `scene` (`docs/method.md`) on the current rayon pool.
 ///
 /// # Errors
-/// Bad weights in `options`, or a collision world that cannot be built (a mesh that
-/// does not load). An infeasible grasp is not an error.
+/// Bad weights in `options`, IK budgets over the limits (`docs/limits.md`), a collision
+/// world that cannot be built (a mesh that does not load), or [`crate::Error::Cancelled`]
+/// once `options.cancel` is set. An infeasible grasp is not an error.
 pub fn rank(scene: &Scene, options: &RankOptions) -> crate::Result<RankReport> {
     rank_with_progress(scene, options, &|_| {})
 }
@@ -112,22 +123,30 @@ pub fn rank_with_progress(
 ) -> crate::Result<RankReport> {
     let weights = options.weights.unwrap_or(scene.weights);
     weights.validate("weights")?;
+    scene.params.ik.check_limits()?;
+    let cancel = &options.cancel;
+    cancel.check()?;
     let p = prepare(scene)?;
+    cancel.check()?;
     let done = AtomicUsize::new(0);
+    // A cancelled grasp's evaluation is thrown away: collecting into `Result` stops at
+    // the first `Err`, and every worker sees the flag at its next iteration or sample.
     let results: Vec<(Evaluation, Timings)> = scene
         .grasps
         .par_iter()
         .enumerate()
         .map_init(
-            || Worker::new(&p),
+            || Worker::new(&p, cancel),
             |w, (g, _)| {
+                cancel.check()?;
                 w.time = Timings::default();
                 let r = evaluate(&p, w, g, options.trajectories);
+                cancel.check()?;
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                (r, w.time)
+                Ok((r, w.time))
             },
         )
-        .collect();
+        .collect::<crate::Result<_>>()?;
     let mut timings = Timings::default();
     let mut evaluations = Vec::with_capacity(results.len());
     for (r, t) in results {
@@ -358,6 +377,20 @@ fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> Ev
     out
 }
 
+/// Stop a grasp's per-sample work once the ranking is cancelled. The reason is never
+/// reported: the ranking then returns [`crate::Error::Cancelled`] instead of any result.
+#[inline]
+fn stop_if_cancelled(w: &Worker, k: usize) -> Result<(), Reason> {
+    if w.ik.cancel.is_cancelled() {
+        return Err(Reason::new(
+            ReasonCode::NonFinite,
+            "cancelled".to_string(),
+            Some(k),
+        ));
+    }
+    Ok(())
+}
+
 fn evaluate_inner(
     p: &Prepared,
     w: &mut Worker,
@@ -392,7 +425,7 @@ fn evaluate_inner(
         &scene.tcp,
         &w.targets,
         &scene.seed,
-        g as u64,
+        restart_seed(&grasp.t_cg, grasp.width),
         &mut w.q,
     );
     w.time.ik += t0.elapsed();
@@ -448,6 +481,7 @@ fn evaluate_inner(
     )
     .map_err(|e| Reason::new(ReasonCode::NonFinite, format!("payload: {e}"), None))?;
     for k in 0..n {
+        stop_if_cancelled(w, k)?;
         let tau = rnea(
             model,
             &mut w.data,
@@ -481,6 +515,7 @@ fn evaluate_inner(
     // thread scored before.
     w.coll.reset();
     for k in 0..n {
+        stop_if_cancelled(w, k)?;
         if forward_kinematics(model, &mut w.data, &w.q[k]).is_err() {
             continue;
         }
@@ -574,6 +609,7 @@ fn evaluate_inner(
     let t0 = Instant::now();
     let kind = params.manipulability_jacobian;
     for k in 0..n {
+        stop_if_cancelled(w, k)?;
         let a = compute_joint_jacobians(model, &mut w.data, &w.q[k])
             .and_then(|_| manipulability_index(model, &w.data, &scene.tcp, kind, &mut w.jac))
             .map_err(|e| Reason::new(ReasonCode::NonFinite, e.to_string(), Some(k)))?;
@@ -590,6 +626,7 @@ fn evaluate_inner(
     }
     let j_m = manipulability_cost(&w.a, dt);
     for k in 0..n {
+        stop_if_cancelled(w, k)?;
         let v = p.pd[k];
         w.m[k] = if v.norm() <= 1e-6 {
             None

@@ -25,7 +25,9 @@ pub struct Ranking {
 /// Rank grasps from their raw costs (`None` = infeasible) and weights.
 ///
 /// `z_ig = (J_ig - μ_i)/σ_i` over the feasible grasps with the population σ, and 0 where
-/// `σ_i ≤ 1e-12 · max(1, |μ_i|)`.
+/// `σ_i ≤ 1e-12 · max(1, |μ_i|)`. The sums behind μ and σ run in ascending order of
+/// their terms, so the result does not depend on the order of the grasps (bit for bit;
+/// only exactly equal scores are ordered by index).
 ///
 /// ```
 /// use pgsel_core::grasp::{rank_costs, Costs, Weights};
@@ -42,19 +44,15 @@ pub fn rank_costs(costs: &[Option<Costs>], weights: &Weights) -> Ranking {
     let mut mu = PerObjective::splat(0.0);
     let mut sigma = PerObjective::splat(0.0);
     if !feasible.is_empty() {
+        let mut column: Vec<Real> = Vec::with_capacity(feasible.len());
         for i in Objective::ALL {
-            let s: Real = feasible
-                .iter()
-                .filter_map(|&g| costs[g])
-                .map(|c| c[i])
-                .sum();
-            mu[i] = s / m;
-            let v: Real = feasible
-                .iter()
-                .filter_map(|&g| costs[g])
-                .map(|c| (c[i] - mu[i]).powi(2))
-                .sum();
-            sigma[i] = (v / m).sqrt();
+            column.clear();
+            column.extend(feasible.iter().filter_map(|&g| costs[g]).map(|c| c[i]));
+            mu[i] = sorted_sum(&mut column) / m;
+            for x in &mut column {
+                *x = (*x - mu[i]).powi(2);
+            }
+            sigma[i] = (sorted_sum(&mut column) / m).sqrt();
         }
     }
     let zscores: Vec<Option<PerObjective<Real>>> = costs
@@ -117,6 +115,13 @@ pub fn rank_costs(costs: &[Option<Costs>], weights: &Weights) -> Ranking {
         pareto,
         order,
     }
+}
+
+/// The sum of `x` in ascending order: the same bits whatever order the grasps came in,
+/// so that permuting the grasps permutes the ranking and changes nothing else.
+fn sorted_sum(x: &mut [Real]) -> Real {
+    x.sort_unstable_by(Real::total_cmp);
+    x.iter().sum()
 }
 
 /// `a` dominates `b`: no worse in every objective and better in one.

@@ -118,4 +118,24 @@ impl IkSettings {
         }
         Ok(())
     }
+
+    /// Check the budgets against the limits in force (`docs/limits.md`): `restarts`
+    /// against `ik_restarts`, `max_iterations` and `refine_iterations` against
+    /// `ik_iterations`, so that no solve built from code can run for days.
+    ///
+    /// # Errors
+    /// [`crate::Error::Limit`] naming the field.
+    pub fn check_limits(&self) -> crate::Result<()> {
+        crate::limits::check("ik_restarts", "ik.restarts", self.restarts as u64)?;
+        crate::limits::check(
+            "ik_iterations",
+            "ik.max_iterations",
+            self.max_iterations as u64,
+        )?;
+        crate::limits::check(
+            "ik_iterations",
+            "ik.refine_iterations",
+            self.refine_iterations as u64,
+        )
+    }
 }

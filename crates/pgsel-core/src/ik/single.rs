@@ -367,7 +367,7 @@ impl IkSolver {
                 }
                 checkpoint = out.best_err2;
             }
-            if goal.deadline.is_some_and(|d| Instant::now() >= d) {
+            if goal.deadline.is_some_and(|d| Instant::now() >= d) || self.cancel.is_cancelled() {
                 break;
             }
             // The centring preference biases the damped step by O(λ z); it is dropped
@@ -490,6 +490,9 @@ impl IkSolver {
             if a.converged {
                 return Ok((a, total));
             }
+            if self.cancel.is_cancelled() {
+                return Err(IkFailure::cancelled(self.best_all.clone(), total));
+            }
             if a.best_err2 < best.0 {
                 best = (a.best_err2, a.best_pos, a.best_ori);
                 self.best_all.copy_from_slice(&self.best_q);
@@ -546,12 +549,15 @@ impl IkSolver {
     /// The attempt from the seed runs first (a seed outside the limits is clamped into
     /// them); when it fails, up to `settings.restarts` attempts start from
     /// configurations drawn uniformly within the limits (continuous joints: within ±π
-    /// of the seed), stopping early at `settings.time_budget`. The first attempt that
+    /// of the seed), stopping early at `settings.time_budget` or when [`IkSolver::cancel`]
+    /// is set (polled every iteration). The first attempt that
     /// meets the tolerances wins, so the solution is the one reached from the seed
     /// whenever that one converges.
     ///
     /// # Errors
-    /// [`IkFailure`] with the reason and the best configuration found.
+    /// [`IkFailure`] with the reason and the best configuration found
+    /// ([`IkFailureReason::Cancelled`] once cancelled; bad input for budgets over the
+    /// limits, `docs/limits.md`).
     pub fn solve(
         &mut self,
         model: &Model,
@@ -569,6 +575,8 @@ impl IkSolver {
                 Vec::new(),
             ));
         }
+        self.check_budget()
+            .map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
         load_seed(self, model, seed).map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
         let (a, total) = self.solve_with_restarts(model, data, tcp, &target, rng_seed)?;
         Ok(IkSolution {

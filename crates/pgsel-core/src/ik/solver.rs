@@ -1,5 +1,6 @@
 //! The per-thread IK solver: its scratch and step-QP workspace, sized once for a model.
 
+use crate::cancel::Cancel;
 use crate::math::{DMat, DVec, Jacobian, Real, Vec3};
 use crate::model::Model;
 
@@ -12,6 +13,13 @@ use super::step;
 pub struct IkSolver {
     /// The settings every solve uses.
     pub settings: IkSettings,
+    /// Polled once per iteration: once set, the solve stops and fails with
+    /// [`IkFailureReason::Cancelled`](super::IkFailureReason::Cancelled). Never set by
+    /// default.
+    pub cancel: Cancel,
+    /// The `(restarts, max_iterations, refine_iterations)` last found within the limits
+    /// (so that they are read once, not on every solve).
+    pub(super) checked: Option<(usize, usize, usize)>,
     pub(super) n: usize,
     pub(super) qp: step::BoxQp,
     pub(super) jac: Jacobian,
@@ -34,10 +42,14 @@ pub struct IkSolver {
 
 impl IkSolver {
     /// A solver for `model` (sizes its buffers and builds the Clarabel workspace once).
+    /// Budgets over the limits (`docs/limits.md`) are reported by every solve as bad
+    /// input; [`IkSolver::try_new`] reports them at once.
     pub fn new(model: &Model, settings: &IkSettings) -> Self {
         let n = model.nq();
         Self {
             settings: settings.clone(),
+            cancel: Cancel::never(),
+            checked: None,
             n,
             qp: step::BoxQp::new(n),
             jac: Jacobian::zeros(n),
@@ -54,6 +66,29 @@ impl IkSolver {
         }
     }
 
+    /// [`IkSolver::new`], after checking the budgets against the limits.
+    ///
+    /// # Errors
+    /// [`crate::Error::Limit`] when `settings.restarts`, `max_iterations` or
+    /// `refine_iterations` exceeds its limit (`ik_restarts`, `ik_iterations`).
+    pub fn try_new(model: &Model, settings: &IkSettings) -> crate::Result<Self> {
+        settings.check_limits()?;
+        let mut s = Self::new(model, settings);
+        s.checked = Some(budget(settings));
+        Ok(s)
+    }
+
+    /// Check the budgets of `self.settings` against the limits, once per distinct budget.
+    pub(super) fn check_budget(&mut self) -> Result<(), String> {
+        let b = budget(&self.settings);
+        if self.checked == Some(b) {
+            return Ok(());
+        }
+        self.settings.check_limits().map_err(|e| e.to_string())?;
+        self.checked = Some(b);
+        Ok(())
+    }
+
     /// How many steps so far were solved in closed form, by the active-set iteration,
     /// and by Clarabel.
     pub fn step_counts(&self) -> (u64, u64, u64) {
@@ -63,4 +98,8 @@ impl IkSolver {
             self.qp.qp_count,
         )
     }
+}
+
+fn budget(s: &IkSettings) -> (usize, usize, usize) {
+    (s.restarts, s.max_iterations, s.refine_iterations)
 }

@@ -73,6 +73,9 @@ impl IkSolver {
         let a = self.attempt(model, data, tcp, target, &goal, None);
         if !a.converged {
             let best_q = self.best_q.clone();
+            if self.cancel.is_cancelled() {
+                return Err(IkFailure::cancelled(best_q, a.iterations));
+            }
             let reason = if self.is_singular(model, data, tcp, &best_q) {
                 IkFailureReason::Singular
             } else {
@@ -122,6 +125,8 @@ impl IkSolver {
                 Vec::new(),
             ));
         }
+        self.check_budget()
+            .map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
         load_seed(self, model, q_prev).map_err(|m| IkFailure::bad_input(m, Vec::new()))?;
         self.q.copy_from_slice(&self.seed);
         self.track_from_current(model, data, tcp, &target)?;
@@ -144,7 +149,9 @@ impl IkSolver {
     /// The first failing sample: [`TrajectoryFailure::Ik`] when IK fails there (bad input
     /// is reported at the sample it concerns, or 0), [`TrajectoryFailure::JointStep`] when
     /// a joint moves more than `max_joint_step` / `max_prismatic_step` from the previous
-    /// sample. Rows before the failing sample hold their solutions.
+    /// sample; [`IkFailureReason::Cancelled`](super::IkFailureReason::Cancelled) at the
+    /// sample reached when [`IkSolver::cancel`] is set (polled every iteration and every
+    /// sample). Rows before the failing sample hold their solutions.
     pub fn solve_trajectory(
         &mut self,
         model: &Model,
@@ -178,6 +185,7 @@ impl IkSolver {
         for (k, t) in targets.iter().enumerate().skip(1) {
             checked_transform(t, format_args!("targets[{k}]")).map_err(|m| bad(k, m))?;
         }
+        self.check_budget().map_err(|m| bad(0, m))?;
         load_seed(self, model, seed).map_err(|m| bad(0, m))?;
         let n = self.n;
         for row in out.iter_mut() {
@@ -195,6 +203,9 @@ impl IkSolver {
             self.settings.max_prismatic_step,
         );
         for k in 1..targets.len() {
+            if self.cancel.is_cancelled() {
+                return Err(ik_failure(k, IkFailure::cancelled(self.q.clone(), 0)));
+            }
             // Orthonormalised as for sample 0 (checked above, so this cannot fail).
             let target = checked_transform(&targets[k], "target").map_err(|m| bad(k, m))?;
             // `self.q` holds q_{k−1}: the seed, never wrapped.

@@ -47,6 +47,9 @@ pub enum IkFailureReason {
     Singular,
     /// The input was invalid (the message names the argument).
     BadInput(String),
+    /// The solve was cancelled ([`IkSolver::cancel`](super::IkSolver::cancel)) before it
+    /// finished.
+    Cancelled,
 }
 
 /// A failed solve, with the best configuration found.
@@ -67,6 +70,16 @@ pub struct IkFailure {
 }
 
 impl IkFailure {
+    pub(crate) fn cancelled(best_q: Vec<Real>, iterations: usize) -> Self {
+        Self {
+            reason: IkFailureReason::Cancelled,
+            best_q,
+            position_error: Real::NAN,
+            orientation_error: Real::NAN,
+            iterations,
+        }
+    }
+
     pub(crate) fn bad_input(message: String, best_q: Vec<Real>) -> Self {
         Self {
             reason: IkFailureReason::BadInput(message),
@@ -82,6 +95,9 @@ impl std::fmt::Display for IkFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match &self.reason {
             IkFailureReason::BadInput(m) => write!(f, "bad IK input: {m}"),
+            IkFailureReason::Cancelled => {
+                write!(f, "IK cancelled after {} iterations", self.iterations)
+            }
             r => write!(
                 f,
                 "IK failed ({}) after {} iterations: position error {:.3e} m, orientation error {:.3e} rad",
