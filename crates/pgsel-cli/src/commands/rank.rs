@@ -4,11 +4,29 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use pgsel_core::grasp::{load_scene, output, rank_with_progress, RankOptions, Weights};
+use pgsel_core::Cancel;
 use pgsel_viz::mcap::{mcap_bytes, options_with_inputs, GraspChoice};
 use pgsel_viz::plot::{parse_objective_pair, scores_svg, PlotOptions};
 
 use crate::args::{OutputFormat, RankArgs};
 use crate::diagnostics::{bad_input, emit, from_core, Failure};
+
+/// Stop the ranking on Ctrl-C (SIGINT), SIGTERM or SIGHUP: the first signal sets
+/// `cancel`, which the ranking polls (it returns within one IK iteration or trajectory
+/// sample, and nothing is written: exit 130, `docs/output.md#exit-status`); a second
+/// signal ends the process at once, also with 130.
+fn stop_on_signals(cancel: &Cancel) {
+    let c = cancel.clone();
+    let installed = ctrlc::set_handler(move || {
+        if c.is_cancelled() {
+            std::process::exit(130);
+        }
+        c.cancel();
+    });
+    if let Err(e) = installed {
+        eprintln!("warning: Ctrl-C will end pgsel without cleaning up: {e}");
+    }
+}
 
 /// Parse `C,T,S,M`.
 fn parse_weights(s: &str) -> Result<Weights, Failure> {
@@ -48,13 +66,15 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .parse()
         .map_err(|e: pgsel_viz::mcap::McapError| bad_input(e.to_string()))?;
     check_outputs(a)?;
+    let cancel = Cancel::new();
+    stop_on_signals(&cancel);
     let scene = load_scene(&a.scene).map_err(from_core)?;
     check_not_inputs(a, &scene)?;
     let options = RankOptions {
         weights,
         // The recording replays the joint trajectories.
         trajectories: a.trajectories || a.mcap.is_some(),
-        ..RankOptions::default()
+        cancel: cancel.clone(),
     };
     let n = scene.grasps.len();
     let work = n as f64 * scene.trajectory.sample_count() as f64;
@@ -71,10 +91,11 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
             b.set_position(done as u64);
         }
     };
-    let report = rank_with_progress(&scene, &options, &progress).map_err(from_core)?;
+    let report = rank_with_progress(&scene, &options, &progress);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    let report = report.map_err(from_core)?;
     let text = match a.format {
         OutputFormat::Table => output::to_table(&report),
         OutputFormat::Json => report.to_json_string(a.trajectories),
@@ -120,6 +141,9 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .iter()
         .map(|(p, b)| (p.as_path(), b.as_slice()))
         .collect();
+    // A signal after the ranking: still nothing written. One during the writing waits
+    // for it (a complete set of files, no temporary left behind).
+    cancel.check().map_err(from_core)?;
     pgsel_core::io::write_files_atomically(&refs)
         .map_err(|e| bad_input(format!("{}: {}", e.path.display(), e.message)))?;
     if a.out.is_none() {
