@@ -6,12 +6,14 @@ use std::sync::Arc;
 use numpy::{PyArray1, PyArray2};
 use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Scene, Weights};
 use pgsel_core::math::Real;
+use pgsel_core::Cancel;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::py_str;
 use crate::convert::{mat_out, read_vec, vec_out};
 use crate::errors::{guard_core, new_err, Kind};
+use crate::pool::run_interruptible;
 use crate::scene::{to_python, PyScene};
 
 fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
@@ -41,10 +43,13 @@ fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
 
 /// Rank every grasp of ``scene`` (``docs/method.md``). ``weights`` (a dict by objective
 /// name, or 4 numbers in the order collision, torque, safety, manipulability) override
-/// the scene's. The GIL is released while it computes (grasps run in parallel).
+/// the scene's. The GIL is released while it computes (grasps run in parallel); Ctrl-C
+/// stops it within a second and raises ``KeyboardInterrupt``.
 ///
 /// Raises:
 ///     ArgumentError: invalid weights (negative, non-finite, all zero).
+///     LimitError: IK budgets over the limits (``docs/limits.md``).
+///     KeyboardInterrupt: Ctrl-C (or another signal handler raised) while it ran.
 #[pyfunction]
 #[pyo3(signature = (scene, weights=None))]
 pub fn rank(
@@ -56,19 +61,25 @@ pub fn rank(
         Some(w) if !w.is_none() => Some(read_weights(w)?),
         _ => None,
     };
-    let s = scene.get().scene().clone();
-    let report = py
-        .detach(|| {
-            guard_core("rank", || {
-                let options = RankOptions {
-                    weights,
-                    trajectories: true,
-                    ..RankOptions::default()
-                };
-                grasp::rank(&s, &options)
-            })
-        })
-        .map_err(PyErr::from)?;
+    rank_interruptibly(py, scene.get().scene().clone(), weights, &|_| {})
+}
+
+/// [`rank`] with `progress` called after each grasp (from the ranking's threads), off
+/// the calling thread so that Python's signal handlers keep running.
+fn rank_interruptibly(
+    py: Python<'_>,
+    s: Arc<Scene>,
+    weights: Option<Weights>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> PyResult<PyRankResult> {
+    let options = RankOptions {
+        weights,
+        trajectories: true,
+        cancel: Cancel::new(),
+    };
+    let report = run_interruptible(py, "rank", &options.cancel, || {
+        guard_core("rank", || grasp::rank_with_progress(&s, &options, progress))
+    })?;
     let mut result = PyRankResult::new(report)
         .map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))?;
     result.scene = Some(s);
@@ -405,6 +416,14 @@ impl PyRankResult {
             .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
         PyTuple::new(py, [f, PyTuple::new(py, [text])?.into_any()])
     }
+}
+
+/// Rank ``scene`` with a panic raised inside a ranking thread (rayon's worker) after the
+/// first grasp: the test that it surfaces as `pgsel.InternalError` (private).
+#[pyfunction]
+pub fn _panic_in_rank_for_test(py: Python<'_>, scene: &Bound<'_, PyScene>) -> PyResult<()> {
+    let panic = |done: usize| panic!("test panic in a ranking thread after {done} grasp(s)");
+    rank_interruptibly(py, scene.get().scene().clone(), None, &panic).map(|_| ())
 }
 
 /// Rebuild a pickled `RankResult` (private).
