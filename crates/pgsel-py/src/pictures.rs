@@ -40,8 +40,16 @@ pub fn svg(report: &RankReport, options: &PlotOptions) -> PyResult<String> {
     scores_svg(report, options).map_err(|e| new_err(Kind::Argument, format!("plot: {e}")))
 }
 
-/// Write one output file atomically.
-pub fn write(path: &Path, bytes: &[u8]) -> PyResult<()> {
+/// Write one output file atomically (`what` names the method), refusing a path that is
+/// one of the files the ranking read (`report.inputs`: the scene, its URDF, grasp files
+/// and meshes), as the CLI refuses such an `--out`.
+pub fn write(path: &Path, bytes: &[u8], what: &str, report: &RankReport) -> PyResult<()> {
+    let inputs: Vec<(&str, &Path)> = report
+        .inputs
+        .iter()
+        .map(|i| (i.role.as_str(), Path::new(&i.path)))
+        .collect();
+    pgsel_core::io::check_outputs(&[(what, path)], &inputs).map_err(crate::errors::to_py)?;
     pgsel_core::io::write_files_atomically(&[(path, bytes)])
         .map_err(|e| new_err(Kind::Io, format!("{}: {}", e.path.display(), e.message)))
 }
@@ -61,7 +69,7 @@ pub fn mcap<'py>(
     let (bytes, rec) = py
         .detach(|| mcap_bytes(scene, report, &options))
         .map_err(|e| new_err(Kind::Argument, format!("write_mcap: {e}")))?;
-    write(path, &bytes)?;
+    write(path, &bytes, "write_mcap", report)?;
     let warnings = py.import("warnings")?;
     for w in &rec.warnings {
         warnings.call_method1("warn", (format!("write_mcap: {w}"),))?;

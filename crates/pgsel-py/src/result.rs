@@ -318,7 +318,8 @@ impl PyRankResult {
     /// pair) for the Pareto scatter panel (``--plot-pareto``).
     ///
     /// Raises:
-    ///     ArgumentError: a bad ``pareto``.
+    ///     ArgumentError: a bad ``pareto``, or ``path`` is one of the files the ranking
+    ///         read (the scene, its URDF, grasp files, meshes).
     ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
     #[pyo3(signature = (path=None, pareto=None))]
     fn plot_svg(
@@ -328,7 +329,7 @@ impl PyRankResult {
     ) -> PyResult<String> {
         let svg = crate::pictures::svg(&self.report, &crate::pictures::read_pareto(pareto)?)?;
         if let Some(p) = path {
-            crate::pictures::write(&p, svg.as_bytes())?;
+            crate::pictures::write(&p, svg.as_bytes(), "plot_svg", &self.report)?;
         }
         Ok(svg)
     }
@@ -340,7 +341,8 @@ impl PyRankResult {
     /// needed only for a result rebuilt from a pickle.
     ///
     /// Raises:
-    ///     ArgumentError: bad ``grasps``, an unknown id, or no scene.
+    ///     ArgumentError: bad ``grasps``, an unknown id, no scene, or ``path`` is one of
+    ///         the files the ranking read (the scene, its URDF, grasp files, meshes).
     ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
     #[pyo3(signature = (path, grasps="best:5", scene=None))]
     fn write_mcap<'py>(
@@ -358,7 +360,8 @@ impl PyRankResult {
     /// table, the charts, the reasons and the scene's summary.
     ///
     /// Raises:
-    ///     ArgumentError: a bad ``pareto``, or no scene.
+    ///     ArgumentError: a bad ``pareto``, no scene, or ``path`` is one of the files the
+    ///         ranking read (the scene, its URDF, grasp files, meshes).
     ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
     #[pyo3(signature = (path, pareto=None, scene=None))]
     fn write_report(
@@ -375,7 +378,12 @@ impl PyRankResult {
             scene_path: Some(&scene.source.file),
             charts: vec![svg],
         };
-        crate::pictures::write(&path, pgsel_viz::html::report_html(&page).as_bytes())
+        crate::pictures::write(
+            &path,
+            pgsel_viz::html::report_html(&page).as_bytes(),
+            "write_report",
+            &self.report,
+        )
     }
 
     /// The CLI's JSON document as a dict (``pgsel rank SCENE --format json``; with

@@ -65,11 +65,11 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .mcap_grasps
         .parse()
         .map_err(|e: pgsel_viz::mcap::McapError| bad_input(e.to_string()))?;
-    check_outputs(a)?;
+    check_outputs(a, &[])?;
     let cancel = Cancel::new();
     stop_on_signals(&cancel);
     let scene = load_scene(&a.scene).map_err(from_core)?;
-    check_not_inputs(a, &scene)?;
+    check_outputs(a, &scene.inputs)?;
     let options = RankOptions {
         weights,
         // The recording replays the joint trajectories.
@@ -96,6 +96,8 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         b.finish_and_clear();
     }
     let report = report.map_err(from_core)?;
+    // The meshes the collision world read are known now.
+    check_outputs(a, &report.inputs)?;
     let text = match a.format {
         OutputFormat::Table => output::to_table(&report),
         OutputFormat::Json => report.to_json_string(a.trajectories),
@@ -153,7 +155,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
 }
 
 /// The output files given, with their flags.
-fn outputs(a: &RankArgs) -> Vec<(&'static str, &PathBuf)> {
+fn outputs(a: &RankArgs) -> Vec<(&'static str, &Path)> {
     [
         ("--out", a.out.as_ref()),
         ("--mcap", a.mcap.as_ref()),
@@ -161,51 +163,19 @@ fn outputs(a: &RankArgs) -> Vec<(&'static str, &PathBuf)> {
         ("--report", a.report.as_ref()),
     ]
     .into_iter()
-    .filter_map(|(f, p)| p.map(|p| (f, p)))
+    .filter_map(|(f, p)| p.map(|p| (f, p.as_path())))
     .collect()
 }
 
-/// Whether two paths name the same file (after links).
-fn same(x: &Path, y: &Path) -> bool {
-    x == y
-        || matches!((std::fs::canonicalize(x), std::fs::canonicalize(y)), (Ok(a), Ok(b)) if a == b)
-}
-
-/// Output files must differ from each other and from the scene (which they would
-/// overwrite).
-fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
-    let outs = outputs(a);
-    for (i, (f, p)) in outs.iter().enumerate() {
-        if same(p, &a.scene) {
-            return Err(bad_input(format!(
-                "{f} {}: that is the scene file; it would be overwritten",
-                p.display()
-            )));
-        }
-        for (g, q) in &outs[..i] {
-            if same(p, q) {
-                return Err(bad_input(format!(
-                    "{f} and {g} name the same file {}",
-                    p.display()
-                )));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// No output may overwrite a file the scene reads (its URDF, its grasp files).
-fn check_not_inputs(a: &RankArgs, scene: &pgsel_core::grasp::Scene) -> Result<(), Failure> {
-    for (f, p) in outputs(a) {
-        if let Some(input) = scene.inputs.iter().find(|i| same(p, Path::new(&i.path))) {
-            return Err(bad_input(format!(
-                "{f} {}: that is the scene's {} file; it would be overwritten",
-                p.display(),
-                input.role
-            )));
-        }
-    }
-    Ok(())
+/// No output may overwrite an input (the scene file, and once known its URDF, grasp
+/// files and meshes) or another output (`pgsel_core::io::check_outputs`).
+fn check_outputs(
+    a: &RankArgs,
+    inputs: &[pgsel_core::grasp::scene::InputFile],
+) -> Result<(), Failure> {
+    let mut files: Vec<(&str, &Path)> = vec![("scene", a.scene.as_path())];
+    files.extend(inputs.iter().map(|i| (i.role.as_str(), Path::new(&i.path))));
+    pgsel_core::io::check_outputs(&outputs(a), &files).map_err(from_core)
 }
 
 /// Write `text` to `path` atomically (a temporary file beside it, then a rename): a

@@ -3,6 +3,7 @@
 pub mod file;
 /// NumPy `.npy` / `.npz` files (grasp-detector output), object arrays included.
 pub mod npy;
+pub mod outputs;
 /// A restricted unpickler for numpy's pickles: it never executes code.
 pub mod pickle;
 pub mod source;
@@ -12,5 +13,6 @@ pub use file::{
     file_dir, read_text, sha256_hex, write_files_atomically, ReadTextError, TextFile,
     WriteFilesError,
 };
+pub use outputs::{check_outputs, same_file};
 pub use source::{mid_range_seed, Builtin, RobotSource, PANDA_SEED};
 pub use urdf::{ModelOptions, PackageResolver};
