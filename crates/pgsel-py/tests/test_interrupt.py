@@ -94,3 +94,16 @@ def test_panic_in_a_ranking_thread_is_internal_error():
     # The interpreter, the module and the rayon pool still work afterwards.
     r = pgsel.rank(scene)
     assert len(r) == 25 and r.best is not None
+
+
+def test_ik_budgets_over_the_limits_are_limit_errors():
+    # 10⁹ restarts toward a pose the arm cannot reach would run for days: refused at once.
+    panda = pgsel.Robot.panda()
+    target = panda.fk(panda.default_seed)
+    target[2, 3] += 0.5
+    start = time.monotonic()
+    with pytest.raises(pgsel.LimitError, match="ik_restarts"):
+        panda.ik(target, restarts=10**9)
+    with pytest.raises(pgsel.LimitError, match="ik_iterations"):
+        panda.ik(target, max_iterations=10**9)
+    assert time.monotonic() - start < 1.0
