@@ -6,12 +6,14 @@ use std::sync::Arc;
 use numpy::{PyArray1, PyArray2};
 use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Scene, Weights};
 use pgsel_core::math::Real;
+use pgsel_core::Cancel;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::py_str;
 use crate::convert::{mat_out, read_vec, vec_out};
 use crate::errors::{guard_core, new_err, Kind};
+use crate::pool::run_interruptible;
 use crate::scene::{to_python, PyScene};
 
 fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
@@ -41,10 +43,13 @@ fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
 
 /// Rank every grasp of ``scene`` (``docs/method.md``). ``weights`` (a dict by objective
 /// name, or 4 numbers in the order collision, torque, safety, manipulability) override
-/// the scene's. The GIL is released while it computes (grasps run in parallel).
+/// the scene's. The GIL is released while it computes (grasps run in parallel); Ctrl-C
+/// stops it within a second and raises ``KeyboardInterrupt``.
 ///
 /// Raises:
 ///     ArgumentError: invalid weights (negative, non-finite, all zero).
+///     LimitError: IK budgets over the limits (``docs/limits.md``).
+///     KeyboardInterrupt: Ctrl-C (or another signal handler raised) while it ran.
 #[pyfunction]
 #[pyo3(signature = (scene, weights=None))]
 pub fn rank(
@@ -56,18 +61,25 @@ pub fn rank(
         Some(w) if !w.is_none() => Some(read_weights(w)?),
         _ => None,
     };
-    let s = scene.get().scene().clone();
-    let report = py
-        .detach(|| {
-            guard_core("rank", || {
-                let options = RankOptions {
-                    weights,
-                    trajectories: true,
-                };
-                grasp::rank(&s, &options)
-            })
-        })
-        .map_err(PyErr::from)?;
+    rank_interruptibly(py, scene.get().scene().clone(), weights, &|_| {})
+}
+
+/// [`rank`] with `progress` called after each grasp (from the ranking's threads), off
+/// the calling thread so that Python's signal handlers keep running.
+fn rank_interruptibly(
+    py: Python<'_>,
+    s: Arc<Scene>,
+    weights: Option<Weights>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> PyResult<PyRankResult> {
+    let options = RankOptions {
+        weights,
+        trajectories: true,
+        cancel: Cancel::new(),
+    };
+    let report = run_interruptible(py, "rank", &options.cancel, || {
+        guard_core("rank", || grasp::rank_with_progress(&s, &options, progress))
+    })?;
     let mut result = PyRankResult::new(report)
         .map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))?;
     result.scene = Some(s);
@@ -306,7 +318,8 @@ impl PyRankResult {
     /// pair) for the Pareto scatter panel (``--plot-pareto``).
     ///
     /// Raises:
-    ///     ArgumentError: a bad ``pareto``.
+    ///     ArgumentError: a bad ``pareto``, or ``path`` is one of the files the ranking
+    ///         read (the scene, its URDF, grasp files, meshes).
     ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
     #[pyo3(signature = (path=None, pareto=None))]
     fn plot_svg(
@@ -316,7 +329,7 @@ impl PyRankResult {
     ) -> PyResult<String> {
         let svg = crate::pictures::svg(&self.report, &crate::pictures::read_pareto(pareto)?)?;
         if let Some(p) = path {
-            crate::pictures::write(&p, svg.as_bytes())?;
+            crate::pictures::write(&p, svg.as_bytes(), "plot_svg", &self.report)?;
         }
         Ok(svg)
     }
@@ -328,7 +341,8 @@ impl PyRankResult {
     /// needed only for a result rebuilt from a pickle.
     ///
     /// Raises:
-    ///     ArgumentError: bad ``grasps``, an unknown id, or no scene.
+    ///     ArgumentError: bad ``grasps``, an unknown id, no scene, or ``path`` is one of
+    ///         the files the ranking read (the scene, its URDF, grasp files, meshes).
     ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
     #[pyo3(signature = (path, grasps="best:5", scene=None))]
     fn write_mcap<'py>(
@@ -346,7 +360,8 @@ impl PyRankResult {
     /// table, the charts, the reasons and the scene's summary.
     ///
     /// Raises:
-    ///     ArgumentError: a bad ``pareto``, or no scene.
+    ///     ArgumentError: a bad ``pareto``, no scene, or ``path`` is one of the files the
+    ///         ranking read (the scene, its URDF, grasp files, meshes).
     ///     PgselIOError: ``path`` cannot be written (nothing is left behind).
     #[pyo3(signature = (path, pareto=None, scene=None))]
     fn write_report(
@@ -363,7 +378,12 @@ impl PyRankResult {
             scene_path: Some(&scene.source.file),
             charts: vec![svg],
         };
-        crate::pictures::write(&path, pgsel_viz::html::report_html(&page).as_bytes())
+        crate::pictures::write(
+            &path,
+            pgsel_viz::html::report_html(&page).as_bytes(),
+            "write_report",
+            &self.report,
+        )
     }
 
     /// The CLI's JSON document as a dict (``pgsel rank SCENE --format json``; with
@@ -404,6 +424,14 @@ impl PyRankResult {
             .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
         PyTuple::new(py, [f, PyTuple::new(py, [text])?.into_any()])
     }
+}
+
+/// Rank ``scene`` with a panic raised inside a ranking thread (rayon's worker) after the
+/// first grasp: the test that it surfaces as `pgsel.InternalError` (private).
+#[pyfunction]
+pub fn _panic_in_rank_for_test(py: Python<'_>, scene: &Bound<'_, PyScene>) -> PyResult<()> {
+    let panic = |done: usize| panic!("test panic in a ranking thread after {done} grasp(s)");
+    rank_interruptibly(py, scene.get().scene().clone(), None, &panic).map(|_| ())
 }
 
 /// Rebuild a pickled `RankResult` (private).

@@ -4,11 +4,29 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use pgsel_core::grasp::{load_scene, output, rank_with_progress, RankOptions, Weights};
+use pgsel_core::Cancel;
 use pgsel_viz::mcap::{mcap_bytes, options_with_inputs, GraspChoice};
 use pgsel_viz::plot::{parse_objective_pair, scores_svg, PlotOptions};
 
 use crate::args::{OutputFormat, RankArgs};
 use crate::diagnostics::{bad_input, emit, from_core, Failure};
+
+/// Stop the ranking on Ctrl-C (SIGINT), SIGTERM or SIGHUP: the first signal sets
+/// `cancel`, which the ranking polls (it returns within one IK iteration or trajectory
+/// sample, and nothing is written: exit 130, `docs/output.md#exit-status`); a second
+/// signal ends the process at once, also with 130.
+fn stop_on_signals(cancel: &Cancel) {
+    let c = cancel.clone();
+    let installed = ctrlc::set_handler(move || {
+        if c.is_cancelled() {
+            std::process::exit(130);
+        }
+        c.cancel();
+    });
+    if let Err(e) = installed {
+        eprintln!("warning: Ctrl-C will end pgsel without cleaning up: {e}");
+    }
+}
 
 /// Parse `C,T,S,M`.
 fn parse_weights(s: &str) -> Result<Weights, Failure> {
@@ -47,13 +65,16 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .mcap_grasps
         .parse()
         .map_err(|e: pgsel_viz::mcap::McapError| bad_input(e.to_string()))?;
-    check_outputs(a)?;
+    check_outputs(a, &[])?;
+    let cancel = Cancel::new();
+    stop_on_signals(&cancel);
     let scene = load_scene(&a.scene).map_err(from_core)?;
-    check_not_inputs(a, &scene)?;
+    check_outputs(a, &scene.inputs)?;
     let options = RankOptions {
         weights,
         // The recording replays the joint trajectories.
         trajectories: a.trajectories || a.mcap.is_some(),
+        cancel: cancel.clone(),
     };
     let n = scene.grasps.len();
     let work = n as f64 * scene.trajectory.sample_count() as f64;
@@ -70,10 +91,13 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
             b.set_position(done as u64);
         }
     };
-    let report = rank_with_progress(&scene, &options, &progress).map_err(from_core)?;
+    let report = rank_with_progress(&scene, &options, &progress);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    let report = report.map_err(from_core)?;
+    // The meshes the collision world read are known now.
+    check_outputs(a, &report.inputs)?;
     let text = match a.format {
         OutputFormat::Table => output::to_table(&report),
         OutputFormat::Json => report.to_json_string(a.trajectories),
@@ -119,6 +143,9 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .iter()
         .map(|(p, b)| (p.as_path(), b.as_slice()))
         .collect();
+    // A signal after the ranking: still nothing written. One during the writing waits
+    // for it (a complete set of files, no temporary left behind).
+    cancel.check().map_err(from_core)?;
     pgsel_core::io::write_files_atomically(&refs)
         .map_err(|e| bad_input(format!("{}: {}", e.path.display(), e.message)))?;
     if a.out.is_none() {
@@ -128,7 +155,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
 }
 
 /// The output files given, with their flags.
-fn outputs(a: &RankArgs) -> Vec<(&'static str, &PathBuf)> {
+fn outputs(a: &RankArgs) -> Vec<(&'static str, &Path)> {
     [
         ("--out", a.out.as_ref()),
         ("--mcap", a.mcap.as_ref()),
@@ -136,51 +163,19 @@ fn outputs(a: &RankArgs) -> Vec<(&'static str, &PathBuf)> {
         ("--report", a.report.as_ref()),
     ]
     .into_iter()
-    .filter_map(|(f, p)| p.map(|p| (f, p)))
+    .filter_map(|(f, p)| p.map(|p| (f, p.as_path())))
     .collect()
 }
 
-/// Whether two paths name the same file (after links).
-fn same(x: &Path, y: &Path) -> bool {
-    x == y
-        || matches!((std::fs::canonicalize(x), std::fs::canonicalize(y)), (Ok(a), Ok(b)) if a == b)
-}
-
-/// Output files must differ from each other and from the scene (which they would
-/// overwrite).
-fn check_outputs(a: &RankArgs) -> Result<(), Failure> {
-    let outs = outputs(a);
-    for (i, (f, p)) in outs.iter().enumerate() {
-        if same(p, &a.scene) {
-            return Err(bad_input(format!(
-                "{f} {}: that is the scene file; it would be overwritten",
-                p.display()
-            )));
-        }
-        for (g, q) in &outs[..i] {
-            if same(p, q) {
-                return Err(bad_input(format!(
-                    "{f} and {g} name the same file {}",
-                    p.display()
-                )));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// No output may overwrite a file the scene reads (its URDF, its grasp files).
-fn check_not_inputs(a: &RankArgs, scene: &pgsel_core::grasp::Scene) -> Result<(), Failure> {
-    for (f, p) in outputs(a) {
-        if let Some(input) = scene.inputs.iter().find(|i| same(p, Path::new(&i.path))) {
-            return Err(bad_input(format!(
-                "{f} {}: that is the scene's {} file; it would be overwritten",
-                p.display(),
-                input.role
-            )));
-        }
-    }
-    Ok(())
+/// No output may overwrite an input (the scene file, and once known its URDF, grasp
+/// files and meshes) or another output (`pgsel_core::io::check_outputs`).
+fn check_outputs(
+    a: &RankArgs,
+    inputs: &[pgsel_core::grasp::scene::InputFile],
+) -> Result<(), Failure> {
+    let mut files: Vec<(&str, &Path)> = vec![("scene", a.scene.as_path())];
+    files.extend(inputs.iter().map(|i| (i.role.as_str(), Path::new(&i.path))));
+    pgsel_core::io::check_outputs(&outputs(a), &files).map_err(from_core)
 }
 
 /// Write `text` to `path` atomically (a temporary file beside it, then a rename): a
