@@ -114,15 +114,17 @@ fn link() -> impl Strategy<Value = LinkGen> {
         (0.05..3.0f64, 0.05..3.0f64),
         inertial(),
     )
-        .prop_map(|(parent, kind, axis, xyz, rpy, (lo, hi), inertial)| LinkGen {
-            parent,
-            kind,
-            axis,
-            xyz,
-            rpy,
-            limits: (-lo, hi),
-            inertial,
-        })
+        .prop_map(
+            |(parent, kind, axis, xyz, rpy, (lo, hi), inertial)| LinkGen {
+                parent,
+                kind,
+                axis,
+                xyz,
+                rpy,
+                limits: (-lo, hi),
+                inertial,
+            },
+        )
 }
 
 /// A random tree: the root's inertial, 1–11 more links, which leaf is the TCP, and

@@ -56,13 +56,18 @@ fn same_order(a: &Ranking, b: &Ranking, tol: f64) -> Result<(), TestCaseError> {
     let n = a.ranks.len();
     for g in 0..n {
         for h in 0..n {
-            if let (Some(ra), Some(rb), Some(sa), Some(sb)) = (a.ranks[g], a.ranks[h], b.ranks[g], b.ranks[h]) {
+            if let (Some(ra), Some(rb), Some(sa), Some(sb)) =
+                (a.ranks[g], a.ranks[h], b.ranks[g], b.ranks[h])
+            {
                 if (ra < rb) != (sa < sb) {
                     let (x, y) = (a.scores[g].unwrap(), a.scores[h].unwrap());
                     prop_assert!(
                         (x - y).abs() <= tol,
                         "grasps {} and {} swap ranks but their scores {} and {} differ",
-                        g, h, x, y
+                        g,
+                        h,
+                        x,
+                        y
                     );
                 }
             }
@@ -86,14 +91,24 @@ fn check_scaled(costs: &[Option<Costs>], w: &Weights, k: f64) -> Result<(), Test
     let a = rank_costs(costs, w);
     let kw = w.map(|x| k * x);
     let b = rank_costs(costs, &kw);
-    prop_assert_eq!(&a.zscores, &b.zscores, "z-scores do not depend on the weights");
+    prop_assert_eq!(
+        &a.zscores,
+        &b.zscores,
+        "z-scores do not depend on the weights"
+    );
     prop_assert_eq!(&a.pareto, &b.pareto);
     prop_assert_eq!(&a.winners, &b.winners);
     let tol = score_tol(&a, w);
     for (x, y) in a.scores.iter().zip(&b.scores) {
         prop_assert_eq!(x.is_some(), y.is_some());
         if let (Some(x), Some(y)) = (x, y) {
-            prop_assert!((k * x - y).abs() <= k * tol, "score scales: {} * {} vs {}", k, x, y);
+            prop_assert!(
+                (k * x - y).abs() <= k * tol,
+                "score scales: {} * {} vs {}",
+                k,
+                x,
+                y
+            );
         }
     }
     if k.log2().fract() == 0.0 {
@@ -198,7 +213,14 @@ fn by_id(r: &RankReport) -> BTreeMap<&str, &pgsel_core::grasp::GraspReport> {
 fn full_ranking_is_invariant_to_scaling_the_weights() {
     let scene = scene_a();
     let w = Weights::from_array([0.7, 1.3, 0.4, 2.1]);
-    let base = rank(&scene, &RankOptions { weights: Some(w), ..RankOptions::default() }).unwrap();
+    let base = rank(
+        &scene,
+        &RankOptions {
+            weights: Some(w),
+            ..RankOptions::default()
+        },
+    )
+    .unwrap();
     assert!(base.feasible_count() >= 3, "the scene ranks several grasps");
     for k in [8.0, 3.7] {
         let r = rank(
@@ -211,11 +233,19 @@ fn full_ranking_is_invariant_to_scaling_the_weights() {
         .unwrap();
         assert_eq!(r.best, base.best, "best with weights x{k}");
         for (a, b) in base.grasps.iter().zip(&r.grasps) {
-            assert_eq!(a.costs, b.costs, "{}: costs do not depend on the weights", a.id);
+            assert_eq!(
+                a.costs, b.costs,
+                "{}: costs do not depend on the weights",
+                a.id
+            );
             assert_eq!(a.rank, b.rank, "{}: rank with weights x{k}", a.id);
             assert_eq!(a.pareto, b.pareto, "{}", a.id);
             if let (Some(x), Some(y)) = (a.score, b.score) {
-                assert!(common::close(k * x, y, 1e-12, 1e-12), "{}: score {x} x{k} vs {y}", a.id);
+                assert!(
+                    common::close(k * x, y, 1e-12, 1e-12),
+                    "{}: score {x} x{k} vs {y}",
+                    a.id
+                );
             }
         }
     }
@@ -228,7 +258,10 @@ fn full_ranking_is_invariant_to_the_order_of_the_grasps() {
     let base = rank(&scene, &RankOptions::default()).unwrap();
     let n = scene.grasps.len();
     // Reversed, and a stride permutation (7 is coprime with 25).
-    let perms: [Vec<usize>; 2] = [(0..n).rev().collect(), (0..n).map(|i| (i * 7 + 3) % n).collect()];
+    let perms: [Vec<usize>; 2] = [
+        (0..n).rev().collect(),
+        (0..n).map(|i| (i * 7 + 3) % n).collect(),
+    ];
     for perm in perms {
         let mut s = scene.clone();
         s.grasps = perm.iter().map(|&p| scene.grasps[p].clone()).collect();
@@ -236,7 +269,10 @@ fn full_ranking_is_invariant_to_the_order_of_the_grasps() {
         let (a, b) = (by_id(&base), by_id(&r));
         for (id, g) in &a {
             let h = b[id];
-            assert_eq!(g.feasible, h.feasible, "{id}: feasibility depends on the order");
+            assert_eq!(
+                g.feasible, h.feasible,
+                "{id}: feasibility depends on the order"
+            );
             assert_eq!(g.costs, h.costs, "{id}: costs depend on the order");
             assert_eq!(g.rank, h.rank, "{id}: rank depends on the order");
             assert_eq!(g.pareto, h.pareto, "{id}");
@@ -254,7 +290,11 @@ fn assert_no_higher_collision_cost(with: &RankReport, without: &RankReport, what
     for g in &with.grasps {
         let h = b[g.id.as_str()];
         if g.feasible {
-            assert!(h.feasible, "{}: feasible with the obstacle, not {what}: {:?}", g.id, h.reason);
+            assert!(
+                h.feasible,
+                "{}: feasible with the obstacle, not {what}: {:?}",
+                g.id, h.reason
+            );
         }
         if let (Some(c0), Some(c1)) = (g.costs, h.costs) {
             compared += 1;

@@ -109,12 +109,15 @@ impl Trajectory {
 /// `N = floor((t_last - t_0)/dt + 0.5) + 1` (`docs/method.md#trajectory-resampling`).
 ///
 /// ```
-/// assert_eq!(pgsel_core::grasp::trajectory::sample_count(0.0, 2.0, 0.02), 101);
+/// use pgsel_core::grasp::trajectory::sample_count;
+/// assert_eq!(sample_count(0.0, 2.0, 0.02), 101);
+/// assert_eq!(sample_count(-9.3e18, 1.5, 0.1), usize::MAX);
 /// ```
 pub fn sample_count(t0: Real, t_last: Real, dt: Real) -> usize {
     let x = ((t_last - t0) / dt + 0.5).floor();
     if x.is_finite() && x >= 0.0 {
-        x as usize + 1
+        // Saturating: a span of 1e19 steps is usize::MAX samples, not an overflow.
+        (x as usize).saturating_add(1)
     } else {
         0
     }
