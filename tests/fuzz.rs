@@ -617,9 +617,8 @@ fn mutate(rng: &mut Rng, input: &[u8], pool: &[Vec<u8>], max_len: usize) -> Vec<
                 let width = [1usize, 2, 4, 8][rng.below(4)];
                 let v = INTS[rng.below(INTS.len())].to_le_bytes();
                 let i = rng.below(n);
-                for k in 0..width.min(n - i) {
-                    b[i + k] = v[k];
-                }
+                let w = width.min(n - i);
+                b[i..i + w].copy_from_slice(&v[..w]);
             }
             10 => {
                 let t = nesting(rng).into_bytes();
