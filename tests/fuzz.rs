@@ -139,7 +139,11 @@ struct Ctx {
 
 impl Ctx {
     fn new(target: &str) -> Ctx {
-        let dir = std::env::temp_dir().join(format!("pgsel-fuzz-{}-{target}", std::process::id()));
+        // One directory per worker: a replaced worker removes its own when it ends.
+        static WORKERS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = WORKERS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("pgsel-fuzz-{}-{target}-{k}", std::process::id()));
         let meshes = dir.join("pkg/meshes");
         std::fs::create_dir_all(&meshes).unwrap();
         let corpus = corpus_dir();
