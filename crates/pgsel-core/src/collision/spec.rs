@@ -56,7 +56,7 @@ pub enum ShapeSpec {
 }
 
 /// An obstacle: id, shape, pose in the world.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ObstacleSpec {
     /// The scene's id (named in reports and `allowed_contacts`).
     pub id: String,
@@ -67,7 +67,7 @@ pub struct ObstacleSpec {
 }
 
 /// Options for building the world.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct CollisionOptions {
     /// The paper's body points: `link -> [[x, y, z, r], ...]` spheres in the link frame.
     /// Body points given for a link replace that link's URDF collision elements

@@ -41,7 +41,8 @@ struct Prepared<'s> {
     model: Model,
     object: ObjectTrajectory,
     pd: Vec<Vec3>,
-    world: CollisionWorld,
+    /// The scene's world (built at validation, [`Scene::collision_world`]).
+    world: std::sync::Arc<CollisionWorld>,
     /// Collision worlds with the fingers set to a grasp's width, one per distinct width
     /// (`gripper.finger_joints`), and which one each grasp uses (`None`: `world`).
     finger_worlds: Vec<CollisionWorld>,
@@ -240,7 +241,8 @@ fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
     let object = scene.trajectory.resample();
     let pd = object.com_velocities();
     let model = scene.placed_model();
-    let world = CollisionWorld::new(&model, &scene.geometry, &scene.obstacles, &scene.collision)?;
+    // Built once at validation, with every mesh read: a valid scene does not fail here.
+    let world = scene.collision_world()?;
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &scene.seed)?;
     let filter = world.self_collision_filter(&model, &data);
@@ -476,7 +478,7 @@ fn evaluate_inner(
     let mut object_hit = None;
     let mut self_hit = None;
     // The fingers at this grasp's width, where they are set from it.
-    let world = p.world_of[g].map_or(&p.world, |k| &p.finger_worlds[k]);
+    let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
     // Cold warm starts for every grasp: the result must not depend on which grasp this
     // thread scored before.
     w.coll.reset();

@@ -54,12 +54,52 @@ pub(super) fn quaternion(c: &mut Collector, path: &str, q: &[Real; 4]) -> UnitQu
     UnitQuat::from_quaternion(v)
 }
 
+/// The largest magnitude of a coordinate, a length or a vector entry a scene may give
+/// (`docs/scene-format.md#bounds`): 1e6 (m, or m/s² for gravity). Beyond it the products
+/// of the dynamics and the collision field overflow to inf or NaN.
+pub(super) const MAX_COORDINATE: Real = 1e6;
+
+/// The largest object mass (kg) and inertia entry (kg m²).
+pub(super) const MAX_MASS: Real = 1e6;
+
+/// The largest magnitude of a keyframe time (s).
+pub(super) const MAX_TIME: Real = 1e9;
+
 pub(super) fn vec3(c: &mut Collector, path: &str, p: &[Real; 3]) -> Vec3 {
     if !p.iter().all(|x| x.is_finite()) {
         c.push(path, "has a non-finite entry");
         return Vec3::zeros();
     }
+    if let Some(x) = p.iter().find(|x| x.abs() > MAX_COORDINATE) {
+        c.push(
+            path,
+            format!("entry {x} is beyond the bound of ±{MAX_COORDINATE:e} (docs/scene-format.md#bounds)"),
+        );
+        return Vec3::zeros();
+    }
     Vec3::from(*p)
+}
+
+/// Check `value` against the limit called `name` (`crate::limits`); an issue at `path`
+/// with the limit's message (how to raise it) when it exceeds it. True when within.
+pub(super) fn within_limit(c: &mut Collector, path: &str, name: &'static str, value: u64) -> bool {
+    match crate::limits::check(name, path, value) {
+        Ok(()) => true,
+        Err(crate::Error::Limit {
+            name,
+            value,
+            max,
+            unit,
+            ..
+        }) => {
+            c.push(path, crate::limits::message(name, value, max, unit));
+            false
+        }
+        Err(e) => {
+            c.push(path, e.to_string());
+            false
+        }
+    }
 }
 
 pub(super) fn pose(c: &mut Collector, path: &str, p: &[Real; 3], q: &[Real; 4]) -> Se3 {

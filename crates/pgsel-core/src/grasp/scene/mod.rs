@@ -12,6 +12,7 @@ pub mod file;
 mod grasps;
 mod load;
 pub mod parse;
+mod ready;
 mod valid;
 mod validate;
 

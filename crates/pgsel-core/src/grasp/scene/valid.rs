@@ -2,10 +2,12 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use super::error::SceneIssue;
 use super::file::ParamsSpec;
 use super::file::SceneFile;
 use super::parse::Format;
-use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
+use super::ready::{BuiltWorld, WorldInputs};
+use crate::collision::{CollisionOptions, CollisionWorld, ObstacleSpec, ShapeSpec};
 use crate::grasp::import::GraspSource;
 use crate::grasp::objective::Weights;
 use crate::grasp::trajectory::Trajectory;
@@ -118,6 +120,11 @@ pub struct Scene {
     pub collision: CollisionOptions,
     /// SHA-256 of the scene text, hex.
     pub sha256: String,
+    /// What is suspicious but valid (the held object's own path through an obstacle),
+    /// with field paths and lines like errors.
+    pub warnings: Vec<SceneIssue>,
+    /// The collision world validation built (`None` for a scene made otherwise).
+    pub(crate) built: Option<BuiltWorld>,
 }
 
 impl Scene {
@@ -126,6 +133,27 @@ impl Scene {
         Model::clone(&self.model)
             .with_base(self.base)
             .with_gravity(self.gravity)
+    }
+
+    /// The collision world of this scene: the one validation built (its meshes read
+    /// once) while [`Scene::model`], [`Scene::geometry`], [`Scene::base`],
+    /// [`Scene::obstacles`] and [`Scene::collision`] are the ones it was built from, else
+    /// built now.
+    ///
+    /// # Errors
+    /// As [`CollisionWorld::new`] (only when the fields were changed after validation).
+    pub fn collision_world(&self) -> crate::Result<Arc<CollisionWorld>> {
+        let inputs = WorldInputs {
+            model: &self.model,
+            geometry: &self.geometry,
+            base: &self.base,
+            obstacles: &self.obstacles,
+            collision: &self.collision,
+        };
+        match &self.built {
+            Some(b) if b.is_for(&inputs) => Ok(Arc::clone(&b.world)),
+            _ => Ok(inputs.build()?.world),
+        }
     }
 
     /// The scene file.

@@ -5,10 +5,13 @@ use std::collections::BTreeSet;
 use std::path::Path;
 use std::sync::Arc;
 
-use super::collect::{pose, positive, vec3, Collector};
+use super::collect::{
+    pose, positive, vec3, within_limit, Collector, MAX_COORDINATE, MAX_MASS, MAX_TIME,
+};
 use super::error::SceneError;
 use super::file::{ObjectSpec, ParamsSpec, RobotSpec, SceneFile, TrajectorySpec};
 use super::parse::PathIndex;
+use super::ready::{self, WorldInputs};
 use super::valid::{InputFile, Object, Scene, SceneSource};
 use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
 use crate::grasp::objective::{WeightIssue, Weights};
@@ -21,8 +24,8 @@ use crate::spatial::Se3;
 
 /// The robot section, validated.
 struct Robot {
-    model: Model,
-    geometry: GeometryModel,
+    model: Arc<Model>,
+    geometry: Arc<GeometryModel>,
     base: Se3,
     gravity: Vec3,
     tcp: Tcp,
@@ -55,22 +58,17 @@ pub(super) fn build_scene(
     let trajectory = trajectory(&mut c, &spec.trajectory);
     let first_pose = trajectory.as_ref().map(|t| t.keyframes()[0].pose);
     let grasps = super::grasps::grasps(&mut c, &spec, &source.dir, first_pose);
-    let gripper =
-        super::grasps::gripper(&mut c, &spec, robot.as_ref().map(|r| (&r.source, &r.model)));
+    let gripper = super::grasps::gripper(
+        &mut c,
+        &spec,
+        robot.as_ref().map(|r| (&r.source, &*r.model)),
+    );
     let obstacles = obstacles(&mut c, &spec);
     let weights = weights(&mut c, "weights", &Weights::from(spec.weights));
     params(&mut c, &spec.params);
+    let samples = trajectory.as_ref().map_or(0, |t| t.sample_count());
+    work_limits(&mut c, grasps.grasps.len(), samples);
 
-    let (Some(robot), Some(trajectory), true) = (robot, trajectory, c.issues.is_empty()) else {
-        let mut issues = c.issues;
-        issues.sort_by_key(|i| (i.line.unwrap_or(usize::MAX), i.column.unwrap_or(usize::MAX)));
-        return Err(SceneError {
-            file: source.file,
-            text: source.text,
-            issues,
-        }
-        .into());
-    };
     let collision = CollisionOptions {
         body_points: spec.robot.body_points.clone(),
         allowed_contacts: spec
@@ -85,6 +83,35 @@ pub(super) fn build_scene(
             .iter()
             .map(|[a, b]| (a.clone(), b.clone()))
             .collect(),
+    };
+    // What `rank` does before its first IK step, so that a valid scene never fails it.
+    let mut built = None;
+    let mut warnings = Vec::new();
+    if let (Some(r), Some(t), true) = (&robot, &trajectory, c.issues.is_empty()) {
+        let inputs = WorldInputs {
+            model: &r.model,
+            geometry: &r.geometry,
+            base: &r.base,
+            obstacles: &obstacles,
+            collision: &collision,
+        };
+        built = ready::world(&mut c, &inputs, r.gravity, &r.seed);
+        ready::finger_values(&mut c, &gripper.finger_joints, &grasps.grasps);
+        if let (Some(b), Some(shape)) = (&built, &object.shape) {
+            warnings = ready::object_path_warnings(&mut c, shape, t, &b.world);
+        }
+    }
+    let (Some(robot), Some(trajectory), Some(built), true) =
+        (robot, trajectory, built, c.issues.is_empty())
+    else {
+        let mut issues = c.issues;
+        issues.sort_by_key(|i| (i.line.unwrap_or(usize::MAX), i.column.unwrap_or(usize::MAX)));
+        return Err(SceneError {
+            file: source.file,
+            text: source.text,
+            issues,
+        }
+        .into());
     };
     let mut inputs = vec![InputFile {
         role: "scene".into(),
@@ -102,8 +129,8 @@ pub(super) fn build_scene(
     }
     inputs.extend(grasps.inputs);
     Ok(Scene {
-        model: Arc::new(robot.model),
-        geometry: Arc::new(robot.geometry),
+        model: robot.model,
+        geometry: robot.geometry,
         base: robot.base,
         gravity: robot.gravity,
         tcp: robot.tcp,
@@ -120,6 +147,8 @@ pub(super) fn build_scene(
         sha256,
         source,
         spec,
+        warnings,
+        built: Some(built),
     })
 }
 
@@ -238,10 +267,13 @@ fn robot(
     }
     for (link, pts) in &r.body_points {
         for (i, p) in pts.iter().enumerate() {
-            if !p.iter().all(|x| x.is_finite()) || p[3] < 0.0 {
+            if !p.iter().all(|x| x.is_finite() && x.abs() <= MAX_COORDINATE) || p[3] < 0.0 {
                 c.push(
                     &format!("robot.body_points.{link}[{i}]"),
-                    "must be [x, y, z, radius] with finite values and radius >= 0",
+                    format!(
+                        "must be [x, y, z, radius] with finite values within ±{MAX_COORDINATE:e} \
+                         and radius >= 0"
+                    ),
                 );
             }
         }
@@ -269,8 +301,8 @@ fn robot(
         offset: tcp_offset,
     };
     Some(Robot {
-        model,
-        geometry,
+        model: Arc::new(model),
+        geometry: Arc::new(geometry),
         base,
         gravity,
         tcp,
@@ -281,14 +313,24 @@ fn robot(
 
 /// `object`.
 fn object(c: &mut Collector, o: &ObjectSpec) -> Object {
-    if !(o.mass.is_finite() && o.mass >= 0.0) {
+    if !(o.mass.is_finite() && (0.0..=MAX_MASS).contains(&o.mass)) {
         c.push(
             "object.mass",
-            format!("must be a finite number >= 0, got {}", o.mass),
+            format!(
+                "must be a finite number in [0, {MAX_MASS:e}] kg (docs/scene-format.md#bounds), got {}",
+                o.mass
+            ),
         );
     }
     let inertia = o.inertia.matrix();
-    if let Err(e) = crate::algorithm::validate_inertia(&inertia) {
+    if let Some(x) = inertia.iter().find(|x| x.abs() > MAX_MASS) {
+        c.push(
+            "object.inertia",
+            format!(
+                "entry {x} is beyond the bound of ±{MAX_MASS:e} kg m² (docs/scene-format.md#bounds)"
+            ),
+        );
+    } else if let Err(e) = crate::algorithm::validate_inertia(&inertia) {
         c.push("object.inertia", e.to_string());
     }
     if let Some(s) = &o.shape {
@@ -315,6 +357,11 @@ fn trajectory(c: &mut Collector, t: &TrajectorySpec) -> Option<Trajectory> {
         let path = format!("trajectory.keyframes[{i}]");
         if !k.t.is_finite() {
             c.push(&format!("{path}.t"), "must be finite");
+        } else if k.t.abs() > MAX_TIME {
+            c.push(
+                &format!("{path}.t"),
+                format!("{} s is beyond the bound of ±{MAX_TIME:e} s", k.t),
+            );
         } else if i > 0 && k.t <= t.keyframes[i - 1].t {
             c.push(
                 &format!("{path}.t"),
@@ -334,6 +381,28 @@ fn trajectory(c: &mut Collector, t: &TrajectorySpec) -> Option<Trajectory> {
         return None;
     }
     let (t0, t1) = (keyframes[0].t, keyframes[keyframes.len() - 1].t);
+    if t.dt > t1 - t0 {
+        c.push(
+            "trajectory.dt",
+            format!(
+                "{} s is longer than the trajectory's duration {} s (t = {t0} to {t1}): use a \
+                 smaller dt",
+                t.dt,
+                t1 - t0
+            ),
+        );
+        return None;
+    }
+    // The count in f64 before anything is allocated for it (`dt: 3e-9` over seconds).
+    let count = ((t1 - t0) / t.dt + 0.5).floor() + 1.0;
+    let count = if count.is_finite() && count < u64::MAX as Real {
+        count as u64
+    } else {
+        u64::MAX
+    };
+    if !within_limit(c, "trajectory.dt", "samples", count) {
+        return None;
+    }
     let n = crate::grasp::trajectory::sample_count(t0, t1, t.dt);
     if n < 3 {
         c.push(
@@ -357,6 +426,9 @@ fn trajectory(c: &mut Collector, t: &TrajectorySpec) -> Option<Trajectory> {
 /// `obstacles` (ids default `obstacle<index>`, unique; exactly one shape each), and the
 /// obstacle ids that `params.allowed_contacts` names.
 fn obstacles(c: &mut Collector, spec: &SceneFile) -> Vec<ObstacleSpec> {
+    if !within_limit(c, "obstacles", "obstacles", spec.obstacles.len() as u64) {
+        return Vec::new();
+    }
     let mut obstacles = Vec::with_capacity(spec.obstacles.len());
     let mut seen = BTreeSet::new();
     for (i, ob) in spec.obstacles.iter().enumerate() {
@@ -432,6 +504,13 @@ fn params(c: &mut Collector, p: &ParamsSpec) {
     if ik.max_iterations == 0 {
         c.push("params.ik.max_iterations", "must be at least 1");
     }
+    within_limit(c, "params.ik.restarts", "ik_restarts", ik.restarts as u64);
+    within_limit(
+        c,
+        "params.ik.max_iterations",
+        "ik_iterations",
+        ik.max_iterations as u64,
+    );
     if let Err(m) = ik.validate() {
         if !c.has_issue_under("params.ik") {
             c.push("params.ik", m);
@@ -439,44 +518,102 @@ fn params(c: &mut Collector, p: &ParamsSpec) {
     }
 }
 
-/// An obstacle's or the object's shape.
+/// The grasps (after import and sampling) and the work `grasps × samples` of a ranking,
+/// against their limits.
+fn work_limits(c: &mut Collector, grasps: usize, samples: usize) {
+    let (g, n) = (grasps as u64, samples as u64);
+    if within_limit(c, "grasps", "grasps", g) && n > 0 {
+        let max = crate::limits::current().work;
+        let work = g.saturating_mul(n);
+        if work > max {
+            c.push(
+                "grasps",
+                format!(
+                    "{g} grasps × {n} samples: {}",
+                    crate::limits::message("work", work, max, "grasp-samples")
+                ),
+            );
+        }
+    }
+}
+
+/// An obstacle's or the object's shape: its numbers, then the convex shape a ranking
+/// builds from it (a degenerate point set or polytope is an issue here, not in `rank`).
 fn shape(c: &mut Collector, path: &str, s: &ShapeSpec) {
-    let ok = |x: Real| x.is_finite() && x > 0.0;
+    let before = c.issues.len();
+    shape_numbers(c, path, s);
+    if c.issues.len() > before {
+        return;
+    }
+    if let ShapeSpec::Halfspaces { a, .. } = s {
+        if let Some(i) = a.iter().position(|r| r.iter().all(|x| *x == 0.0)) {
+            c.push(
+                &format!("{path}.halfspaces.A[{i}]"),
+                "is zero: each half-space needs a non-zero normal",
+            );
+            return;
+        }
+    }
+    if let Err(e) = crate::collision::shape_from_spec(s, path) {
+        let message = match e {
+            crate::Error::InvalidArgument { message, .. } => message,
+            other => other.to_string(),
+        };
+        let at = match s {
+            ShapeSpec::Convex { .. } => format!("{path}.convex.points"),
+            ShapeSpec::Halfspaces { .. } => format!("{path}.halfspaces"),
+            _ => path.to_string(),
+        };
+        c.push(&at, message);
+    }
+}
+
+/// A shape's numbers: finite, positive where they are sizes, within [`MAX_COORDINATE`].
+fn shape_numbers(c: &mut Collector, path: &str, s: &ShapeSpec) {
+    let ok = |x: Real| x.is_finite() && x > 0.0 && x <= MAX_COORDINATE;
+    let bounded = |x: &Real| x.is_finite() && x.abs() <= MAX_COORDINATE;
     match s {
         ShapeSpec::Box { size } => {
             if !size.iter().all(|x| ok(*x)) {
                 c.push(
                     &format!("{path}.box.size"),
-                    "edge lengths must be finite and > 0",
+                    format!("edge lengths must be finite, > 0 and <= {MAX_COORDINATE:e}"),
                 );
             }
         }
         ShapeSpec::Sphere { radius } => {
             if !ok(*radius) {
-                c.push(&format!("{path}.sphere.radius"), "must be finite and > 0");
+                c.push(
+                    &format!("{path}.sphere.radius"),
+                    format!("must be finite, > 0 and <= {MAX_COORDINATE:e}"),
+                );
             }
         }
         ShapeSpec::Cylinder { radius, height } => {
             if !ok(*radius) || !ok(*height) {
                 c.push(
                     &format!("{path}.cylinder"),
-                    "radius and height must be finite and > 0",
+                    format!("radius and height must be finite, > 0 and <= {MAX_COORDINATE:e}"),
                 );
             }
         }
         ShapeSpec::Capsule { radius, length } => {
-            if !(ok(*radius) && length.is_finite() && *length >= 0.0) {
+            if !(ok(*radius) && bounded(length) && *length >= 0.0) {
                 c.push(
                     &format!("{path}.capsule"),
-                    "radius must be > 0 and length >= 0, both finite",
+                    format!(
+                        "radius must be > 0 and length >= 0, both finite and <= {MAX_COORDINATE:e}"
+                    ),
                 );
             }
         }
         ShapeSpec::Convex { points } => {
-            if points.len() < 4 || !points.iter().flatten().all(|x| x.is_finite()) {
+            if points.len() < 4 || !points.iter().flatten().all(bounded) {
                 c.push(
                     &format!("{path}.convex.points"),
-                    "needs at least 4 finite points",
+                    format!(
+                        "needs at least 4 finite points, coordinates within ±{MAX_COORDINATE:e}"
+                    ),
                 );
             }
         }
@@ -486,10 +623,12 @@ fn shape(c: &mut Collector, path: &str, s: &ShapeSpec) {
                     &format!("{path}.halfspaces"),
                     format!("A has {} rows but b has {} entries", a.len(), b.len()),
                 );
-            } else if a.len() < 4 || !a.iter().flatten().chain(b.iter()).all(|x| x.is_finite()) {
+            } else if a.len() < 4 || !a.iter().flatten().chain(b.iter()).all(bounded) {
                 c.push(
                     &format!("{path}.halfspaces"),
-                    "needs at least 4 finite half-spaces",
+                    format!(
+                        "needs at least 4 finite half-spaces, entries within ±{MAX_COORDINATE:e}"
+                    ),
                 );
             }
         }
