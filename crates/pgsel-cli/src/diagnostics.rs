@@ -40,9 +40,48 @@ pub fn from_core(e: pgsel_core::Error) -> Failure {
     }
 }
 
+/// Print a scene's warnings (valid, but suspicious: the held object's own path through
+/// an obstacle) to standard error, one a line, `warning: FILE:LINE:COL: FIELD: MESSAGE`.
+pub fn warn_scene(scene: &pgsel_core::grasp::Scene) {
+    for w in &scene.warnings {
+        eprintln!("warning: {}:{w}", scene.file().display());
+    }
+}
+
 /// A plain bad-input message.
 pub fn bad_input(msg: impl Into<String>) -> Failure {
     Failure::BadInput(Report::msg(format!("pgsel: {}", msg.into())))
+}
+
+/// The longest line the graphical renderer is given: it pads with format widths that
+/// panic past 65,535 columns, and a line of thousands of characters helps nobody. An
+/// issue on a longer line (a one-line JSON) is shown as a plain message, with line,
+/// column and an excerpt around it.
+const MAX_RENDERED_LINE: usize = 1_000;
+
+/// How many bytes of a long line an excerpt shows on each side of the issue.
+const EXCERPT: usize = 60;
+
+/// The byte range of the line holding `offset` in `text`.
+fn line_around(text: &str, offset: usize) -> (usize, usize) {
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    (start, end)
+}
+
+/// The excerpt of `text` around `offset`, within its line, cut at character boundaries.
+fn excerpt(text: &str, offset: usize) -> String {
+    let (start, end) = line_around(text, offset);
+    let mut a = offset.saturating_sub(EXCERPT).max(start);
+    while !text.is_char_boundary(a) {
+        a -= 1;
+    }
+    let mut b = (offset + EXCERPT).min(end);
+    while !text.is_char_boundary(b) {
+        b += 1;
+    }
+    let cut = |x: bool| if x { "…" } else { "" };
+    format!("{}{}{}", cut(a > start), &text[a..b], cut(b < end))
 }
 
 fn scene_report(e: SceneError) -> Report {
@@ -51,6 +90,23 @@ fn scene_report(e: SceneError) -> Report {
         return Report::msg(message);
     }
     let len = e.text.len();
+    let on_long_line = |o: usize| {
+        let (start, end) = line_around(&e.text, o);
+        end - start > MAX_RENDERED_LINE
+    };
+    let long: Vec<usize> = e
+        .issues
+        .iter()
+        .filter_map(|i| i.span.map(|(o, _)| o.min(len)))
+        .filter(|&o| on_long_line(o))
+        .collect();
+    if !long.is_empty() {
+        let mut text = message;
+        for o in long {
+            text.push_str(&format!("\n  near: {}", excerpt(&e.text, o)));
+        }
+        return Report::msg(text);
+    }
     let labels = e
         .issues
         .iter()

@@ -49,6 +49,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         .map_err(|e: pgsel_viz::mcap::McapError| bad_input(e.to_string()))?;
     check_outputs(a)?;
     let scene = load_scene(&a.scene).map_err(from_core)?;
+    crate::diagnostics::warn_scene(&scene);
     check_not_inputs(a, &scene)?;
     let options = RankOptions {
         weights,

@@ -21,7 +21,7 @@ pub mod series;
 pub mod trajectory;
 
 pub use feasibility::{Reason, ReasonCode};
-pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights};
+pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights, MAX_WEIGHT};
 pub use pipeline::{rank, rank_with_progress, RankOptions};
 pub use ranking::{rank_costs, Ranking};
 pub use report::{

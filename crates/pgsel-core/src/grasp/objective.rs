@@ -174,10 +174,14 @@ impl<T> std::ops::IndexMut<Objective> for PerObjective<T> {
     }
 }
 
+/// The largest weight (`docs/scene-format.md#bounds`): four weights up to it sum to a
+/// finite number, so the normalisation never overflows.
+pub const MAX_WEIGHT: Real = 1e12;
+
 /// What is wrong with a set of weights (see [`Weights::check`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum WeightIssue {
-    /// One weight is negative or not finite.
+    /// One weight is negative, not finite, or above [`MAX_WEIGHT`].
     Invalid {
         /// Which.
         objective: Objective,
@@ -192,7 +196,7 @@ impl std::fmt::Display for WeightIssue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             WeightIssue::Invalid { value, .. } => {
-                write!(f, "must be finite and >= 0, got {value}")
+                write!(f, "must be finite, >= 0 and <= {MAX_WEIGHT:e}, got {value}")
             }
             WeightIssue::AllZero => f.write_str("must not all be 0"),
         }
@@ -201,7 +205,8 @@ impl std::fmt::Display for WeightIssue {
 
 impl PerObjective<Real> {
     /// The rule for weights, wherever they come from (scene, `--weights`, Python): each
-    /// finite and `>= 0`, not all 0. Returns every problem, in output order.
+    /// finite, `>= 0` and `<= MAX_WEIGHT` (so their sum, the normalisation, is finite),
+    /// not all 0. Returns every problem, in output order.
     ///
     /// ```
     /// use pgsel_core::grasp::{Weights, WeightIssue};
@@ -211,7 +216,7 @@ impl PerObjective<Real> {
     pub fn check(&self) -> Vec<WeightIssue> {
         let mut out: Vec<WeightIssue> = self
             .iter()
-            .filter(|(_, w)| !(w.is_finite() && **w >= 0.0))
+            .filter(|(_, w)| !(w.is_finite() && (0.0..=MAX_WEIGHT).contains(*w)))
             .map(|(objective, value)| WeightIssue::Invalid {
                 objective,
                 value: *value,

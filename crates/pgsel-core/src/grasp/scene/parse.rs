@@ -113,6 +113,8 @@ pub(super) struct Pos {
 /// entry, the value's for a sequence element).
 pub(super) struct PathIndex {
     entries: Vec<(String, Pos)>,
+    /// Per entry (same order), where its value starts: (line, column).
+    values: Vec<(usize, usize)>,
 }
 
 impl PathIndex {
@@ -121,8 +123,19 @@ impl PathIndex {
         options.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::PassThrough;
         let root: Spanned = serde_saphyr::from_str_with_options(text, options).ok()?;
         let mut entries = Vec::new();
-        walk(&root, String::new(), text, &mut entries);
-        Some(Self { entries })
+        let mut values = Vec::new();
+        walk(&root, String::new(), text, &mut entries, &mut values);
+        Some(Self { entries, values })
+    }
+
+    /// The path of the entry whose value starts at `(line, column)` (`""` for the
+    /// document itself, which is nobody's value).
+    fn path_of_value_at(&self, line: usize, column: usize) -> String {
+        self.entries
+            .iter()
+            .zip(&self.values)
+            .find(|(_, v)| **v == (line, column))
+            .map_or_else(String::new, |((p, _), _)| p.clone())
     }
 
     pub(super) fn find(&self, path: &str) -> Option<Pos> {
@@ -152,7 +165,14 @@ fn pos_of(loc: &serde_saphyr::Location, text: &str) -> Pos {
     Pos { line, column, span }
 }
 
-fn walk(node: &Spanned, path: String, text: &str, out: &mut Vec<(String, Pos)>) {
+fn walk(
+    node: &Spanned,
+    path: String,
+    text: &str,
+    out: &mut Vec<(String, Pos)>,
+    values: &mut Vec<(usize, usize)>,
+) {
+    let start = |v: &Spanned| (v.referenced.line() as usize, v.referenced.column() as usize);
     match &node.value {
         Node::Map(entries) => {
             for (k, kloc, v) in entries {
@@ -172,14 +192,16 @@ fn walk(node: &Spanned, path: String, text: &str, out: &mut Vec<(String, Pos)>) 
                     }
                 }
                 out.push((p.clone(), pos));
-                walk(v, p, text, out);
+                values.push(start(v));
+                walk(v, p, text, out, values);
             }
         }
         Node::Seq(items) => {
             for (i, v) in items.iter().enumerate() {
                 let p = format!("{path}[{i}]");
                 out.push((p.clone(), pos_of(&v.referenced, text)));
-                walk(v, p, text, out);
+                values.push(start(v));
+                walk(v, p, text, out, values);
             }
         }
         Node::Leaf => {}
@@ -240,8 +262,19 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
         Format::Json => serde_json::from_str::<SceneFile>(text).map_err(|e| {
             let (line, column) = (e.line(), e.column());
             let msg = strip_position(&e.to_string());
+            let missing = msg.starts_with("missing field");
             let mut path = if e.is_syntax() || e.is_eof() {
                 String::new()
+            } else if missing {
+                // Reported at the mapping's closing brace: the path is the mapping's.
+                let open = byte_offset(text, line, column).and_then(|o| json_open_brace(text, o));
+                match (PathIndex::build(text), open) {
+                    (Some(ix), Some(o)) => {
+                        let (l, c) = line_column(text, o);
+                        ix.path_of_value_at(l, c)
+                    }
+                    _ => String::new(),
+                }
             } else {
                 PathIndex::build(text)
                     .and_then(|ix| ix.path_at(line, column).map(str::to_string))
@@ -255,7 +288,7 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
             }
             fail(SceneIssue {
                 path,
-                message: msg,
+                message: quote_field(msg),
                 line: Some(line),
                 column: Some(column),
                 span: byte_offset(text, line, column).map(|o| (o.saturating_sub(1), 1)),
@@ -265,7 +298,12 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
             let loc = e.location();
             let pos = loc.as_ref().map(|l| pos_of(l, text));
             let msg = yaml_message(&e);
+            let missing = msg.starts_with("missing field");
             let path = match pos {
+                // Reported where the mapping starts: the path is the mapping's.
+                Some(p) if missing => PathIndex::build(text)
+                    .map(|ix| ix.path_of_value_at(p.line, p.column))
+                    .unwrap_or_default(),
                 Some(p) => PathIndex::build(text)
                     .and_then(|ix| ix.path_at(p.line, p.column).map(str::to_string))
                     .unwrap_or_default(),
@@ -273,13 +311,58 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
             };
             fail(SceneIssue {
                 path,
-                message: msg,
+                message: quote_field(msg),
                 line: pos.map(|p| p.line),
                 column: pos.map(|p| p.column),
                 span: pos.and_then(|p| p.span),
             })
         }),
     }
+}
+
+/// serde's "missing field `dt`" as "missing field 'dt'".
+fn quote_field(msg: String) -> String {
+    match msg.strip_prefix("missing field `") {
+        Some(rest) => format!("missing field '{}'", rest.trim_end_matches('`')),
+        None => msg,
+    }
+}
+
+/// The byte offset of the `{` that the `}` at byte `close` of a JSON text closes.
+fn json_open_brace(text: &str, close: usize) -> Option<usize> {
+    let bytes = text.as_bytes();
+    if bytes.get(close) != Some(&b'}') {
+        return None;
+    }
+    let (mut stack, mut in_string, mut escaped) = (Vec::new(), false, false);
+    for (i, &b) in bytes[..close].iter().enumerate() {
+        if in_string {
+            match b {
+                _ if escaped => escaped = false,
+                b'\\' => escaped = true,
+                b'"' => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        match b {
+            b'"' => in_string = true,
+            b'{' | b'[' => stack.push(i),
+            b'}' | b']' => {
+                stack.pop();
+            }
+            _ => {}
+        }
+    }
+    stack.pop().filter(|&o| bytes[o] == b'{')
+}
+
+/// The 1-based line and column (characters) of byte `offset`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[start..].chars().count() + 1)
 }
 
 fn strip_position(msg: &str) -> String {
