@@ -119,7 +119,7 @@ pub(super) struct PathIndex {
 
 impl PathIndex {
     pub(super) fn build(text: &str) -> Option<Self> {
-        let mut options = serde_saphyr::Options::default();
+        let mut options = yaml_options(text.len());
         options.non_finite_float_policy = serde_saphyr::NonFiniteFloatPolicy::PassThrough;
         let root: Spanned = serde_saphyr::from_str_with_options(text, options).ok()?;
         let mut entries = Vec::new();
@@ -294,29 +294,32 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
                 span: byte_offset(text, line, column).map(|o| (o.saturating_sub(1), 1)),
             })
         }),
-        Format::Yaml => serde_saphyr::from_str::<SceneFile>(text).map_err(|e| {
-            let loc = e.location();
-            let pos = loc.as_ref().map(|l| pos_of(l, text));
-            let msg = yaml_message(&e);
-            let missing = msg.starts_with("missing field");
-            let path = match pos {
-                // Reported where the mapping starts: the path is the mapping's.
-                Some(p) if missing => PathIndex::build(text)
-                    .map(|ix| ix.path_of_value_at(p.line, p.column))
-                    .unwrap_or_default(),
-                Some(p) => PathIndex::build(text)
-                    .and_then(|ix| ix.path_at(p.line, p.column).map(str::to_string))
-                    .unwrap_or_default(),
-                None => String::new(),
-            };
-            fail(SceneIssue {
-                path,
-                message: quote_field(msg),
-                line: pos.map(|p| p.line),
-                column: pos.map(|p| p.column),
-                span: pos.and_then(|p| p.span),
-            })
-        }),
+        Format::Yaml => {
+            serde_saphyr::from_str_with_options::<SceneFile>(text, yaml_options(text.len()))
+                .map_err(|e| {
+                    let loc = e.location();
+                    let pos = loc.as_ref().map(|l| pos_of(l, text));
+                    let msg = yaml_message(&e);
+                    let missing = msg.starts_with("missing field");
+                    let path = match pos {
+                        // Reported where the mapping starts: the path is the mapping's.
+                        Some(p) if missing => PathIndex::build(text)
+                            .map(|ix| ix.path_of_value_at(p.line, p.column))
+                            .unwrap_or_default(),
+                        Some(p) => PathIndex::build(text)
+                            .and_then(|ix| ix.path_at(p.line, p.column).map(str::to_string))
+                            .unwrap_or_default(),
+                        None => String::new(),
+                    };
+                    fail(SceneIssue {
+                        path,
+                        message: quote_field(msg),
+                        line: pos.map(|p| p.line),
+                        column: pos.map(|p| p.column),
+                        span: pos.and_then(|p| p.span),
+                    })
+                })
+        }
     }
 }
 
@@ -372,7 +375,64 @@ fn strip_position(msg: &str) -> String {
     }
 }
 
+/// Nodes a YAML text may hold beyond one per byte of its text.
+const YAML_SPARE_NODES: usize = 10_000;
+
+/// The YAML parser's options for a text of `len` bytes: its node budget is one node per
+/// byte (no plain text has more: a node takes at least a character and a separator) plus
+/// [`YAML_SPARE_NODES`], so a scene is bounded by its size (`--limit scene_bytes`), not by
+/// the parser's default of 250,000 nodes (about 17,800 inline grasps), while aliases that
+/// expand to more nodes than the text holds (an alias bomb) are refused as soon as they do.
+fn yaml_options(len: usize) -> serde_saphyr::Options {
+    let mut budget = serde_saphyr::budget::Budget::default();
+    budget.max_nodes = budget.max_nodes.max(len.saturating_add(YAML_SPARE_NODES));
+    budget.max_events = budget
+        .max_events
+        .max(budget.max_nodes.saturating_mul(2).saturating_add(100));
+    let mut options = serde_saphyr::Options::default();
+    options.budget = Some(budget);
+    options
+}
+
+/// A budget breach of the YAML parser, said plainly.
+fn budget_message(breach: &serde_saphyr::budget::BudgetBreach) -> String {
+    use serde_saphyr::budget::BudgetBreach as B;
+    let alias = "(alias expansion? each *alias repeats its &anchor's nodes)";
+    match breach {
+        B::Nodes { nodes } | B::Events { events: nodes } => format!(
+            "the YAML document has more than {} nodes, more than one per byte of its text: \
+             {alias}",
+            nodes - 1
+        ),
+        B::Aliases { aliases } => {
+            format!("the YAML document has more than {} aliases", aliases - 1)
+        }
+        B::Anchors { anchors } => {
+            format!("the YAML document has more than {} anchors", anchors - 1)
+        }
+        B::AliasAnchorRatio { aliases, anchors } => {
+            format!("the YAML document has {aliases} aliases for {anchors} anchors: {alias}")
+        }
+        B::RecordedAnchorEvents { .. } | B::RecordedAnchorBytes { .. } => {
+            format!("the YAML document's anchors are too large to repeat: {alias}")
+        }
+        B::Depth { depth } => {
+            format!("the YAML document nests collections {depth} deep, deeper than a scene needs")
+        }
+        _ => "the YAML document is larger or more complex than the parser allows".to_string(),
+    }
+}
+
 fn yaml_message(e: &serde_saphyr::Error) -> String {
+    let mut inner = e;
+    while let serde_saphyr::Error::AliasError { error, .. }
+    | serde_saphyr::Error::WithSnippet { error, .. } = inner
+    {
+        inner = error;
+    }
+    if let serde_saphyr::Error::Budget { breach, .. } = inner {
+        return budget_message(breach);
+    }
     // The plain text of the error, without the snippet the crate renders.
     let full = e.without_snippet().to_string();
     let first = full.lines().next().unwrap_or("invalid YAML").trim();
