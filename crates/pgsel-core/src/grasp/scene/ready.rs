@@ -247,7 +247,7 @@ pub(super) fn object_path_warnings(
                 "object.shape",
                 format!(
                     "the held object's own path passes through obstacle '{}' (first at \
-                     t = {t} s): every grasp will carry it through",
+                     t = {t:.3} s): every grasp will carry it through",
                     world.obstacle_id(h)
                 ),
             );
