@@ -221,3 +221,27 @@ fn a_yaml_alias_bomb_is_refused_fast() {
     assert!(t0.elapsed() < Duration::from_secs(5), "{:?}", t0.elapsed());
     assert!(!e.issues.is_empty());
 }
+
+#[test]
+fn rank_reuses_the_world_validation_built_until_the_scene_changes() {
+    let text = format!(
+        "{BASE}obstacles:\n  - {{id: wall, box: {{size: [0.1, 0.1, 0.1]}}, pose: {{position: [2, 0, 0]}}}}\n"
+    );
+    let s = load(&text, Format::Yaml).unwrap();
+    let a = s.collision_world().unwrap();
+    let b = s.collision_world().unwrap();
+    assert!(
+        std::sync::Arc::ptr_eq(&a, &b),
+        "the validated world is reused"
+    );
+    assert_eq!(a.num_obstacles(), 1);
+    // A scene changed after validation gets a world of its own fields.
+    let mut changed = s.clone();
+    let mut more = changed.obstacles[0].clone();
+    more.id = "second".into();
+    changed.obstacles.push(more);
+    let c = changed.collision_world().unwrap();
+    assert!(!std::sync::Arc::ptr_eq(&a, &c));
+    assert_eq!(c.num_obstacles(), 2);
+    assert_eq!(c.obstacle_id(1), "second");
+}
