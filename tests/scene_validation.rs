@@ -245,3 +245,13 @@ fn rank_reuses_the_world_validation_built_until_the_scene_changes() {
     assert_eq!(c.num_obstacles(), 2);
     assert_eq!(c.obstacle_id(1), "second");
 }
+
+#[test]
+fn finger_values_must_be_finite() {
+    let text = BASE.replace(
+        "quaternion: [1, 0, 0, 0]}",
+        "quaternion: [1, 0, 0, 0], width: 1e10}",
+    ) + "gripper: {finger_joints: {panda_finger_joint1: 1e300}}\n";
+    let m = at(&text, "gripper.finger_joints.panda_finger_joint1");
+    assert!(m.contains("grasp 'a'") && m.contains("not a finite joint value"), "{m}");
+}

@@ -11,7 +11,6 @@ use std::sync::Arc;
 
 use super::collect::Collector;
 use super::error::SceneIssue;
-use super::valid::Grasp;
 use crate::algorithm::forward_kinematics;
 use crate::collision::{
     distance, load_mesh_hull, CollisionOptions, CollisionWorld, ObstacleSpec, ShapeSpec,
@@ -181,19 +180,17 @@ fn mesh_issues(c: &mut Collector, inputs: &WorldInputs<'_>) {
 }
 
 /// Every grasp width moves the fingers to `k · width`: each product must be finite.
-pub(super) fn finger_values(c: &mut Collector, fingers: &[(String, Real)], grasps: &[Grasp]) {
+/// `widths` holds (grasp id, width) for the grasps that have one.
+pub(super) fn finger_values(
+    c: &mut Collector,
+    fingers: &[(String, Real)],
+    widths: &[(&str, Real)],
+) {
     for (j, k) in fingers {
-        if let Some(g) = grasps
-            .iter()
-            .find(|g| g.width.is_some_and(|w| !(k * w).is_finite()))
-        {
+        if let Some((id, w)) = widths.iter().find(|(_, w)| !(k * w).is_finite()) {
             c.push(
                 &format!("gripper.finger_joints.{j}"),
-                format!(
-                    "{k} × the width {} of grasp '{}' is not a finite joint value",
-                    g.width.unwrap_or(Real::NAN),
-                    g.id
-                ),
+                format!("{k} × the width {w} of grasp '{id}' is not a finite joint value"),
             );
         }
     }

@@ -96,7 +96,12 @@ pub(super) fn build_scene(
             collision: &collision,
         };
         built = ready::world(&mut c, &inputs, r.gravity, &r.seed);
-        ready::finger_values(&mut c, &gripper.finger_joints, &grasps.grasps);
+        let widths: Vec<(&str, Real)> = grasps
+            .grasps
+            .iter()
+            .filter_map(|g| g.width.map(|w| (g.id.as_str(), w)))
+            .collect();
+        ready::finger_values(&mut c, &gripper.finger_joints, &widths);
         if let (Some(b), Some(shape)) = (&built, &object.shape) {
             warnings = ready::object_path_warnings(&mut c, shape, t, &b.world);
         }
