@@ -253,5 +253,8 @@ fn finger_values_must_be_finite() {
         "quaternion: [1, 0, 0, 0], width: 1e10}",
     ) + "gripper: {finger_joints: {panda_finger_joint1: 1e300}}\n";
     let m = at(&text, "gripper.finger_joints.panda_finger_joint1");
-    assert!(m.contains("grasp 'a'") && m.contains("not a finite joint value"), "{m}");
+    assert!(
+        m.contains("grasp 'a'") && m.contains("not a finite joint value"),
+        "{m}"
+    );
 }
