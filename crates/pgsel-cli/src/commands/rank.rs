@@ -69,6 +69,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
     let cancel = Cancel::new();
     stop_on_signals(&cancel);
     let scene = load_scene(&a.scene).map_err(from_core)?;
+    crate::diagnostics::warn_scene(&scene);
     check_outputs(a, &scene.inputs)?;
     let options = RankOptions {
         weights,
