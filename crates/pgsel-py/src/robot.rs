@@ -7,7 +7,7 @@ use numpy::{PyArray1, PyArray2, PyArrayDyn};
 use pgsel_core::algorithm::{self, Payload};
 use pgsel_core::ik::Tcp;
 use pgsel_core::io::{
-    mid_range_seed, read_text, urdf, Builtin, ModelOptions, ReadTextError, RobotSource,
+    mid_range_seed, read_text, urdf, Builtin, FileKind, ModelOptions, ReadTextError, RobotSource,
 };
 use pgsel_core::math::{Jacobian, Real, Vec3};
 use pgsel_core::spatial::Se3;
@@ -331,7 +331,7 @@ impl PyRobot {
     ) -> PyResult<Self> {
         let options = read_options(tcp, locked, package_dirs, base, gravity, tcp_offset)?;
         py.detach(|| {
-            let file = read_text(&path).map_err(|e| match e {
+            let file = read_text(&path, FileKind::Urdf).map_err(|e| match e {
                 ReadTextError::Io(e) => Failure::Core(e),
                 ReadTextError::NotUtf8 => Failure::Core(pgsel_core::Error::UrdfParse {
                     origin: path.display().to_string(),

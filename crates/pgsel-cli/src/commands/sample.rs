@@ -10,7 +10,7 @@ use pgsel_core::collision::ShapeSpec;
 use pgsel_core::grasp::sample::{SampleError, SampleSpecs, SampledGrasp};
 use pgsel_core::grasp::scene::{Format, GraspSpec};
 use pgsel_core::grasp::{SceneError, SceneIssue};
-use pgsel_core::io::{read_text, ReadTextError};
+use pgsel_core::io::{read_text, FileKind, ReadTextError};
 use serde::Deserialize;
 
 use super::rank::write_atomically;
@@ -137,7 +137,7 @@ fn out_format(out: Option<&Path>) -> Format {
 }
 
 fn read(path: &Path) -> Result<String, Failure> {
-    match read_text(path) {
+    match read_text(path, FileKind::Scene) {
         Ok(f) => Ok(f.text),
         Err(ReadTextError::Io(e)) => Err(from_core(e)),
         Err(ReadTextError::NotUtf8) => Err(bad_input(format!(

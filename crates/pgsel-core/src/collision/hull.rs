@@ -5,35 +5,99 @@ use parry3d_f64::math::Point;
 
 use crate::math::{Real, Vec3};
 
-/// Most vertices a mesh file may have (all its meshes together). Collision meshes are
-/// usually a few hundred to a few thousand vertices; a file above this is refused rather
-/// than hulled slowly.
-pub const MAX_MESH_VERTICES: usize = 1_000_000;
+/// Why [`hull_vertices`] gave no hull.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum HullError {
+    /// More distinct points than the `hull_vertices` limit (checked before hulling).
+    TooMany {
+        /// Distinct points.
+        points: u64,
+        /// The limit.
+        max: u64,
+    },
+    /// The points span no volume, or one is not finite.
+    Degenerate(String),
+}
+
+impl std::fmt::Display for HullError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HullError::TooMany { points, max } => f.write_str(&crate::limits::message(
+                "hull_vertices",
+                *points,
+                *max,
+                "vertices",
+            )),
+            HullError::Degenerate(m) => f.write_str(m),
+        }
+    }
+}
+
+impl HullError {
+    /// The error: [`crate::Error::Limit`] (naming `what`) for too many points, else
+    /// `degenerate` of the message.
+    pub(crate) fn into_error(
+        self,
+        what: impl Into<String>,
+        degenerate: impl FnOnce(String) -> crate::Error,
+    ) -> crate::Error {
+        match self {
+            HullError::TooMany { points, max } => {
+                crate::limits::exceeded("hull_vertices", what, points, max)
+            }
+            HullError::Degenerate(m) => degenerate(m),
+        }
+    }
+}
 
 /// The vertices of the convex hull of `points`.
 ///
+/// Repeated points (an STL repeats each vertex in every triangle it belongs to) count
+/// once; more distinct points than the `hull_vertices` limit are refused before hulling
+/// (the hull has at most as many vertices as its input, and hulling very many points is
+/// slow).
+///
 /// # Errors
-/// A message when a point is not finite, there are more than [`MAX_MESH_VERTICES`], or
-/// the points do not span a volume (fewer than 4 non-coplanar points).
-pub(crate) fn hull_vertices(points: &[Vec3]) -> Result<Vec<Vec3>, String> {
-    if points.len() > MAX_MESH_VERTICES {
-        return Err(format!(
-            "{} vertices, more than the cap of {MAX_MESH_VERTICES}",
-            points.len()
-        ));
-    }
+/// [`HullError::TooMany`] above the limit; [`HullError::Degenerate`] when a point is not
+/// finite or the points do not span a volume (fewer than 4 non-coplanar points).
+pub(crate) fn hull_vertices(points: &[Vec3]) -> Result<Vec<Vec3>, HullError> {
+    let degenerate = |m: String| HullError::Degenerate(m);
     if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(format!("vertex {i} is not finite"));
+        return Err(degenerate(format!("vertex {i} is not finite")));
     }
+    let max = crate::limits::current().hull_vertices;
+    let mut seen = std::collections::HashSet::with_capacity(points.len().min(1 << 20));
+    let mut distinct: Vec<Vec3> = Vec::new();
+    for p in points {
+        // +0.0 for -0.0, so that both are one point.
+        let key = [p.x + 0.0, p.y + 0.0, p.z + 0.0].map(Real::to_bits);
+        if seen.insert(key) {
+            distinct.push(*p);
+            if distinct.len() as u64 > max {
+                return Err(HullError::TooMany {
+                    points: points_distinct_total(points, seen),
+                    max,
+                });
+            }
+        }
+    }
+    let points = distinct.as_slice();
     if points.len() < 4 {
-        return Err(format!(
-            "{} points: a convex hull needs at least 4 non-coplanar points",
+        return Err(degenerate(format!(
+            "{} distinct points: a convex hull needs at least 4 non-coplanar points",
             points.len()
-        ));
+        )));
     }
     let pts: Vec<Point<Real>> = points.iter().map(|p| Point::from(*p)).collect();
-    let (vertices, triangles) = parry3d_f64::transformation::try_convex_hull(&pts)
-        .map_err(|e| format!("no convex hull ({e:?}): the points are degenerate"))?;
+    // parry is not promised panic-free on degenerate input: contain it.
+    let (vertices, triangles) =
+        std::panic::catch_unwind(|| parry3d_f64::transformation::try_convex_hull(&pts))
+            .map_err(|_| {
+                degenerate("the convex hull failed on these points: they are degenerate".into())
+            })?
+            .map_err(|e| {
+                degenerate(format!("no convex hull ({e:?}): the points are degenerate"))
+            })?;
     // Volume by the divergence theorem, against the extent cubed: a flat or collinear
     // set gives (close to) zero.
     let extent = points.iter().fold(
@@ -51,7 +115,15 @@ pub(crate) fn hull_vertices(points: &[Vec3]) -> Result<Vec<Vec3>, String> {
         })
         .sum();
     if vertices.len() < 4 || volume.is_nan() || volume.abs() <= 1e-9 * size * size * size {
-        return Err("the points are coplanar or collinear: their hull has no volume (fewer than 4 non-coplanar points)".into());
+        return Err(degenerate("the points are coplanar or collinear: their hull has no volume (fewer than 4 non-coplanar points)".into()));
     }
     Ok(vertices.into_iter().map(|p| p.coords).collect())
+}
+
+/// How many distinct points `points` holds (`seen` already has a prefix's).
+fn points_distinct_total(points: &[Vec3], mut seen: std::collections::HashSet<[u64; 3]>) -> u64 {
+    for p in points {
+        seen.insert([p.x + 0.0, p.y + 0.0, p.z + 0.0].map(Real::to_bits));
+    }
+    seen.len() as u64
 }

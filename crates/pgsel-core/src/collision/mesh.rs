@@ -1,31 +1,68 @@
-//! Mesh files (STL binary and ASCII, OBJ, Collada/DAE, read with `mesh-loader`) turned
-//! into convex hulls with parry.
+//! Mesh files (STL binary and ASCII, OBJ, Collada/DAE, parsed with `mesh-loader`) turned
+//! into convex hulls with parry. The file is read through the bounded reader
+//! ([`crate::io::read_bounded`], the `mesh_bytes` limit); an OBJ's material libraries are
+//! never read (they hold no geometry, and their paths are not checked against the
+//! allowed roots).
 
 use std::path::Path;
 
-use super::hull::{hull_vertices, MAX_MESH_VERTICES};
+use super::hull::hull_vertices;
 use super::shape::ConvexShape;
+use crate::io::{read_bounded, FileKind};
 use crate::math::{Real, Vec3};
+
+/// The formats mesh-loader parses, by extension (any case).
+const EXTENSIONS: [&str; 3] = ["stl", "obj", "dae"];
+
+/// Parse the mesh file at `path` from its bytes, contained: mesh-loader is not promised
+/// panic-free on arbitrary bytes.
+fn parse(path: &Path, bytes: &[u8]) -> Result<mesh_loader::Scene, String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let loader = mesh_loader::Loader::default();
+    let no_materials =
+        |_: &Path| -> std::io::Result<Vec<u8>> { Err(std::io::Error::other("not read")) };
+    let parsed = std::panic::catch_unwind(|| match ext.as_deref() {
+        Some("stl") => loader.load_stl_from_slice(bytes, path),
+        Some("dae") => loader.load_collada_from_slice(bytes, path),
+        Some("obj") => loader.load_obj_from_slice_with_reader(bytes, path, no_materials),
+        _ => loader.load_from_slice_with_reader(bytes, path, no_materials),
+    });
+    match parsed {
+        Ok(Ok(scene)) => Ok(scene),
+        // mesh-loader's own message for this holds a literal `{path:?}`.
+        Ok(Err(e)) if e.kind() == std::io::ErrorKind::Unsupported => Err(format!(
+            "unrecognised mesh format: the extension is not one of .{} and the content is neither ASCII STL nor COLLADA",
+            EXTENSIONS.join(", .")
+        )),
+        Ok(Err(e)) => Err(format!("cannot parse the mesh: {e}")),
+        Err(_) => Err("the mesh parser failed on this file".into()),
+    }
+}
 
 /// Load every vertex of the mesh file at `path`, scaled component-wise by `scale`.
 ///
 /// # Errors
-/// [`crate::Error::Io`] naming the file when it cannot be read or parsed, has no vertex,
-/// or has more than [`MAX_MESH_VERTICES`].
+/// [`crate::Error::Io`] naming the file when it cannot be read or parsed, or has no
+/// vertex; [`crate::Error::Limit`] naming the file when it holds more bytes than the
+/// `mesh_bytes` limit or more triangles than `mesh_triangles`.
 pub fn load_mesh_vertices(path: &Path, scale: &Vec3) -> crate::Result<Vec<Vec3>> {
     let fail = |message: String| crate::Error::Io {
         path: path.to_path_buf(),
         message,
     };
-    let scene = mesh_loader::Loader::default()
-        .load(path)
-        .map_err(|e| fail(format!("cannot load mesh: {e}")))?;
+    let bytes = read_bounded(path, FileKind::Mesh)?;
+    let scene = parse(path, &bytes).map_err(fail)?;
+    drop(bytes);
+    let triangles: usize = scene.meshes.iter().map(|m| m.faces.len()).sum();
+    crate::limits::check(
+        "mesh_triangles",
+        format!("{}: triangles of the mesh", path.display()),
+        triangles as u64,
+    )?;
     let count: usize = scene.meshes.iter().map(|m| m.vertices.len()).sum();
-    if count > MAX_MESH_VERTICES {
-        return Err(fail(format!(
-            "{count} vertices, more than the cap of {MAX_MESH_VERTICES}"
-        )));
-    }
     if count == 0 {
         return Err(fail("the mesh has no vertices".into()));
     }
@@ -45,13 +82,19 @@ pub fn load_mesh_vertices(path: &Path, scale: &Vec3) -> crate::Result<Vec<Vec3>>
 /// The convex hull of the mesh file at `path` (scaled by `scale`), as a shape.
 ///
 /// # Errors
-/// [`crate::Error::Io`] naming the file when it cannot be loaded, or is degenerate
-/// (non-finite vertices, fewer than 4 non-coplanar points, above [`MAX_MESH_VERTICES`]).
+/// As [`load_mesh_vertices`]; [`crate::Error::Io`] naming the file when the mesh is
+/// degenerate (non-finite vertices, fewer than 4 non-coplanar points);
+/// [`crate::Error::Limit`] when it has more distinct vertices than `hull_vertices`.
 pub fn load_mesh_hull(path: &Path, scale: &Vec3) -> crate::Result<ConvexShape> {
     let vertices = load_mesh_vertices(path, scale)?;
-    let hull = hull_vertices(&vertices).map_err(|message| crate::Error::Io {
-        path: path.to_path_buf(),
-        message: format!("degenerate collision mesh: {message}"),
+    let hull = hull_vertices(&vertices).map_err(|e| {
+        e.into_error(
+            format!("{}: distinct vertices of the mesh", path.display()),
+            |message| crate::Error::Io {
+                path: path.to_path_buf(),
+                message: format!("degenerate collision mesh: {message}"),
+            },
+        )
     })?;
     Ok(ConvexShape::from_hull_vertices(hull))
 }

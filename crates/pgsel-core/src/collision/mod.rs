@@ -61,7 +61,6 @@ mod world;
 
 pub use describe::{hull_triangles, ShapeDescription};
 pub use distance::{distance, distance_warm, PairDistance};
-pub use hull::MAX_MESH_VERTICES;
 pub use mesh::{load_mesh_hull, load_mesh_vertices};
 pub use obstacles::shape_from_spec;
 pub use shape::{ConvexShape, CONTACT_TOLERANCE, GJK_TOLERANCE, SMOOTH_GJK_PRECISION};

@@ -174,9 +174,11 @@ impl ConvexShape {
     /// When a point is not finite, or the points do not span a volume (fewer than 4
     /// non-coplanar points).
     pub fn hull(points: &[Vec3]) -> crate::Result<Self> {
-        let vertices = hull_vertices(points).map_err(|message| crate::Error::InvalidArgument {
-            what: "convex points".into(),
-            message,
+        let vertices = hull_vertices(points).map_err(|e| {
+            e.into_error("convex points", |message| crate::Error::InvalidArgument {
+                what: "convex points".into(),
+                message,
+            })
         })?;
         Ok(Self::from_hull_vertices(vertices))
     }

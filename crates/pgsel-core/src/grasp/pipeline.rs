@@ -214,7 +214,7 @@ fn inputs(scene: &Scene) -> Vec<InputFile> {
             if !seen.insert(path.clone()) {
                 continue;
             }
-            if let Ok(bytes) = std::fs::read(&path) {
+            if let Ok(bytes) = crate::io::read_bounded(&path, crate::io::FileKind::Mesh) {
                 out.push(InputFile {
                     role: "mesh".into(),
                     path: path.display().to_string(),

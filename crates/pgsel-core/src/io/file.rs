@@ -12,27 +12,113 @@ pub struct TextFile {
     pub dir: PathBuf,
 }
 
+/// What kind of input a file is: which limit of [`crate::limits`] bounds its size, and
+/// how errors name it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// A scene file (JSON or YAML): `scene_bytes`.
+    Scene,
+    /// A URDF: `urdf_bytes`.
+    Urdf,
+    /// A mesh file (STL, OBJ, DAE): `mesh_bytes`.
+    Mesh,
+    /// A grasp file (detector output): `grasp_file_bytes`.
+    GraspFile,
+}
+
+impl FileKind {
+    /// The name of the limit on its size.
+    pub fn limit(self) -> &'static str {
+        match self {
+            FileKind::Scene => "scene_bytes",
+            FileKind::Urdf => "urdf_bytes",
+            FileKind::Mesh => "mesh_bytes",
+            FileKind::GraspFile => "grasp_file_bytes",
+        }
+    }
+
+    /// How messages call it.
+    pub fn noun(self) -> &'static str {
+        match self {
+            FileKind::Scene => "scene file",
+            FileKind::Urdf => "URDF",
+            FileKind::Mesh => "mesh file",
+            FileKind::GraspFile => "grasp file",
+        }
+    }
+}
+
+/// Read the bytes of an input file, bounded by its kind's size limit: the one way pgsel
+/// reads a file. A directory is refused; a regular file larger than the limit is refused
+/// before it is read (its length); anything else (a device such as `/dev/zero`, a FIFO,
+/// a file that grows) is read to at most one byte past the limit, so memory stays within
+/// the limit whatever the file holds.
+///
+/// # Errors
+/// [`crate::Error::Io`] naming the file when it cannot be opened or read, or is a
+/// directory; [`crate::Error::Limit`] naming the file and the limit when it holds more.
+pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
+    use std::io::Read;
+    let io = |message: String| crate::Error::Io {
+        path: path.to_path_buf(),
+        message,
+    };
+    let name = kind.limit();
+    let max = crate::limits::current().get(name).unwrap_or(u64::MAX);
+    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let meta = file.metadata().map_err(|e| io(e.to_string()))?;
+    if meta.is_dir() {
+        return Err(io(format!("is a directory, not a {}", kind.noun())));
+    }
+    if meta.is_file() && meta.len() > max {
+        return Err(crate::limits::exceeded(
+            name,
+            format!("{}: {}", path.display(), kind.noun()),
+            meta.len(),
+            max,
+        ));
+    }
+    let mut bytes = Vec::new();
+    if meta.is_file() {
+        // The length is known: one allocation (a file that grows is still cut below).
+        bytes.reserve(usize::try_from(meta.len()).unwrap_or(0));
+    }
+    file.take(max.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| io(e.to_string()))?;
+    if bytes.len() as u64 > max {
+        return Err(crate::limits::exceeded(
+            name,
+            format!(
+                "{}: {} (read up to the limit; it holds more)",
+                path.display(),
+                kind.noun()
+            ),
+            bytes.len() as u64,
+            max,
+        ));
+    }
+    Ok(bytes)
+}
+
 /// Why [`read_text`] failed.
 #[derive(Debug)]
 pub enum ReadTextError {
-    /// The file cannot be read.
+    /// The file cannot be read, is a directory, or exceeds its size limit
+    /// ([`crate::Error::Io`] or [`crate::Error::Limit`], naming the file).
     Io(crate::Error),
     /// The file is not UTF-8.
     NotUtf8,
 }
 
-/// Read a UTF-8 text file and take its directory.
+/// Read a UTF-8 text file of `kind` ([`read_bounded`]: bounded by its size limit) and
+/// take its directory.
 ///
 /// # Errors
-/// [`ReadTextError::Io`] holding [`crate::Error::Io`] naming the file, or
-/// [`ReadTextError::NotUtf8`].
-pub fn read_text(path: &Path) -> Result<TextFile, ReadTextError> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        ReadTextError::Io(crate::Error::Io {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })
-    })?;
+/// [`ReadTextError::Io`] holding [`crate::Error::Io`] or [`crate::Error::Limit`] naming
+/// the file, or [`ReadTextError::NotUtf8`].
+pub fn read_text(path: &Path, kind: FileKind) -> Result<TextFile, ReadTextError> {
+    let bytes = read_bounded(path, kind).map_err(ReadTextError::Io)?;
     let text = String::from_utf8(bytes).map_err(|_| ReadTextError::NotUtf8)?;
     Ok(TextFile {
         text,

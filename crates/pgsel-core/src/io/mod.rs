@@ -9,8 +9,8 @@ pub mod source;
 pub mod urdf;
 
 pub use file::{
-    file_dir, read_text, sha256_hex, write_files_atomically, ReadTextError, TextFile,
-    WriteFilesError,
+    file_dir, read_bounded, read_text, sha256_hex, write_files_atomically, FileKind, ReadTextError,
+    TextFile, WriteFilesError,
 };
 pub use source::{mid_range_seed, Builtin, RobotSource, PANDA_SEED};
 pub use urdf::{ModelOptions, PackageResolver};

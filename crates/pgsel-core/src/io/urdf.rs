@@ -1,6 +1,7 @@
 //! URDF → [`Model`] and its [`GeometryModel`], and nothing else.
 //!
-//! urdf-rs parses the XML; everything it accepts silently (NaN numbers, missing limits,
+//! The text is scanned first (`urdf/scan.rs`: nesting depth, link and joint counts,
+//! entity declarations, numeric attributes), then urdf-rs parses the XML; everything it accepts silently (NaN numbers, missing limits,
 //! cycles, duplicate names, non-physical inertias) is checked here, with an error that
 //! names the element (`urdf/elements.rs`), and the checked tree assembled into the
 //! model (`urdf/assemble.rs`). Mesh URIs are kept as written: they are resolved when the
@@ -9,12 +10,13 @@
 mod assemble;
 mod elements;
 mod options;
+mod scan;
 
 use std::path::Path;
 
 pub use options::{ModelOptions, DEFAULT_GRAVITY};
 
-use super::file::{read_text, ReadTextError};
+use super::file::{read_text, FileKind, ReadTextError};
 use crate::error::{Error, Result};
 pub use crate::model::PackageResolver;
 use crate::model::{GeometryModel, Model, PANDA_TCP, PANDA_URDF};
@@ -38,7 +40,7 @@ pub fn from_file_with_geometry(
     path: &Path,
     options: &ModelOptions,
 ) -> Result<(Model, GeometryModel)> {
-    let file = read_text(path).map_err(|e| match e {
+    let file = read_text(path, FileKind::Urdf).map_err(|e| match e {
         ReadTextError::Io(e) => e,
         ReadTextError::NotUtf8 => Error::UrdfParse {
             origin: path.display().to_string(),

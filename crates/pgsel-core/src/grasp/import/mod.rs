@@ -119,28 +119,19 @@ pub struct Selection {
     pub top: Option<usize>,
 }
 
-/// Grasp files larger than this are refused before they are read (1 GiB).
+/// The default of the `grasp_file_bytes` limit (1 GiB): grasp files are bounded by
+/// [`crate::limits`] (`--limit grasp_file_bytes=N`), not by this constant.
+#[deprecated(note = "grasp files are bounded by the grasp_file_bytes limit (pgsel_core::limits)")]
 pub const MAX_GRASP_FILE_BYTES: u64 = 1 << 30;
 
-/// The bytes of a grasp file: a regular file of at most [`MAX_GRASP_FILE_BYTES`].
+/// The bytes of a grasp file, bounded by the `grasp_file_bytes` limit
+/// ([`crate::io::read_bounded`]).
 ///
 /// # Errors
-/// The I/O error, or a message for a directory or a file that is too large.
-pub fn read_bytes(path: &Path) -> std::io::Result<Vec<u8>> {
-    use std::io::Read;
-    let f = std::fs::File::open(path)?;
-    if f.metadata()?.is_dir() {
-        return Err(std::io::Error::other("it is a directory"));
-    }
-    let mut bytes = Vec::new();
-    f.take(MAX_GRASP_FILE_BYTES + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_GRASP_FILE_BYTES {
-        return Err(std::io::Error::other(format!(
-            "larger than the {} MiB a grasp file may hold",
-            MAX_GRASP_FILE_BYTES >> 20
-        )));
-    }
-    Ok(bytes)
+/// [`crate::Error::Io`] naming the file when it cannot be read or is a directory,
+/// [`crate::Error::Limit`] when it holds more than the limit.
+pub fn read_bytes(path: &Path) -> crate::Result<Vec<u8>> {
+    crate::io::read_bounded(path, crate::io::FileKind::GraspFile)
 }
 
 /// Read a grasp file: [`read_bytes`] then [`read_grasps`].
@@ -153,10 +144,7 @@ pub fn read_file(
     format: GraspFormat,
     select: &Selection,
 ) -> crate::Result<Vec<HandGrasp>> {
-    let bytes = read_bytes(path).map_err(|e| crate::Error::Io {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let bytes = read_bytes(path)?;
     read_grasps(format, &bytes, select).map_err(|error| crate::Error::GraspFile {
         path: path.to_path_buf(),
         error,

@@ -147,10 +147,8 @@ fn grasps_file(
     let bytes = match read_bytes(&file) {
         Ok(b) => b,
         Err(e) => {
-            c.push(
-                &format!("{path}.path"),
-                format!("cannot read '{}': {e}", file.display()),
-            );
+            // The error names the file (and, for a file too large, the limit).
+            c.push(&format!("{path}.path"), format!("cannot read: {e}"));
             return None;
         }
     };

@@ -6,7 +6,7 @@ use super::file::SceneFile;
 use super::parse::{parse_scene_text, Format};
 use super::valid::{Scene, SceneSource};
 use super::validate;
-use crate::io::{read_text, sha256_hex, ReadTextError};
+use crate::io::{read_text, sha256_hex, FileKind, ReadTextError};
 
 /// Read, parse and validate a scene file (`.json` is JSON, anything else YAML 1.2).
 ///
@@ -14,7 +14,7 @@ use crate::io::{read_text, sha256_hex, ReadTextError};
 /// [`crate::Error::Scene`] naming the file, field paths and positions; [`crate::Error::Io`]
 /// when the file cannot be read.
 pub fn load_scene(path: &Path) -> crate::Result<Scene> {
-    let file = read_text(path).map_err(|e| match e {
+    let file = read_text(path, FileKind::Scene).map_err(|e| match e {
         ReadTextError::Io(e) => e,
         ReadTextError::NotUtf8 => SceneError {
             file: path.to_path_buf(),

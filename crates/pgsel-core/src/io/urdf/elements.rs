@@ -39,6 +39,8 @@ impl Ctx<'_> {
 }
 
 pub(super) fn parse(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
+    // Before urdf-rs sees it: its parsers recurse per nesting level and expand entities.
+    super::scan::scan(text, origin)?;
     // urdf-rs is not promised panic-free on arbitrary input: contain it.
     let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text));
     match parsed {
