@@ -102,8 +102,10 @@ impl PackageResolver {
     /// Resolve `uri` to an existing file inside an allowed root.
     ///
     /// # Errors
-    /// [`Error::Resolve`] when the package is unknown, the file does not exist, or the
-    /// path leaves its root.
+    /// [`Error::Resolve`] naming the URI and why: the package is unknown, the file does
+    /// not exist (the path looked for), the path climbs out of its root with `..`, is
+    /// absolute outside every root, or is a symbolic link whose target lies outside the
+    /// allowed roots (the target and the roots named).
     pub fn resolve(&self, uri: &str) -> Result<PathBuf> {
         let fail = |message: String| Error::Resolve {
             uri: uri.to_string(),
@@ -113,8 +115,6 @@ impl PackageResolver {
             let (pkg, rel) = rest
                 .split_once('/')
                 .ok_or_else(|| fail("expected package://PACKAGE/PATH".into()))?;
-            let rel =
-                relative_inside(rel).ok_or_else(|| fail("the path leaves its package".into()))?;
             let mut roots: Vec<PathBuf> = Vec::new();
             if let Some(dir) = self.package_dirs.get(pkg) {
                 roots.push(dir.clone());
@@ -125,24 +125,18 @@ impl PackageResolver {
                     roots.push(p.clone());
                 }
             }
-            for root in &roots {
-                if let Some(found) = existing_inside(root, &rel) {
-                    return Ok(found);
-                }
-            }
             if roots.is_empty() {
                 return Err(fail(format!(
                     "package '{pkg}' is not in the package map nor on ROS_PACKAGE_PATH"
                 )));
             }
-            return Err(fail(format!(
-                "no such file under {}",
-                roots
-                    .iter()
-                    .map(|r| r.display().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )));
+            let rel = relative_inside(rel).ok_or_else(|| {
+                fail(format!(
+                    "the path '{rel}' leaves its package ('..' above the package root, or absolute): only files under {} are read",
+                    join_roots(&roots)
+                ))
+            })?;
+            return find_inside(&roots, &rel).map_err(fail);
         }
         let path_text = uri.strip_prefix("file://").unwrap_or(uri);
         let path = Path::new(path_text);
@@ -150,7 +144,9 @@ impl PackageResolver {
         roots.extend(self.urdf_dir.iter().cloned());
         roots.extend(self.package_dirs.values().cloned());
         if path.is_absolute() {
-            let canon = path.canonicalize().map_err(|e| fail(format!("{e}")))?;
+            let canon = path
+                .canonicalize()
+                .map_err(|e| fail(format!("no such file {}: {e}", path.display())))?;
             for root in &roots {
                 if let Ok(r) = root.canonicalize() {
                     if canon.starts_with(&r) {
@@ -158,19 +154,37 @@ impl PackageResolver {
                     }
                 }
             }
-            return Err(fail(
-                "absolute path outside the URDF's directory and the package map".into(),
-            ));
+            let roots = if roots.is_empty() {
+                "none: the URDF has no directory and there is no package map".to_string()
+            } else {
+                join_roots(&roots)
+            };
+            return Err(fail(format!(
+                "the absolute path resolves to {}, outside the allowed roots (the URDF's directory and the package map: {roots})",
+                canon.display()
+            )));
         }
-        let rel = relative_inside(path_text)
-            .ok_or_else(|| fail("the path leaves the URDF's directory".into()))?;
         let Some(dir) = &self.urdf_dir else {
             return Err(fail(
-                "a relative path needs a URDF file to be relative to".into(),
+                "a relative path needs a URDF file to be relative to (a URDF given as text resolves only package:// URIs)".into(),
             ));
         };
-        existing_inside(dir, &rel).ok_or_else(|| fail(format!("no such file in {}", dir.display())))
+        let rel = relative_inside(path_text).ok_or_else(|| {
+            fail(format!(
+                "the path leaves the URDF's directory {} ('..' above it)",
+                dir.display()
+            ))
+        })?;
+        find_inside(std::slice::from_ref(dir), &rel).map_err(fail)
     }
+}
+
+fn join_roots(roots: &[PathBuf]) -> String {
+    roots
+        .iter()
+        .map(|r| r.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A relative path with no `..` that climbs above its start.
@@ -197,9 +211,68 @@ fn relative_inside(rel: &str) -> Option<PathBuf> {
     Some(out)
 }
 
-/// `root/rel` if it exists and, symbolic links followed, stays under `root`.
-fn existing_inside(root: &Path, rel: &Path) -> Option<PathBuf> {
-    let croot = root.canonicalize().ok()?;
-    let full = croot.join(rel).canonicalize().ok()?;
-    (full.starts_with(&croot) && full.is_file()).then_some(full)
+/// Where `root/rel` leads.
+enum Found {
+    /// A file inside `root` (canonical).
+    Inside(PathBuf),
+    /// Symbolic links followed, it lands here, outside `root`.
+    Outside(PathBuf),
+    /// It exists but is not a regular file (a directory).
+    NotAFile(PathBuf),
+    /// Nothing there.
+    Missing,
+}
+
+fn look(root: &Path, rel: &Path) -> Found {
+    let Ok(croot) = root.canonicalize() else {
+        return Found::Missing;
+    };
+    let Ok(full) = croot.join(rel).canonicalize() else {
+        return Found::Missing;
+    };
+    if !full.starts_with(&croot) {
+        Found::Outside(full)
+    } else if full.is_file() {
+        Found::Inside(full)
+    } else {
+        Found::NotAFile(full)
+    }
+}
+
+/// The first root under which `rel` is a file that stays inside it (symbolic links
+/// followed); else why not, in words.
+fn find_inside(roots: &[PathBuf], rel: &Path) -> std::result::Result<PathBuf, String> {
+    let mut outside: Option<(PathBuf, PathBuf)> = None;
+    let mut not_file: Option<PathBuf> = None;
+    for root in roots {
+        match look(root, rel) {
+            Found::Inside(p) => return Ok(p),
+            Found::Outside(t) => {
+                outside.get_or_insert((root.join(rel), t));
+            }
+            Found::NotAFile(p) => {
+                not_file.get_or_insert(p);
+            }
+            Found::Missing => {}
+        }
+    }
+    if let Some((link, target)) = outside {
+        return Err(format!(
+            "{} resolves (through a symbolic link) to {}, outside the allowed roots ({})",
+            link.display(),
+            target.display(),
+            join_roots(roots)
+        ));
+    }
+    if let Some(p) = not_file {
+        return Err(format!("{} is not a file", p.display()));
+    }
+    Err(format!(
+        "no such file: {}",
+        roots
+            .iter()
+            .map(|r| r.join(rel).display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
 }

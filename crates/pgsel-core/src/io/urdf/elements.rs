@@ -38,21 +38,45 @@ impl Ctx<'_> {
     }
 }
 
+/// Stack for urdf-rs per level of XML nesting (its parsers recurse once per level; a
+/// debug build takes a few KiB a level), above a base.
+const STACK_PER_LEVEL: usize = 16 << 10;
+const STACK_BASE: usize = 8 << 20;
+
 pub(super) fn parse(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
     // Before urdf-rs sees it: its parsers recurse per nesting level and expand entities.
-    super::scan::scan(text, origin)?;
-    // urdf-rs is not promised panic-free on arbitrary input: contain it.
-    let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text));
+    let depth = super::scan::scan(text, origin)?;
+    let failed = |message: String| Error::UrdfParse {
+        origin: origin.to_string(),
+        message,
+    };
+    // On a thread whose stack fits the nesting (the xml_depth limit can be raised far
+    // above what the caller's stack holds); urdf-rs is not promised panic-free on
+    // arbitrary input: a panic is contained by the thread.
+    let stack = usize::try_from(depth)
+        .ok()
+        .and_then(|d| d.checked_mul(STACK_PER_LEVEL))
+        .and_then(|s| s.checked_add(STACK_BASE))
+        .ok_or_else(|| {
+            failed(format!(
+                "{depth} levels of XML nesting are too deep to parse"
+            ))
+        })?;
+    let parsed = std::thread::scope(|scope| {
+        std::thread::Builder::new()
+            .name("urdf-parse".into())
+            .stack_size(stack)
+            .spawn_scoped(scope, || urdf_rs::read_from_string(text))
+            .map(|handle| handle.join())
+    });
     match parsed {
-        Ok(Ok(r)) => Ok(r),
-        Ok(Err(e)) => Err(Error::UrdfParse {
-            origin: origin.to_string(),
-            message: e.to_string(),
-        }),
-        Err(_) => Err(Error::UrdfParse {
-            origin: origin.to_string(),
-            message: "the XML parser failed on this input".to_string(),
-        }),
+        Ok(Ok(Ok(r))) => Ok(r),
+        Ok(Ok(Err(e))) => Err(failed(e.to_string())),
+        Ok(Err(_)) => Err(failed("the XML parser failed on this input".to_string())),
+        Err(e) => Err(failed(format!(
+            "no thread with a stack of {} MiB for {depth} levels of XML nesting: {e}",
+            stack >> 20
+        ))),
     }
 }
 

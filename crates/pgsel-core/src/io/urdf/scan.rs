@@ -226,10 +226,12 @@ fn check_number(
 /// Scan `text` (the URDF named `origin`) before it is parsed: nesting depth, link and
 /// joint counts against [`crate::limits`], entity declarations, numeric attributes.
 ///
+/// Returns the deepest nesting found.
+///
 /// # Errors
 /// [`Error::Limit`] naming the file and line, [`Error::UrdfParse`] for an entity
 /// declaration or a malformed tag, [`Error::Urdf`] for a numeric attribute that is not.
-pub(super) fn scan(text: &str, origin: &str) -> Result<()> {
+pub(super) fn scan(text: &str, origin: &str) -> Result<u64> {
     let limits = crate::limits::current();
     let mut s = Scanner {
         text,
@@ -240,6 +242,7 @@ pub(super) fn scan(text: &str, origin: &str) -> Result<()> {
     };
     let mut stack: Vec<Open> = Vec::new();
     let (mut links, mut joints) = (0u64, 0u64);
+    let mut deepest = 0u64;
     loop {
         match find(s.b, s.i, b"<") {
             Some(at) => s.advance_to(at),
@@ -277,6 +280,7 @@ pub(super) fn scan(text: &str, origin: &str) -> Result<()> {
                     limits.xml_depth,
                 ));
             }
+            deepest = deepest.max(depth);
             if depth == 2 {
                 match name {
                     "link" => links += 1,
@@ -358,7 +362,7 @@ pub(super) fn scan(text: &str, origin: &str) -> Result<()> {
     }
     crate::limits::check("links", format!("{origin}: <link> elements"), links)?;
     crate::limits::check("joints", format!("{origin}: <joint> elements"), joints)?;
-    Ok(())
+    Ok(deepest)
 }
 
 #[cfg(test)]
