@@ -109,6 +109,28 @@ fn cycles_and_second_parents_are_errors() {
 }
 
 #[test]
+fn a_joint_whose_parent_or_child_link_is_missing_is_named() {
+    let u = mutate(
+        "</robot>",
+        r#"<link name="extra"/><joint name="dangling" type="fixed"><parent link="nowhere"/><child link="extra"/></joint></robot>"#,
+    );
+    assert_err(
+        &u,
+        &opts(),
+        &["joint 'dangling'", "parent link 'nowhere' does not exist"],
+    );
+    let u = mutate(
+        "</robot>",
+        r#"<joint name="orphan" type="fixed"><parent link="panda_link0"/><child link="ghost"/></joint></robot>"#,
+    );
+    assert_err(
+        &u,
+        &opts(),
+        &["joint 'orphan'", "child link 'ghost' does not exist"],
+    );
+}
+
+#[test]
 fn duplicate_names_are_errors() {
     let u = mutate("</robot>", r#"<link name="panda_link3"/></robot>"#);
     assert_err(&u, &opts(), &["panda_link3", "duplicate link name"]);
