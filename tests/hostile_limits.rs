@@ -59,32 +59,36 @@ fn lowered_limits_name_the_file() {
     let one = Vec3::new(1.0, 1.0, 1.0);
     load_mesh_hull(&mesh, &one).expect("within the defaults");
 
-    let mut l = Limits::default();
-    l.mesh_triangles = 100;
-    limits::set(l);
+    limits::set(Limits {
+        mesh_triangles: 100,
+        ..Limits::default()
+    });
     let e = load_mesh_hull(&mesh, &one).expect_err("162 triangles");
     assert_eq!(limit_of(&e), ("mesh_triangles", 162));
     assert!(e.to_string().contains("bowl.obj"), "{e}");
     assert!(e.to_string().contains("--limit mesh_triangles=N"), "{e}");
 
-    let mut l = Limits::default();
-    l.hull_vertices = 50;
-    limits::set(l);
+    limits::set(Limits {
+        hull_vertices: 50,
+        ..Limits::default()
+    });
     let e = load_mesh_hull(&mesh, &one).expect_err("100 distinct vertices");
     assert_eq!(limit_of(&e), ("hull_vertices", 100));
     assert!(e.to_string().contains("bowl.obj"), "{e}");
 
-    let mut l = Limits::default();
-    l.mesh_bytes = 100;
-    limits::set(l);
+    limits::set(Limits {
+        mesh_bytes: 100,
+        ..Limits::default()
+    });
     let e = load_mesh_hull(&mesh, &one).expect_err("bytes");
     assert_eq!(limit_of(&e).0, "mesh_bytes");
 
     if Path::new("/dev/zero").exists() {
-        let mut l = Limits::default();
-        l.grasp_file_bytes = 1 << 20;
-        l.scene_bytes = 1 << 20;
-        limits::set(l);
+        limits::set(Limits {
+            grasp_file_bytes: 1 << 20,
+            scene_bytes: 1 << 20,
+            ..Limits::default()
+        });
         let e = read_bytes(Path::new("/dev/zero")).expect_err("grasp file");
         assert_eq!(limit_of(&e), ("grasp_file_bytes", (1 << 20) + 1));
         assert!(e.to_string().contains("/dev/zero: grasp file"), "{e}");

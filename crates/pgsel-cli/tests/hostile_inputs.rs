@@ -1,5 +1,6 @@
 //! Issue 15: hostile input files through the CLI: exit status 2, a message naming the
 //! problem, never `panicked`, a stack overflow (exit 134) or a hang.
+#![allow(clippy::unwrap_used)]
 mod common;
 
 use std::path::{Path, PathBuf};

@@ -243,11 +243,8 @@ pub(super) fn scan(text: &str, origin: &str) -> Result<u64> {
     let mut stack: Vec<Open> = Vec::new();
     let (mut links, mut joints) = (0u64, 0u64);
     let mut deepest = 0u64;
-    loop {
-        match find(s.b, s.i, b"<") {
-            Some(at) => s.advance_to(at),
-            None => break,
-        }
+    while let Some(at) = find(s.b, s.i, b"<") {
+        s.advance_to(at);
         let rest = &s.b[s.i..];
         if rest.starts_with(b"<!--") {
             s.advance_to(s.i + 4);
