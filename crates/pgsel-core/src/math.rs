@@ -222,3 +222,27 @@ mod tests {
         }
     }
 }
+
+/// A number as messages show it: as written for ordinary magnitudes, in exponent form
+/// (`1e308`, `3e-9`) outside `[1e-4, 1e9)`, so a huge input does not print 300 digits.
+///
+/// ```
+/// use pgsel_core::math::Shown;
+/// assert_eq!(Shown(1e308).to_string(), "1e308");
+/// assert_eq!(Shown(0.25).to_string(), "0.25");
+/// assert_eq!(Shown(-3e-9).to_string(), "-3e-9");
+/// assert_eq!(Shown(0.0).to_string(), "0");
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Shown(pub Real);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if self.0 == 0.0 || !a.is_finite() || (1e-4..1e9).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}

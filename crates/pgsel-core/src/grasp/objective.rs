@@ -196,7 +196,11 @@ impl std::fmt::Display for WeightIssue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             WeightIssue::Invalid { value, .. } => {
-                write!(f, "must be finite, >= 0 and <= {MAX_WEIGHT:e}, got {value}")
+                write!(
+                    f,
+                    "must be finite, >= 0 and <= {MAX_WEIGHT:e}, got {}",
+                    crate::math::Shown(*value)
+                )
             }
             WeightIssue::AllZero => f.write_str("must not all be 0"),
         }

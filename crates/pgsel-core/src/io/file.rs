@@ -65,7 +65,7 @@ pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
     };
     let name = kind.limit();
     let max = crate::limits::current().get(name).unwrap_or(u64::MAX);
-    let file = std::fs::File::open(path).map_err(|e| io(e.to_string()))?;
+    let file = open_for_reading(path).map_err(|e| io(e.to_string()))?;
     let meta = file.metadata().map_err(|e| io(e.to_string()))?;
     if meta.is_dir() {
         return Err(io(format!("is a directory, not a {}", kind.noun())));
@@ -86,6 +86,12 @@ pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
     file.take(max.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(|e| io(e.to_string()))?;
+    if bytes.is_empty() && is_fifo(&meta) {
+        return Err(io(format!(
+            "is a FIFO with no writer (nothing to read as a {})",
+            kind.noun()
+        )));
+    }
     if bytes.len() as u64 > max {
         return Err(crate::limits::exceeded(
             name,
@@ -99,6 +105,48 @@ pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
         ));
     }
     Ok(bytes)
+}
+
+/// Open `path` for reading without blocking on a FIFO that has no writer (POSIX `open`
+/// would wait for one forever): opened non-blocking, then switched back to blocking
+/// reads, so a FIFO with a writer (a pipe, `<(...)`) is read to its end and one without
+/// reads as empty.
+#[allow(unsafe_code)]
+fn open_for_reading(path: &Path) -> std::io::Result<std::fs::File> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        use std::os::unix::io::AsRawFd;
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .custom_flags(libc::O_NONBLOCK)
+            .open(path)?;
+        let fd = file.as_raw_fd();
+        // SAFETY: `fd` is an open descriptor owned by `file`; F_GETFL/F_SETFL only read
+        // and set its status flags.
+        let flags = unsafe { libc::fcntl(fd, libc::F_GETFL) };
+        if flags < 0 || unsafe { libc::fcntl(fd, libc::F_SETFL, flags & !libc::O_NONBLOCK) } < 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+        Ok(file)
+    }
+    #[cfg(not(unix))]
+    {
+        std::fs::File::open(path)
+    }
+}
+
+fn is_fifo(meta: &std::fs::Metadata) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        meta.file_type().is_fifo()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        false
+    }
 }
 
 /// Why [`read_text`] failed.

@@ -73,7 +73,7 @@ pub(super) fn vec3(c: &mut Collector, path: &str, p: &[Real; 3]) -> Vec3 {
     if let Some(x) = p.iter().find(|x| x.abs() > MAX_COORDINATE) {
         c.push(
             path,
-            format!("entry {x} is beyond the bound of ±{MAX_COORDINATE:e} (docs/scene-format.md#bounds)"),
+            format!("entry {} is beyond the bound of ±{MAX_COORDINATE:e} (docs/scene-format.md#bounds)", crate::math::Shown(*x)),
         );
         return Vec3::zeros();
     }
@@ -110,6 +110,9 @@ pub(super) fn pose(c: &mut Collector, path: &str, p: &[Real; 3], q: &[Real; 4]) 
 
 pub(super) fn positive(c: &mut Collector, path: &str, x: Real) {
     if !(x.is_finite() && x > 0.0) {
-        c.push(path, format!("must be a finite number > 0, got {x}"));
+        c.push(
+            path,
+            format!("must be a finite number > 0, got {}", crate::math::Shown(x)),
+        );
     }
 }

@@ -263,7 +263,16 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
             let (line, column) = (e.line(), e.column());
             let msg = strip_position(&e.to_string());
             let missing = msg.starts_with("missing field");
-            let mut path = if e.is_syntax() || e.is_eof() {
+            // serde_json says "trailing characters" when a fixed-length array holds more
+            // entries than its field takes: in a well-formed document that is the problem.
+            let too_long = msg == "trailing characters"
+                && serde_json::from_str::<serde::de::IgnoredAny>(text).is_ok();
+            let msg = if too_long {
+                "the array has more entries than this field takes".to_string()
+            } else {
+                msg
+            };
+            let mut path = if (e.is_syntax() || e.is_eof()) && !too_long {
                 String::new()
             } else if missing {
                 // Reported at the mapping's closing brace: the path is the mapping's.
@@ -281,7 +290,7 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
                     .unwrap_or_default()
             };
             // serde_json reports a wrong-length array at its end, past its last element.
-            if msg.starts_with("invalid length") && path.ends_with(']') {
+            if (msg.starts_with("invalid length") || too_long) && path.ends_with(']') {
                 if let Some(i) = path.rfind('[') {
                     path.truncate(i);
                 }

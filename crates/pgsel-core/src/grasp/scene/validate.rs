@@ -18,7 +18,7 @@ use crate::grasp::objective::{WeightIssue, Weights};
 use crate::grasp::trajectory::{Keyframe, Trajectory};
 use crate::ik::Tcp;
 use crate::io::{ModelOptions, RobotSource};
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Shown, Vec3};
 use crate::model::{GeometryModel, Model};
 use crate::spatial::Se3;
 
@@ -323,7 +323,7 @@ fn object(c: &mut Collector, o: &ObjectSpec) -> Object {
             "object.mass",
             format!(
                 "must be a finite number in [0, {MAX_MASS:e}] kg (docs/scene-format.md#bounds), got {}",
-                o.mass
+                Shown(o.mass)
             ),
         );
     }
@@ -365,7 +365,7 @@ fn trajectory(c: &mut Collector, t: &TrajectorySpec) -> Option<Trajectory> {
         } else if k.t.abs() > MAX_TIME {
             c.push(
                 &format!("{path}.t"),
-                format!("{} s is beyond the bound of ±{MAX_TIME:e} s", k.t),
+                format!("{} s is beyond the bound of ±{MAX_TIME:e} s", Shown(k.t)),
             );
         } else if i > 0 && k.t <= t.keyframes[i - 1].t {
             c.push(
