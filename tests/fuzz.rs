@@ -714,7 +714,6 @@ fn fuzz_mesh_obj() {
     fuzz("mesh_obj");
 }
 #[test]
-#[ignore = "mesh-loader's Collada reader panics on malformed files: pending the mesh reading change (tests/fuzz-corpus/mesh_dae/pending)"]
 fn fuzz_mesh_dae() {
     fuzz("mesh_dae");
 }

@@ -172,6 +172,13 @@ impl Error {
             }
             Error::UnknownFrame { .. } => ErrorKind::Frame,
             Error::NotPositiveDefinite { .. } => ErrorKind::Numerical,
+            // A scene whose only problems are limits is a limit error (Python's
+            // `LimitError`): raising the limit is the way out.
+            Error::Scene { error }
+                if !error.issues.is_empty() && error.issues.iter().all(|i| i.limit.is_some()) =>
+            {
+                ErrorKind::Limit
+            }
             Error::Scene { .. } => ErrorKind::Scene,
             Error::GraspFile { .. } => ErrorKind::GraspFile,
             Error::Limit { .. } => ErrorKind::Limit,

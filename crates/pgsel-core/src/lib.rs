@@ -22,6 +22,7 @@
 pub mod algorithm;
 pub mod cancel;
 pub mod collision;
+mod contain;
 pub mod error;
 pub mod grasp;
 pub mod ik;

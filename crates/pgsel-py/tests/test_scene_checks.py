@@ -26,7 +26,8 @@ grasps:
 
 def test_tiny_dt_is_refused_by_the_samples_limit():
     t0 = time.monotonic()
-    with pytest.raises(pgsel.SceneError, match=r"trajectory\.dt: .*exceeds the limit.*--limit samples"):
+    # Only a limit is exceeded: LimitError (a ValueError like SceneError).
+    with pytest.raises(pgsel.LimitError, match=r"trajectory\.dt: .*exceeds the limit.*--limit samples"):
         pgsel.Scene.from_text(BASE.replace("dt: 0.02", "dt: 3e-9"))
     assert time.monotonic() - t0 < 5
 

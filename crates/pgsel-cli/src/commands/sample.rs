@@ -170,6 +170,7 @@ fn sample_failure(file: &Path, text: &str, e: SampleError) -> Failure {
             line: None,
             column: None,
             span: None,
+            limit: None,
         },
     )
 }
@@ -194,6 +195,7 @@ fn parse<T: for<'de> Deserialize<'de>>(
                     column: Some(column),
                     span: pgsel_core::grasp::scene::parse::byte_offset(text, line, column)
                         .map(|o| (o.saturating_sub(1), 1)),
+                    limit: None,
                 }
             }
         },
@@ -218,6 +220,7 @@ fn parse<T: for<'de> Deserialize<'de>>(
                     line,
                     column,
                     span,
+                    limit: None,
                 }
             }
         },

@@ -91,7 +91,7 @@ pub(crate) fn hull_vertices(points: &[Vec3]) -> Result<Vec<Vec3>, HullError> {
     let pts: Vec<Point<Real>> = points.iter().map(|p| Point::from(*p)).collect();
     // parry is not promised panic-free on degenerate input: contain it.
     let (vertices, triangles) =
-        std::panic::catch_unwind(|| parry3d_f64::transformation::try_convex_hull(&pts))
+        crate::contain::contained(|| parry3d_f64::transformation::try_convex_hull(&pts))
             .map_err(|_| {
                 degenerate("the convex hull failed on these points: they are degenerate".into())
             })?

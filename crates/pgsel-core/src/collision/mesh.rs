@@ -24,7 +24,7 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<mesh_loader::Scene, String> {
     let loader = mesh_loader::Loader::default();
     let no_materials =
         |_: &Path| -> std::io::Result<Vec<u8>> { Err(std::io::Error::other("not read")) };
-    let parsed = std::panic::catch_unwind(|| match ext.as_deref() {
+    let parsed = crate::contain::contained(|| match ext.as_deref() {
         Some("stl") => loader.load_stl_from_slice(bytes, path),
         Some("dae") => loader.load_collada_from_slice(bytes, path),
         Some("obj") => loader.load_obj_from_slice_with_reader(bytes, path, no_materials),
@@ -38,7 +38,9 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<mesh_loader::Scene, String> {
             EXTENSIONS.join(", .")
         )),
         Ok(Err(e)) => Err(format!("cannot parse the mesh: {e}")),
-        Err(_) => Err("the mesh parser failed on this file".into()),
+        Err(why) => Err(format!(
+            "the mesh parser (mesh-loader) failed on this file ({why}): it is malformed"
+        )),
     }
 }
 

@@ -83,14 +83,21 @@ pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
         // The length is known: one allocation (a file that grows is still cut below).
         bytes.reserve(usize::try_from(meta.len()).unwrap_or(0));
     }
-    file.take(max.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(|e| io(e.to_string()))?;
-    if bytes.is_empty() && is_fifo(&meta) {
-        return Err(io(format!(
-            "is a FIFO with no writer (nothing to read as a {})",
-            kind.noun()
-        )));
+    if is_fifo(&meta) {
+        let saw_writer =
+            read_fifo(file, max.saturating_add(1), &mut bytes).map_err(|e| io(e.to_string()))?;
+        if !saw_writer {
+            return Err(io(format!(
+                "is a FIFO with no writer within {} s (nothing to read as a {})",
+                FIFO_WRITER_WAIT.as_secs(),
+                kind.noun()
+            )));
+        }
+    } else {
+        blocking(&file).map_err(|e| io(e.to_string()))?;
+        file.take(max.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(|e| io(e.to_string()))?;
     }
     if bytes.len() as u64 > max {
         return Err(crate::limits::exceeded(
@@ -107,20 +114,33 @@ pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// Open `path` for reading without blocking on a FIFO that has no writer (POSIX `open`
-/// would wait for one forever): opened non-blocking, then switched back to blocking
-/// reads, so a FIFO with a writer (a pipe, `<(...)`) is read to its end and one without
-/// reads as empty.
-#[allow(unsafe_code)]
+/// How long a FIFO given as an input may stay without a writer before it is refused.
+const FIFO_WRITER_WAIT: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// Open `path` for reading without blocking on a FIFO that has no writer: POSIX `open`
+/// would wait for one forever, so it is opened non-blocking ([`read_fifo`] then waits
+/// for a writer a bounded time; other files are switched back to blocking reads).
 fn open_for_reading(path: &Path) -> std::io::Result<std::fs::File> {
     #[cfg(unix)]
     {
         use std::os::unix::fs::OpenOptionsExt;
-        use std::os::unix::io::AsRawFd;
-        let file = std::fs::OpenOptions::new()
+        std::fs::OpenOptions::new()
             .read(true)
             .custom_flags(libc::O_NONBLOCK)
-            .open(path)?;
+            .open(path)
+    }
+    #[cfg(not(unix))]
+    {
+        std::fs::File::open(path)
+    }
+}
+
+/// Switch `file` back to blocking reads.
+#[allow(unsafe_code)]
+fn blocking(file: &std::fs::File) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::io::AsRawFd;
         let fd = file.as_raw_fd();
         // SAFETY: `fd` is an open descriptor owned by `file`; F_GETFL/F_SETFL only read
         // and set its status flags.
@@ -128,12 +148,39 @@ fn open_for_reading(path: &Path) -> std::io::Result<std::fs::File> {
         if flags < 0 || unsafe { libc::fcntl(fd, libc::F_SETFL, flags & !libc::O_NONBLOCK) } < 0 {
             return Err(std::io::Error::last_os_error());
         }
-        Ok(file)
     }
     #[cfg(not(unix))]
-    {
-        std::fs::File::open(path)
+    let _ = file;
+    Ok(())
+}
+
+/// Read a FIFO opened non-blocking to its end or to `cap` bytes: a read that would block
+/// means a writer is there (poll again shortly), an empty read means no writer (the end,
+/// once one was seen; else wait up to [`FIFO_WRITER_WAIT`] for one). True when a writer
+/// was seen.
+fn read_fifo(mut file: std::fs::File, cap: u64, bytes: &mut Vec<u8>) -> std::io::Result<bool> {
+    use std::io::{ErrorKind, Read};
+    let start = std::time::Instant::now();
+    let mut seen = false;
+    let mut buf = vec![0u8; 1 << 16];
+    while (bytes.len() as u64) < cap {
+        match file.read(&mut buf) {
+            Ok(0) if seen || start.elapsed() > FIFO_WRITER_WAIT => break,
+            Ok(0) => std::thread::sleep(std::time::Duration::from_millis(10)),
+            Ok(n) => {
+                seen = true;
+                let room = usize::try_from(cap - bytes.len() as u64).unwrap_or(usize::MAX);
+                bytes.extend_from_slice(&buf[..n.min(room)]);
+            }
+            Err(e) if e.kind() == ErrorKind::WouldBlock => {
+                seen = true;
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            Err(e) if e.kind() == ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
     }
+    Ok(seen)
 }
 
 fn is_fifo(meta: &std::fs::Metadata) -> bool {

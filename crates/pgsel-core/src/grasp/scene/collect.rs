@@ -29,6 +29,7 @@ impl Collector {
             line: pos.map(|p| p.line),
             column: pos.map(|p| p.column),
             span: pos.and_then(|p| p.span),
+            limit: None,
         });
     }
 
@@ -73,7 +74,10 @@ pub(super) fn vec3(c: &mut Collector, path: &str, p: &[Real; 3]) -> Vec3 {
     if let Some(x) = p.iter().find(|x| x.abs() > MAX_COORDINATE) {
         c.push(
             path,
-            format!("entry {} is beyond the bound of ±{MAX_COORDINATE:e} (docs/scene-format.md#bounds)", crate::math::Shown(*x)),
+            format!(
+                "entry {} is beyond the bound of ±{MAX_COORDINATE:e} (docs/scene-format.md#bounds)",
+                crate::math::Shown(*x)
+            ),
         );
         return Vec3::zeros();
     }
@@ -93,6 +97,9 @@ pub(super) fn within_limit(c: &mut Collector, path: &str, name: &'static str, va
             ..
         }) => {
             c.push(path, crate::limits::message(name, value, max, unit));
+            if let Some(issue) = c.issues.last_mut() {
+                issue.limit = Some(name);
+            }
             false
         }
         Err(e) => {

@@ -17,6 +17,8 @@ pub struct SceneIssue {
     pub column: Option<usize>,
     /// Byte span `(offset, len)` of the offending text in [`SceneError::text`].
     pub span: Option<(usize, usize)>,
+    /// The limit of `crate::limits` this issue exceeds, when it is one (`docs/limits.md`).
+    pub limit: Option<&'static str>,
 }
 
 impl fmt::Display for SceneIssue {

@@ -25,6 +25,7 @@ pub fn load_scene(path: &Path) -> crate::Result<Scene> {
                 line: None,
                 column: None,
                 span: None,
+                limit: None,
             }],
         }
         .into(),

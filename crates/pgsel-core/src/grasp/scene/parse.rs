@@ -301,6 +301,7 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
                 line: Some(line),
                 column: Some(column),
                 span: byte_offset(text, line, column).map(|o| (o.saturating_sub(1), 1)),
+                limit: None,
             })
         }),
         Format::Yaml => {
@@ -326,6 +327,7 @@ pub fn parse_scene_text(text: &str, format: Format, file: &Path) -> Result<Scene
                         line: pos.map(|p| p.line),
                         column: pos.map(|p| p.column),
                         span: pos.and_then(|p| p.span),
+                        limit: None,
                     })
                 })
         }
