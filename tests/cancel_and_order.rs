@@ -22,7 +22,8 @@ fn long_scene() -> Scene {
     let path = root().join("assets/scenes/cylinder_pick_place.yaml");
     let text = std::fs::read_to_string(&path)
         .unwrap()
-        .replace("dt: 0.03", "dt: 0.001");
+        .replace("dt: 0.03", "dt: 0.0001");
+    assert!(text.contains("dt: 0.0001"), "the scene sets dt: 0.03");
     scene_from_text(&text, Format::Yaml, Path::new("long.yaml"), &root()).unwrap()
 }
 
@@ -44,7 +45,7 @@ fn a_cancelled_ranking_stops_within_a_second_with_cancelled() {
         cancel: Cancel::new(),
         ..RankOptions::default()
     };
-    let setter = cancel_later(&options.cancel, Duration::from_millis(500));
+    let setter = cancel_later(&options.cancel, Duration::from_millis(200));
     let r = rank(&scene, &options);
     let end = Instant::now();
     let set = setter.join().unwrap();
@@ -88,7 +89,7 @@ fn a_cancelled_ik_solve_stops_within_a_second() {
     let mut d = Data::new(&m);
     let seed = pgsel_core::io::PANDA_SEED.to_vec();
     let target = Se3::from_translation(pgsel_core::math::Vec3::new(0.4, 0.1, 0.5));
-    let setter = cancel_later(&solver.cancel, Duration::from_millis(300));
+    let setter = cancel_later(&solver.cancel, Duration::from_millis(20));
     let f = solver
         .solve(&m, &mut d, &Tcp::of_model(&m), &target, &seed, 0)
         .unwrap_err();

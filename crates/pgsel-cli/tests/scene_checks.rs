@@ -134,19 +134,19 @@ fn cases() -> Vec<Case> {
         mesh("no_package_path", r#"<mesh filename="package://pkg"/>"#, vec![], PKG,
             vec!["robot.urdf", link, "package://PACKAGE/PATH"]),
         mesh("directory", r#"<mesh filename="package://pkg/meshes"/>"#, vec![("pkg/meshes/c.obj", CUBE_OBJ)], PKG,
-            vec!["robot.package_dirs", link, "package://pkg/meshes"]),
+            vec!["robot.urdf", link, "package://pkg/meshes", "is not a file"]),
         mesh("garbage", r#"<mesh filename="package://pkg/meshes/g.stl"/>"#, vec![("pkg/meshes/g.stl", "garbage, not an stl")], PKG,
-            vec!["robot.urdf", link, "package://pkg/meshes/g.stl", "cannot load mesh"]),
+            vec!["robot.urdf", link, "package://pkg/meshes/g.stl", "cannot parse the mesh"]),
         mesh("no_vertices", r#"<mesh filename="package://pkg/meshes/e.obj"/>"#, vec![("pkg/meshes/e.obj", "# nothing\n")], PKG,
             vec!["robot.urdf", link, "e.obj", "no vertices"]),
         mesh("flat", r#"<mesh filename="package://pkg/meshes/f.obj"/>"#, vec![("pkg/meshes/f.obj", FLAT_OBJ)], PKG,
             vec!["robot.urdf", link, "f.obj", "degenerate collision mesh"]),
         mesh("unknown_type", r#"<mesh filename="package://pkg/meshes/c.xyz"/>"#, vec![("pkg/meshes/c.xyz", CUBE_OBJ)], PKG,
-            vec!["robot.urdf", link, "c.xyz", "cannot load mesh"]),
+            vec!["robot.urdf", link, "c.xyz", "unrecognised mesh format"]),
         mesh("scale_zero", r#"<mesh filename="package://pkg/meshes/c.obj" scale="0 0 0"/>"#, vec![("pkg/meshes/c.obj", CUBE_OBJ)], PKG,
             vec!["robot.urdf", link, "c.obj", "degenerate"]),
         mesh("scale_flat", r#"<mesh filename="package://pkg/meshes/c.obj" scale="1 1 0"/>"#, vec![("pkg/meshes/c.obj", CUBE_OBJ)], PKG,
-            vec!["robot.urdf", link, "c.obj", "no volume"]),
+            vec!["robot.urdf", link, "c.obj", "non-coplanar points"]),
         mesh("nan_vertex", r#"<mesh filename="package://pkg/meshes/n.obj"/>"#, vec![("pkg/meshes/n.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n")], PKG,
             vec!["robot.urdf", link, "n.obj", "not finite"]),
         Case {
@@ -159,7 +159,7 @@ fn cases() -> Vec<Case> {
         obstacle("convex_collinear", "{id: o2, convex: {points: [[0,0,0],[1,0,0],[2,0,0],[3,0,0]]}}",
             vec!["obstacles[2].convex.points", "coplanar or collinear"]),
         obstacle("convex_duplicate", "{id: o2, convex: {points: [[0,0,0],[0,0,0],[0,0,0],[0,0,0],[1,0,0]]}}",
-            vec!["obstacles[2].convex.points", "no volume"]),
+            vec!["obstacles[2].convex.points", "distinct points"]),
         obstacle("halfspace_zero_normal", "{id: o2, halfspaces: {A: [[1,0,0],[-1,0,0],[0,1,0],[0,-1,0],[0,0,1],[0,0,0]], b: [1,1,1,1,1,1]}}",
             vec!["obstacles[2].halfspaces.A[5]", "non-zero normal"]),
         obstacle("halfspace_unbounded", "{id: o2, halfspaces: {A: [[1,0,0],[-1,0,0],[0,1,0],[0,-1,0],[0,0,1]], b: [1,1,1,1,1]}}",
@@ -188,6 +188,7 @@ fn rank_time_problems_fail_validate_identically() {
     write(&top.join("outside.obj"), CUBE_OBJ);
     let cases = cases();
     assert!(cases.len() >= 21, "{}", cases.len());
+    let mut missing = Vec::new();
     for c in cases {
         let d = top.join("a").join(c.name);
         std::fs::create_dir_all(d.join("pkg/meshes")).unwrap();
@@ -212,7 +213,9 @@ fn rank_time_problems_fail_validate_identically() {
             c.name
         );
         for k in &c.expect {
-            assert!(ve.contains(k), "{}: no '{k}' in: {ve}", c.name);
+            if !ve.contains(k) {
+                missing.push(format!("{}: no '{k}' in: {ve}", c.name));
+            }
         }
         assert!(!ve.contains("panicked"), "{}: {ve}", c.name);
         let out = d.join("out.json");
@@ -221,6 +224,7 @@ fn rank_time_problems_fail_validate_identically() {
         assert_eq!(stderr(&r), ve, "{}: rank and validate differ", c.name);
         assert!(!out.exists(), "{}: rank wrote its output", c.name);
     }
+    assert!(missing.is_empty(), "{}", missing.join("\n"));
     let _ = std::fs::remove_dir_all(&top);
 }
 
