@@ -147,6 +147,14 @@ impl PyScene {
         to_python(py, &v)
     }
 
+    /// Warnings about a valid scene (e.g. the object's own path passes through an
+    /// obstacle), each ``"LINE:COLUMN: FIELD: message"`` as ``pgsel validate`` prints them
+    /// after the file name.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.scene.warnings.iter().map(|w| w.to_string()).collect()
+    }
+
     /// The grasp ids, in input order.
     #[getter]
     fn ids(&self) -> Vec<String> {

@@ -57,3 +57,14 @@ def test_huge_weights_are_refused():
         pgsel.rank(scene, weights=[1e308, 1, 1, 1])
     with pytest.raises(pgsel.SceneError, match=r"weights\.collision"):
         pgsel.Scene.from_text(BASE + "weights: {collision: 1e308}\n")
+
+
+def test_object_path_through_an_obstacle_is_a_warning():
+    text = BASE.replace(
+        "  inertia: {ixx: 1e-3, iyy: 1e-3, izz: 5e-4}\n",
+        "  inertia: {ixx: 1e-3, iyy: 1e-3, izz: 5e-4}\n  shape: {sphere: {radius: 0.03}}\n",
+    ) + "obstacles:\n  - {id: wall, box: {size: [0.2, 0.02, 0.2]}, pose: {position: [0.5, 0.1, 0.3]}}\n"
+    scene = pgsel.Scene.from_text(text)
+    assert len(scene.warnings) == 1, scene.warnings
+    assert "obstacle 'wall'" in scene.warnings[0], scene.warnings
+    assert pgsel.Scene.from_text(BASE).warnings == []
