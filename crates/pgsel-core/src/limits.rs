@@ -87,7 +87,8 @@ limits! {
     /// Triangles of one mesh.
     mesh_triangles = 5_000_000, "triangles", "triangles in one mesh file";
     /// Vertices of one convex hull.
-    hull_vertices = 100_000, "vertices", "vertices of one convex hull (mesh or convex obstacle)";
+    hull_vertices = 100_000, "vertices",
+        "distinct points hulled into one convex hull (a mesh's vertices, a convex obstacle's points), counted before the hull is built";
     /// Grasps of one scene.
     grasps = 200_000, "grasps", "candidate grasps in one scene (listed, imported or sampled)";
     /// Samples of one trajectory.
