@@ -2,6 +2,8 @@
 //! the generated one, and every bad input names its field path and line.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use pgsel_core::grasp::scene::{scene_from_text, scene_schema, Format};
@@ -11,19 +13,7 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-const BASE: &str = "robot:
-  urdf: builtin:panda
-object:
-  mass: 0.4
-  inertia: {ixx: 1e-3, iyy: 1e-3, izz: 5e-4}
-trajectory:
-  dt: 0.02
-  keyframes:
-    - {t: 0.0, position: [0.5, 0.0, 0.3]}
-    - {t: 1.0, position: [0.5, 0.2, 0.3]}
-grasps:
-  - {id: a, position: [0, 0, 0], quaternion: [1, 0, 0, 0]}
-";
+use common::MINIMAL_SCENE as BASE;
 
 fn load(text: &str) -> Result<pgsel_core::grasp::Scene, pgsel_core::Error> {
     scene_from_text(text, Format::Yaml, Path::new("s.yaml"), &root())

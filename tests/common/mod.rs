@@ -28,3 +28,19 @@ pub fn erd_dir() -> Option<PathBuf> {
 pub fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()) + abs
 }
+
+/// The smallest valid scene (builtin Panda, one grasp, a 1 s straight move): the base the
+/// scene tests edit one field of.
+pub const MINIMAL_SCENE: &str = "robot:
+  urdf: builtin:panda
+object:
+  mass: 0.4
+  inertia: {ixx: 1e-3, iyy: 1e-3, izz: 5e-4}
+trajectory:
+  dt: 0.02
+  keyframes:
+    - {t: 0.0, position: [0.5, 0.0, 0.3]}
+    - {t: 1.0, position: [0.5, 0.2, 0.3]}
+grasps:
+  - {id: a, position: [0, 0, 0], quaternion: [1, 0, 0, 0]}
+";

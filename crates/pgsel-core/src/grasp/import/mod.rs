@@ -119,11 +119,6 @@ pub struct Selection {
     pub top: Option<usize>,
 }
 
-/// The default of the `grasp_file_bytes` limit (1 GiB): grasp files are bounded by
-/// [`crate::limits`] (`--limit grasp_file_bytes=N`), not by this constant.
-#[deprecated(note = "grasp files are bounded by the grasp_file_bytes limit (pgsel_core::limits)")]
-pub const MAX_GRASP_FILE_BYTES: u64 = 1 << 30;
-
 /// The bytes of a grasp file, bounded by the `grasp_file_bytes` limit
 /// ([`crate::io::read_bounded`]).
 ///
