@@ -2,7 +2,7 @@
 //! samples): one thread against all cores in the same run, throughput in
 //! grasp·samples per second, and the time split (IK / dynamics / collision / ranking)
 //! printed before the timed runs. Targets (issue 5): ≤ 20 ms on one thread, ≤ 12 ms on
-//! two.
+//! two. Then the same on one thread with 1, 2, 4 and 8 IK branches per grasp (issue 16).
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::hint::black_box;
@@ -65,6 +65,28 @@ fn bench_rank(c: &mut Criterion) {
             .unwrap();
         g.bench_function(format!("threads_{threads}"), |b| {
             b.iter(|| pool.install(|| rank(black_box(&scene), &RankOptions::default()).unwrap()))
+        });
+    }
+    g.finish();
+    // Issue 16: the cost of IK branches (`params.ik.branches`), one thread.
+    let mut g = c.benchmark_group("rank_cylinder_pick_place_branches");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for k in [1, 2, 4, 8] {
+        let mut s = scene.clone();
+        s.params.ik.branches = k;
+        let r = pool.install(|| rank(&s, &RankOptions::default())).unwrap();
+        let tried: usize = r.grasps.iter().map(|g| g.branches.tried).sum();
+        let feasible: usize = r.grasps.iter().map(|g| g.branches.feasible).sum();
+        eprintln!(
+            "K = {k}: {tried} branches tracked, {feasible} feasible candidates, {} of {} grasps feasible",
+            r.feasible_count(),
+            r.grasps.len()
+        );
+        g.bench_function(format!("k_{k}"), |b| {
+            b.iter(|| pool.install(|| rank(black_box(&s), &RankOptions::default()).unwrap()))
         });
     }
     g.finish();

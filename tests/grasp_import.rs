@@ -346,11 +346,16 @@ fn sources_in_table_csv_and_json() {
     let table = to_table(&r);
     let header = table.lines().next().unwrap();
     assert!(
-        header.ends_with("width") && !header.contains("det_score"),
+        header.split_whitespace().any(|c| c == "width") && !header.contains("det_score"),
         "{header}"
     );
+    let best = &r.grasps[r.best.unwrap()];
+    let row = best.source.as_ref().unwrap().row;
     assert!(
-        table.contains("mug_line_obstacle_gpd.txt row 41"),
+        table.contains(&format!(
+            "best: {} (index {}, mug_line_obstacle_gpd.txt row {row})",
+            best.id, best.index
+        )),
         "{table}"
     );
     let csv = to_csv(&r);
@@ -358,13 +363,9 @@ fn sources_in_table_csv_and_json() {
     assert!(lines
         .next()
         .unwrap()
-        .ends_with("source_file,source_row,source_score,source_width"));
+        .contains("source_file,source_row,source_score,source_width,"));
     let first = lines.next().unwrap();
-    assert!(
-        first.ends_with(",mug_line_obstacle_gpd.txt,0,,7.8855e-2")
-            || first.contains(",mug_line_obstacle_gpd.txt,0,,"),
-        "{first}"
-    );
+    assert!(first.contains(",mug_line_obstacle_gpd.txt,0,,"), "{first}");
     let j = r.to_json(false);
     assert_eq!(j["grasps"][41]["source"]["row"], 41);
     assert_eq!(j["grasps"][41]["source"]["format"], "gpd");

@@ -576,7 +576,9 @@ fn trajectory_reports_first_failing_sample() {
         .solve_trajectory(&m, &mut d, &Tcp::of_model(&m), &targets, &q0, 0, &mut out)
         .unwrap_err();
     match err {
-        TrajectoryFailure::Ik { sample, failure } => {
+        TrajectoryFailure::Ik {
+            sample, failure, ..
+        } => {
             assert_eq!(sample, 15);
             assert!(
                 matches!(failure.reason, IkFailureReason::BadInput(ref s) if s.contains("targets[15]"))
@@ -862,7 +864,8 @@ fn joint_centring_moves_toward_mid_range_and_still_converges() {
         ..IkSettings::default()
     };
     let centred = IkSettings {
-        centring_weight: 0.5,
+        preference: pgsel_core::ik::Preference::MidRange,
+        preference_weight: 0.5,
         ..plain.clone()
     };
     let mut a = IkSolver::new(&m, &plain);

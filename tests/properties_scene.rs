@@ -164,7 +164,7 @@ fn scene_file() -> impl Strategy<Value = SceneFile> {
                 .iter()
                 .zip(&f)
                 .map(|(j, f)| j.lower + f * (j.upper - j.lower))
-                .collect();
+                .collect::<Vec<_>>();
             let tcp_offset = PoseSpec {
                 position: tcp_offset.position.map(|x| x / 3.0),
                 ..tcp_offset
@@ -174,7 +174,7 @@ fn scene_file() -> impl Strategy<Value = SceneFile> {
                 tcp: Some("panda_hand_tcp".into()),
                 tcp_offset,
                 base,
-                seed: Some(seed),
+                seed: Some(seed.into()),
                 locked: Default::default(),
                 package_dirs: Default::default(),
                 body_points: Default::default(),

@@ -238,6 +238,24 @@ impl PyRankResult {
             .collect()
     }
 
+    /// Per grasp, its IK branches as a dict ``{tried, feasible, kept, list}``: how many
+    /// first-sample solutions were tracked, how many are feasible, which one the grasp's
+    /// row reports, and each one's ``origin``, ``q0``, ``reason``, ``costs``, ``score``,
+    /// ``candidate_rank`` and ``recovered`` (as in the CLI's JSON;
+    /// ``docs/method.md#ik-branches``).
+    #[getter]
+    fn branches<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        self.report
+            .grasps
+            .iter()
+            .map(|g| {
+                let v = serde_json::to_value(&g.branches)
+                    .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
+                to_python(py, &v)
+            })
+            .collect()
+    }
+
     /// Index of the best grasp, ``None`` when no grasp is feasible.
     #[getter]
     fn best(&self) -> Option<usize> {

@@ -76,6 +76,36 @@ pub struct Reason {
     pub link: Option<String>,
     /// The obstacle (or second link of a self-collision) at fault.
     pub obstacle: Option<String>,
+    /// For `ik_failed` and `joint_step`: which of the three IK failures it is
+    /// (`docs/method.md#ik-failures`); `null` otherwise.
+    pub cause: Option<IkCause>,
+}
+
+/// Which of the three IK failures a grasp's `ik_failed` or `joint_step` is
+/// (`docs/method.md#ik-failures`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum IkCause {
+    /// The pose is out of reach: no solution from the previous sample nor from fresh
+    /// seeds.
+    OutOfReach,
+    /// The pose is reachable, but no solution found lies within `max_joint_step` of the
+    /// previous sample.
+    StepLimit,
+    /// Joint limits block the continuation: the arm is held at a joint limit and no
+    /// solution found lies within the step limit.
+    JointLimits,
+}
+
+impl IkCause {
+    /// The snake_case name as written in the output.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            IkCause::OutOfReach => "out_of_reach",
+            IkCause::StepLimit => "step_limit",
+            IkCause::JointLimits => "joint_limits",
+        }
+    }
 }
 
 impl Reason {
@@ -88,6 +118,7 @@ impl Reason {
             joint: None,
             link: None,
             obstacle: None,
+            cause: None,
         }
     }
 }

@@ -7,6 +7,8 @@
 //! let report = rank(&scene, &RankOptions::default()).unwrap();
 //! println!("best: {:?}", report.best);
 //! ```
+mod candidates;
+mod evaluate;
 pub mod feasibility;
 pub mod import;
 pub mod objective;
@@ -21,17 +23,17 @@ pub mod seed;
 pub mod series;
 pub mod trajectory;
 
-pub use feasibility::{Reason, ReasonCode};
+pub use feasibility::{IkCause, Reason, ReasonCode};
 pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights, MAX_WEIGHT};
 pub use pipeline::{rank, rank_with_progress, RankOptions};
 pub use ranking::{rank_costs, Ranking};
 pub use report::{
-    output_schema, Closest, GraspReport, JointTrajectory, RankReport, SampledPoses, Timings,
-    SCHEMA_VERSION,
+    output_schema, BranchReport, Branches, Closest, GraspReport, JointTrajectory, RankReport,
+    SampledPoses, Timings, SCHEMA_VERSION,
 };
 pub use scene::{
     load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, Scene, SceneError,
-    SceneFile, SceneIssue, SceneSource,
+    SceneFile, SceneIssue, SceneSource, SeedSpec,
 };
 pub use series::{SampleClearance, SampleSeries};
 pub use trajectory::{Keyframe, ObjectTrajectory, Profile, Trajectory};

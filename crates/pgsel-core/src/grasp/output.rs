@@ -44,6 +44,11 @@ pub fn to_table(report: &RankReport) -> String {
     if has_width {
         header.push("width".into());
     }
+    // IK branches (docs/method.md#ik-branches): the kept one, feasible / tried.
+    let has_branches = report.grasps.iter().any(|g| g.branches.tried > 1);
+    if has_branches {
+        header.push("branch".into());
+    }
     for g in report.order() {
         let res = &report.grasps[g];
         let mark = format!(
@@ -83,6 +88,15 @@ pub fn to_table(report: &RankReport) -> String {
                 src.and_then(|s| s.width)
                     .map_or("-".into(), |x| format!("{x:.4}")),
             );
+        }
+        if has_branches {
+            let b = &res.branches;
+            row.push(format!(
+                "{} {}/{}",
+                b.kept.map_or("-".into(), |k| k.to_string()),
+                b.feasible,
+                b.tried
+            ));
         }
         rows.push(row);
     }
@@ -129,6 +143,14 @@ pub fn to_table(report: &RankReport) -> String {
         report.samples(),
         report.dt
     ));
+    if has_branches {
+        let tried: usize = report.grasps.iter().map(|g| g.branches.tried).sum();
+        let feasible: usize = report.grasps.iter().map(|g| g.branches.feasible).sum();
+        s.push_str(&format!(
+            "IK branches: {tried} tracked, {feasible} feasible candidates ranked; branch = \
+             the kept one, feasible/tried\n"
+        ));
+    }
     match report.best {
         Some(b) => {
             let from = report.grasps[b]
@@ -209,6 +231,7 @@ pub fn to_csv(report: &RankReport) -> String {
     header.extend(Objective::ALL.map(|o| format!("z_{}", o.name())));
     header.extend(["score", "rank", "pareto", "best", "min_clearance"].map(String::from));
     header.extend(["source_file", "source_row", "source_score", "source_width"].map(String::from));
+    header.extend(["branch", "branches_feasible", "branches_tried", "cause"].map(String::from));
     let mut s = header.join(",");
     s.push('\n');
     let f = |x: Option<Real>| {
@@ -249,6 +272,15 @@ pub fn to_csv(report: &RankReport) -> String {
             }
             None => row.extend(std::iter::repeat_n(String::new(), 4)),
         }
+        row.push(g.branches.kept.map_or(String::new(), |k| k.to_string()));
+        row.push(g.branches.feasible.to_string());
+        row.push(g.branches.tried.to_string());
+        row.push(
+            g.reason
+                .as_ref()
+                .and_then(|x| x.cause)
+                .map_or(String::new(), |c| c.as_str().to_string()),
+        );
         s.push_str(&row.join(","));
         s.push('\n');
     }

@@ -75,19 +75,24 @@ pub struct GraspReport {
     pub reason: Option<Reason>,
     /// Raw costs (`null` when infeasible).
     pub costs: Option<Costs>,
-    /// z-scores over the feasible grasps (`null` when infeasible).
+    /// z-scores over every feasible (grasp, branch) candidate (`null` when infeasible).
     pub zscores: Option<PerObjective<Real>>,
     /// Weighted score `Σ_i w_i z_i`, lower is better (`null` when infeasible).
     pub score: Option<Real>,
-    /// Ordinal rank, 1 = best (`null` when infeasible).
+    /// Ordinal rank of the grasp by its kept branch's score, 1 = best (`null` when
+    /// infeasible).
     pub rank: Option<usize>,
-    /// On the Pareto front of the raw costs.
+    /// The kept branch is on the Pareto front of the raw costs of every candidate.
     pub pareto: bool,
     /// Smallest arm-obstacle distance over the trajectory (m); `null` without obstacles
     /// or when the collision stage was not reached.
     pub min_clearance: Option<Real>,
     /// Where that was.
     pub closest: Option<Closest>,
+    /// The grasp's IK branches (`docs/method.md#ik-branches`): how many were tried and
+    /// feasible, which one this row reports, and each one's outcome.
+    #[serde(default)]
+    pub branches: Branches,
     /// The joint trajectory: absent unless asked for (`--trajectories`), `null` when IK
     /// did not solve sample 0 (or the grasp failed `gripper_width`). For a grasp whose IK
     /// failed at sample `k > 0` (`ik_failed`, `joint_step`) it holds samples `0..k`, the
@@ -103,6 +108,46 @@ pub struct GraspReport {
     /// unless asked for (`--trajectories`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub series: Option<SampleSeries>,
+}
+
+/// The IK branches of a grasp: the distinct first-sample solutions, each tracked along
+/// the trajectory as its own candidate of the ranking (`docs/method.md#ik-branches`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Branches {
+    /// Branches found at the first sample (each tracked; 0 when none was found).
+    pub tried: usize,
+    /// How many passed every check.
+    pub feasible: usize,
+    /// The branch the grasp's row reports: its best-ranked feasible one, else the one
+    /// that passed the most checks (lowest index on ties); `null` when none was found.
+    pub kept: Option<usize>,
+    /// Every branch, in the order found.
+    pub list: Vec<BranchReport>,
+}
+
+/// One IK branch of a grasp.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct BranchReport {
+    /// Its index in the grasp's list.
+    pub index: usize,
+    /// What its first sample was solved from: `seed K` (the K-th of `robot.seed`, or the
+    /// robot's default) or `draw K` (the K-th random start of the grasp's generator).
+    pub origin: String,
+    /// Its first-sample configuration (one value per active joint).
+    pub q0: Vec<Real>,
+    /// True when every check passed.
+    pub feasible: bool,
+    /// The first failed check, `null` when feasible.
+    pub reason: Option<Reason>,
+    /// Raw costs (`null` when infeasible).
+    pub costs: Option<Costs>,
+    /// Weighted score over all candidates (`null` when infeasible).
+    pub score: Option<Real>,
+    /// Rank among every feasible (grasp, branch) candidate of the scene, 1 = best.
+    pub candidate_rank: Option<usize>,
+    /// Samples whose continuation from the previous one failed and that were solved
+    /// afresh within the step limit (`docs/method.md#ik-failures`).
+    pub recovered: usize,
 }
 
 /// A field that is present deserialises to `Some`, even when it is `null`.
@@ -138,7 +183,8 @@ pub struct RankReport {
     pub inputs: Vec<InputFile>,
     /// Index of the best grasp, `null` when none is feasible.
     pub best: Option<usize>,
-    /// The winner of each single objective (smallest raw cost, ties to the lower index).
+    /// The winner of each single objective: the grasp of the candidate with the smallest
+    /// raw cost (ties to the lower grasp, then branch, index).
     pub winners: PerObjective<Option<usize>>,
     /// Weights in force.
     pub weights: Weights,

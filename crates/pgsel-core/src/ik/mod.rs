@@ -32,6 +32,7 @@
 //! from ChaCha8 seeded with the caller's `rng_seed`, so a solve with no time budget gives
 //! the same result on every machine and thread count.
 
+mod branches;
 mod pose;
 mod settings;
 mod single;
@@ -42,8 +43,11 @@ pub mod step;
 mod trajectory;
 mod types;
 
+pub use branches::{
+    branch_distance, Branch, BranchOrigin, FreshStarts, DRAWS_PER_BRANCH, LOCAL_DRAWS,
+};
 pub use pose::{rotation_log, target_from_xyzw};
-pub use settings::IkSettings;
+pub use settings::{IkSettings, Preference, DEFAULT_BRANCHES, MAX_BRANCHES};
 pub use single::ik;
 pub use solver::IkSolver;
-pub use types::{IkFailure, IkFailureReason, IkSolution, Tcp, TrajectoryFailure};
+pub use types::{Continuation, IkFailure, IkFailureReason, IkSolution, Tcp, TrajectoryFailure};

@@ -6,9 +6,29 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 
+/// The default of [`IkSettings::branches`].
+pub const DEFAULT_BRANCHES: usize = 1;
+/// The largest [`IkSettings::branches`].
+pub const MAX_BRANCHES: usize = 64;
+
+/// The null-space preference of the IK step ([`IkSettings::preference`]).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Preference {
+    /// No preference: the damped least-squares step alone.
+    #[default]
+    None,
+    /// Toward the middle of the finite joint ranges.
+    MidRange,
+    /// Toward the configuration the solve started from.
+    Seed,
+}
+
 /// IK parameters (`params.ik` of `docs/scene-format.md`), plain data with defaults.
 ///
-/// The first six fields are the scene's; the rest tune the solver and have defaults
+/// The first six fields, `branches` and `preference` are the scene's; the rest tune the solver and have defaults
 /// that the ranking uses. Budgets inside a ranking are counted in iterations and restarts
 /// (deterministic); [`IkSettings::time_budget`] is a wall-time cap for interactive use
 /// and benchmarks, never read from a scene.
@@ -39,12 +59,26 @@ pub struct IkSettings {
     /// Weight of the orientation rows relative to the position rows (m²/rad²) in the
     /// pose error `‖J dq − e‖²_W`.
     pub orientation_weight: Real,
-    /// Weight `c` of the joint-limit centring preference (0 = off): while the error is
-    /// above 100× the tolerance, the damping term of the step becomes
-    /// `λ‖dq − c (q_mid − q)‖²` (finite-range joints), which pulls redundant arms toward
-    /// the middle of their ranges, mostly along the self-motion manifold since the
-    /// task term dominates. Off for the final iterations and for refinement.
-    pub centring_weight: Real,
+    /// The null-space preference of a redundant arm (`docs/method.md#ik-tracking`):
+    /// `none` (the default), `mid_range` (toward the middle of the joint ranges) or
+    /// `seed` (toward the configuration the solve started from: the attempt's seed at
+    /// the first sample, the branch's first-sample solution along the trajectory).
+    pub preference: Preference,
+    /// Weight `c` of the preference: while the error is above 100× the tolerance, the
+    /// damping term of the step becomes `λ‖dq − c (q_ref − q)‖²` (finite-range joints for
+    /// `mid_range`, every joint for `seed`). The null-space part of `c (q_ref − q)` is
+    /// taken in full whatever `λ` is, the rest is damped away, so the preference moves
+    /// the arm along its self-motion manifold and leaves the hand where the task puts it.
+    /// Off for the final iterations and for refinement.
+    pub preference_weight: Real,
+    /// Branches per grasp (`docs/method.md#ik-branches`): at the first sample, up to this
+    /// many distinct IK solutions are found and each is tracked along the trajectory as
+    /// its own candidate of the ranking. 1 tracks the first solution found only.
+    pub branches: usize,
+    /// Two first-sample solutions are the same branch when no revolute joint differs by
+    /// more than this (rad) modulo 2π, and no prismatic joint by more than
+    /// `branch_separation · max_prismatic_step / max_joint_step` (m).
+    pub branch_separation: Real,
     /// Refinement target for the position error along a trajectory (m).
     pub refine_position_tolerance: Real,
     /// Refinement target for the orientation error along a trajectory (rad).
@@ -71,7 +105,10 @@ impl Default for IkSettings {
             iteration_prismatic_step: 0.1,
             damping: 1e-6,
             orientation_weight: 1.0,
-            centring_weight: 0.0,
+            preference: Preference::None,
+            preference_weight: 0.5,
+            branches: DEFAULT_BRANCHES,
+            branch_separation: 0.1,
             refine_position_tolerance: 1e-10,
             refine_orientation_tolerance: 1e-9,
             refine_iterations: 6,
@@ -96,6 +133,7 @@ impl IkSettings {
             ("iteration_prismatic_step", self.iteration_prismatic_step),
             ("damping", self.damping),
             ("orientation_weight", self.orientation_weight),
+            ("branch_separation", self.branch_separation),
             ("refine_position_tolerance", self.refine_position_tolerance),
             (
                 "refine_orientation_tolerance",
@@ -107,14 +145,20 @@ impl IkSettings {
                 return Err(format!("ik.{name} must be finite and > 0, got {v}"));
             }
         }
-        if !(self.centring_weight.is_finite() && self.centring_weight >= 0.0) {
+        if !(self.preference_weight.is_finite() && self.preference_weight >= 0.0) {
             return Err(format!(
-                "ik.centring_weight must be finite and >= 0, got {}",
-                self.centring_weight
+                "ik.preference_weight must be finite and >= 0, got {}",
+                self.preference_weight
             ));
         }
         if self.max_iterations == 0 {
             return Err("ik.max_iterations must be at least 1".into());
+        }
+        if self.branches == 0 || self.branches > MAX_BRANCHES {
+            return Err(format!(
+                "ik.branches must be between 1 and {MAX_BRANCHES}, got {}",
+                self.branches
+            ));
         }
         Ok(())
     }

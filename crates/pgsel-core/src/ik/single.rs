@@ -12,7 +12,7 @@ use crate::model::{AxisKind, Data, JointKind, Model};
 use crate::spatial::Se3;
 
 use super::pose::{checked_transform, pose_error, tcp_placement};
-use super::settings::IkSettings;
+use super::settings::{IkSettings, Preference};
 use super::solver::IkSolver;
 use super::types::{IkFailure, IkFailureReason, IkSolution, Tcp};
 
@@ -53,7 +53,7 @@ pub(crate) struct Goal {
     pub deadline: Option<Instant>,
     /// Abandon the attempt when it stalls.
     pub stall_check: bool,
-    /// Use the joint-centring preference.
+    /// Use the null-space preference ([`IkSettings::preference`]).
     pub centring: bool,
 }
 
@@ -267,13 +267,24 @@ impl IkSolver {
             7 => normal_equations_fixed::<7>(jac, e, &wr, lambda, h, g),
             _ => normal_equations(jac, n, e, &wr, lambda, h, g),
         }
-        if centring && s.centring_weight > 0.0 {
-            // z = c (q_mid − q) on finite-range joints: a preference, reached only along
-            // the self-motion manifold because λ → 0 at convergence.
-            for (i, j) in model.joints.iter().enumerate() {
-                if j.lower.is_finite() && j.upper.is_finite() {
-                    let z = s.centring_weight * (0.5 * (j.lower + j.upper) - self.q[i]);
-                    self.g[i] += lambda * z;
+        if centring && s.preference_weight > 0.0 {
+            // z = c (q_ref − q): a preference, taken in full in the null space of J and
+            // damped away elsewhere (λ → 0 at convergence).
+            let c = s.preference_weight;
+            match s.preference {
+                Preference::None => {}
+                Preference::MidRange => {
+                    for (i, j) in model.joints.iter().enumerate() {
+                        if j.lower.is_finite() && j.upper.is_finite() {
+                            let z = c * (0.5 * (j.lower + j.upper) - self.q[i]);
+                            self.g[i] += lambda * z;
+                        }
+                    }
+                }
+                Preference::Seed => {
+                    for i in 0..n {
+                        self.g[i] += lambda * c * (self.reference[i] - self.q[i]);
+                    }
                 }
             }
         }
@@ -485,6 +496,7 @@ impl IkSolver {
                 }
                 self.draw_restart(model, &mut rng);
             }
+            self.reference.copy_from_slice(&self.q);
             let a = self.attempt(model, data, tcp, target, &goal, None);
             total += a.iterations;
             if a.converged {
@@ -520,7 +532,12 @@ impl IkSolver {
 /// `‖p_TCP − o₀‖ ≤ Σ ‖placement translations after joint 0‖ + Σ prismatic strokes +
 /// ‖TCP offset in its body‖` for every configuration (a rotation about an axis through
 /// `o₀` keeps the distance to `o₀`).
-fn out_of_reach(model: &Model, tcp: &Tcp, target: &Se3, tolerance: Real) -> Option<Real> {
+pub(super) fn out_of_reach(
+    model: &Model,
+    tcp: &Tcp,
+    target: &Se3,
+    tolerance: Real,
+) -> Option<Real> {
     let frame = model.frames.get(tcp.frame)?;
     let body = frame.body?;
     let first = model.joints.first()?;

@@ -38,6 +38,12 @@ pub struct IkSolver {
     pub(super) seed: Vec<Real>,
     /// World position of the TCP at the last evaluation (the Jacobian's point).
     pub(super) tcp_point: Vec3,
+    /// The configuration of the `seed` preference: where the current attempt started
+    /// (first sample), the branch's first-sample solution (tracking).
+    pub(super) reference: Vec<Real>,
+    /// [`IkSolver::solve_trajectory`]'s seed as a list of fresh starts, kept between
+    /// calls.
+    pub(super) seed_store: Vec<Vec<Real>>,
 }
 
 impl IkSolver {
@@ -63,6 +69,8 @@ impl IkSolver {
             best_all: vec![0.0; n],
             seed: vec![0.0; n],
             tcp_point: Vec3::zeros(),
+            reference: vec![0.0; n],
+            seed_store: Vec::new(),
         }
     }
 

@@ -2,9 +2,10 @@
 //! with the previous one, each refined toward 1e-10 m / 1e-9 rad, and a joint-step check.
 
 use crate::math::Real;
-use crate::model::{Data, JointKind, Model};
+use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
+use super::branches::FreshStarts;
 use super::pose::checked_transform;
 use super::single::{check_common, load_seed, Attempt, Goal};
 use super::solver::IkSolver;
@@ -54,7 +55,7 @@ impl IkSolver {
 impl IkSolver {
     /// One trajectory step from `self.q` (no restarts), refined. Allocates only on
     /// failure.
-    fn track_from_current(
+    pub(super) fn track_from_current(
         &mut self,
         model: &Model,
         data: &mut Data,
@@ -136,20 +137,29 @@ impl IkSolver {
 }
 
 fn ik_failure(sample: usize, failure: IkFailure) -> TrajectoryFailure {
-    TrajectoryFailure::Ik { sample, failure }
+    TrajectoryFailure::Ik {
+        sample,
+        failure,
+        cause: None,
+    }
 }
 
 impl IkSolver {
-    /// Trajectory IK (`docs/method.md#ik-tracking`): `q[0]` from `seed` (restarts allowed), each
-    /// next sample seeded with the previous one and refined toward 1e-10 m / 1e-9 rad.
-    /// `out` receives one row per target (`out.len() == targets.len()`; rows are resized
-    /// to `nq`).
+    /// Trajectory IK of one branch (`docs/method.md#ik-tracking`): `q[0]` from `seed`
+    /// (restarts allowed), each next sample seeded with the previous one and refined
+    /// toward 1e-10 m / 1e-9 rad; a sample whose continuation fails is solved afresh
+    /// (the seed and draws) and the branch continues from a solution within the step
+    /// limit if one is found. `out` receives one row per target (`out.len() ==
+    /// targets.len()`; rows are resized to `nq`). The ranking tracks several branches
+    /// per grasp ([`crate::ik::IkSettings::branches`]); this tracks the first one.
     ///
     /// # Errors
     /// The first failing sample: [`TrajectoryFailure::Ik`] when IK fails there (bad input
     /// is reported at the sample it concerns, or 0), [`TrajectoryFailure::JointStep`] when
     /// a joint moves more than `max_joint_step` / `max_prismatic_step` from the previous
-    /// sample; [`IkFailureReason::Cancelled`](super::IkFailureReason::Cancelled) at the
+    /// sample and no solution within the limit was found; each with its
+    /// [`Continuation`](super::Continuation).
+    /// [`IkFailureReason::Cancelled`](super::IkFailureReason::Cancelled) at the
     /// sample reached when [`IkSolver::cancel`] is set (polled every iteration and every
     /// sample). Rows before the failing sample hold their solutions.
     pub fn solve_trajectory(
@@ -162,6 +172,56 @@ impl IkSolver {
         rng_seed: u64,
         out: &mut [Vec<Real>],
     ) -> Result<(), TrajectoryFailure> {
+        let first = self.check_trajectory(model, data, tcp, targets, seed, out)?;
+        // One branch from one seed: the single-pose solve with restarts (the same as
+        // the branch search with one branch, without its allocations).
+        let (a, _) = self
+            .solve_with_restarts(model, data, tcp, &first, rng_seed)
+            .map_err(|failure| TrajectoryFailure::Ik {
+                sample: 0,
+                cause: (!matches!(
+                    failure.reason,
+                    IkFailureReason::Cancelled | IkFailureReason::BadInput(_)
+                ))
+                .then_some(super::Continuation::OutOfReach {
+                    // No iteration at all: the reach bound refused the target.
+                    attempts: if failure.iterations == 0 {
+                        0
+                    } else {
+                        1 + self.settings.restarts
+                    },
+                }),
+                failure,
+            })?;
+        self.refine(model, data, tcp, &first, &a);
+        out[0].copy_from_slice(&self.q);
+        // The fresh starts of a failed continuation: this seed (a buffer kept between
+        // calls, so that nothing is allocated once it exists).
+        let mut seeds = std::mem::take(&mut self.seed_store);
+        seeds.resize(1, Vec::new());
+        seeds[0].clear();
+        seeds[0].extend_from_slice(seed);
+        let starts = FreshStarts {
+            seeds: &seeds,
+            rng_seed,
+        };
+        let r = self.track_from_first(model, data, tcp, targets, &starts, out);
+        self.seed_store = seeds;
+        r.map(|_| ())
+    }
+
+    /// The input checks of a trajectory solve: sizes, every target, the budgets; `seed`
+    /// loaded into `self.seed` (clamped); rows of `out` sized. Returns the first target,
+    /// orthonormalised.
+    pub fn check_trajectory(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        tcp: &Tcp,
+        targets: &[Se3],
+        seed: &[Real],
+        out: &mut [Vec<Real>],
+    ) -> Result<Se3, TrajectoryFailure> {
         let bad =
             |sample: usize, m: String| ik_failure(sample, IkFailure::bad_input(m, Vec::new()));
         if targets.is_empty() {
@@ -191,46 +251,6 @@ impl IkSolver {
         for row in out.iter_mut() {
             row.resize(n, 0.0);
         }
-
-        let (a, _) = self
-            .solve_with_restarts(model, data, tcp, &first, rng_seed)
-            .map_err(|f| ik_failure(0, f))?;
-        self.refine(model, data, tcp, &first, &a);
-        out[0].copy_from_slice(&self.q);
-
-        let (max_rev, max_pri) = (
-            self.settings.max_joint_step,
-            self.settings.max_prismatic_step,
-        );
-        for k in 1..targets.len() {
-            if self.cancel.is_cancelled() {
-                return Err(ik_failure(k, IkFailure::cancelled(self.q.clone(), 0)));
-            }
-            // Orthonormalised as for sample 0 (checked above, so this cannot fail).
-            let target = checked_transform(&targets[k], "target").map_err(|m| bad(k, m))?;
-            // `self.q` holds q_{k−1}: the seed, never wrapped.
-            self.track_from_current(model, data, tcp, &target)
-                .map_err(|f| ik_failure(k, f))?;
-            let (prev, rest) = out.split_at_mut(k);
-            let prev = &prev[k - 1];
-            for (i, j) in model.joints.iter().enumerate() {
-                let limit = if j.kind == JointKind::Prismatic {
-                    max_pri
-                } else {
-                    max_rev
-                };
-                let step = (self.q[i] - prev[i]).abs();
-                if step > limit {
-                    return Err(TrajectoryFailure::JointStep {
-                        sample: k,
-                        joint: i,
-                        step,
-                        limit,
-                    });
-                }
-            }
-            rest[0].copy_from_slice(&self.q);
-        }
-        Ok(())
+        Ok(first)
     }
 }

@@ -110,6 +110,42 @@ impl std::fmt::Display for IkFailure {
     }
 }
 
+/// Which of the three ways tracking can fail at a sample (`docs/method.md#ik-failures`),
+/// found by solving that sample's pose afresh once the continuation from the previous
+/// sample fails.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Continuation {
+    /// The pose is out of reach: no solution from the previous sample's configuration
+    /// nor from `attempts` fresh starts (or, at the first sample, from any seed).
+    OutOfReach {
+        /// Fresh attempts made.
+        attempts: usize,
+    },
+    /// The pose is reachable, but no solution found lies within the step limit of the
+    /// previous sample: the smallest step found is `step` on `joint` (index).
+    StepLimit {
+        /// The largest joint step of the closest solution found (rad or m).
+        step: Real,
+        /// The joint of that step.
+        joint: usize,
+        /// Distinct solutions found.
+        solutions: usize,
+    },
+    /// Joint limits block the continuation: the tracked configuration is held at a
+    /// limit of `joint` and no solution found lies within the step limit (the closest
+    /// is `step` away on `step_joint`).
+    JointLimits {
+        /// The joint held at its limit.
+        joint: usize,
+        /// True at the upper limit.
+        upper: bool,
+        /// The largest joint step of the closest solution found (infinite when none).
+        step: Real,
+        /// The joint of that step.
+        step_joint: usize,
+    },
+}
+
 /// Why a trajectory could not be followed, at which sample.
 #[derive(Clone, Debug)]
 pub enum TrajectoryFailure {
@@ -119,8 +155,11 @@ pub enum TrajectoryFailure {
         sample: usize,
         /// The failure, with the best configuration found for that sample.
         failure: IkFailure,
+        /// Which of the three failures it is (`None` for bad input and cancellation).
+        cause: Option<Continuation>,
     },
-    /// A joint moved more than the allowed maximum between `sample - 1` and `sample`.
+    /// A joint moved more than the allowed maximum between `sample - 1` and `sample`,
+    /// and no other solution of that sample lies within the limit.
     JointStep {
         /// The sample reached by the step.
         sample: usize,
@@ -130,6 +169,9 @@ pub enum TrajectoryFailure {
         step: Real,
         /// The allowed maximum (`max_joint_step` or `max_prismatic_step`).
         limit: Real,
+        /// What the fresh solves found: [`Continuation::StepLimit`] with the smallest
+        /// step found (this one included).
+        cause: Continuation,
     },
 }
 

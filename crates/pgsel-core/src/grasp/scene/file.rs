@@ -90,7 +90,8 @@ fn identity_quaternion() -> [Real; 4] {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
-    /// `builtin:panda`, or a URDF path relative to the scene file.
+    /// `builtin:panda`, a URDF path relative to the scene file, or `package://PKG/PATH`
+    /// (found through `package_dirs`, then `ROS_PACKAGE_PATH`).
     pub urdf: String,
     /// The TCP link (`panda_hand_tcp` by default for `builtin:panda`; the only leaf link
     /// otherwise).
@@ -102,9 +103,10 @@ pub struct RobotSpec {
     /// `T_WB`: the URDF root in the world.
     #[serde(default)]
     pub base: PoseSpec,
-    /// IK seed for the first sample (one value per active joint).
+    /// IK seeds of the first sample: one seed (one value per active joint) or a list of
+    /// seeds, tried in order (`docs/method.md#ik-branches`).
     #[serde(default)]
-    pub seed: Option<Vec<Real>>,
+    pub seed: Option<SeedSpec>,
     /// Values of joints off the chain.
     #[serde(default)]
     pub locked: BTreeMap<String, Real>,
@@ -549,4 +551,83 @@ impl Default for ParamsSpec {
 pub fn scene_schema() -> serde_json::Value {
     let schema = schemars::schema_for!(SceneFile);
     serde_json::to_value(&schema).unwrap_or(serde_json::Value::Null)
+}
+
+/// `robot.seed`: one seed `[q1, ..., qn]` or a list of seeds `[[...], [...]]`.
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+#[serde(untagged)]
+pub enum SeedSpec {
+    /// One seed.
+    One(Vec<Real>),
+    /// Several seeds, tried in order.
+    Many(Vec<Vec<Real>>),
+}
+
+impl SeedSpec {
+    /// The seeds, in order.
+    pub fn seeds(&self) -> Vec<Vec<Real>> {
+        match self {
+            SeedSpec::One(q) => vec![q.clone()],
+            SeedSpec::Many(v) => v.clone(),
+        }
+    }
+
+    /// The field path of seed `k` (`robot.seed` for one seed, `robot.seed[k]` for a list).
+    pub fn path(&self, k: usize) -> String {
+        match self {
+            SeedSpec::One(_) => "robot.seed".into(),
+            SeedSpec::Many(_) => format!("robot.seed[{k}]"),
+        }
+    }
+}
+
+impl From<Vec<Real>> for SeedSpec {
+    fn from(q: Vec<Real>) -> Self {
+        SeedSpec::One(q)
+    }
+}
+
+impl<'de> Deserialize<'de> for SeedSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Entry {
+            Value(Real),
+            Seed(Vec<Real>),
+        }
+        let entries = Vec::<Entry>::deserialize(d).map_err(|_| {
+            serde::de::Error::custom(
+                "must be one seed [q1, ..., qn] or a list of seeds [[q1, ..., qn], ...] of numbers",
+            )
+        })?;
+        let numbers = entries
+            .iter()
+            .filter(|e| matches!(e, Entry::Value(_)))
+            .count();
+        if numbers == entries.len() {
+            Ok(SeedSpec::One(
+                entries
+                    .into_iter()
+                    .filter_map(|e| match e {
+                        Entry::Value(x) => Some(x),
+                        Entry::Seed(_) => None,
+                    })
+                    .collect(),
+            ))
+        } else if numbers == 0 {
+            Ok(SeedSpec::Many(
+                entries
+                    .into_iter()
+                    .filter_map(|e| match e {
+                        Entry::Seed(q) => Some(q),
+                        Entry::Value(_) => None,
+                    })
+                    .collect(),
+            ))
+        } else {
+            Err(serde::de::Error::custom(
+                "mixes numbers and lists: give one seed [q1, ..., qn] or a list of seeds [[...], [...]]",
+            ))
+        }
+    }
 }

@@ -97,8 +97,11 @@ pub struct Scene {
     pub gravity: Vec3,
     /// TCP frame and `T_LG`.
     pub tcp: Tcp,
-    /// IK seed of the first sample.
+    /// The first IK seed (`seeds[0]`): where the self-collision filter is made.
     pub seed: Vec<Real>,
+    /// Every IK seed of the first sample, in order: `robot.seed` (one or a list) or the
+    /// robot's default (`docs/method.md#ik-branches`).
+    pub seeds: Vec<Vec<Real>>,
     /// The held object.
     pub object: Object,
     /// The object's trajectory.

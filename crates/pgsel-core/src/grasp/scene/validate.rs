@@ -29,7 +29,7 @@ struct Robot {
     base: Se3,
     gravity: Vec3,
     tcp: Tcp,
-    seed: Vec<Real>,
+    seeds: Vec<Vec<Real>>,
     source: RobotSource,
 }
 
@@ -95,7 +95,7 @@ pub(super) fn build_scene(
             obstacles: &obstacles,
             collision: &collision,
         };
-        built = ready::world(&mut c, &inputs, r.gravity, &r.seed);
+        built = ready::world(&mut c, &inputs, r.gravity, &r.seeds[0]);
         let widths: Vec<(&str, Real)> = grasps
             .grasps
             .iter()
@@ -139,7 +139,8 @@ pub(super) fn build_scene(
         base: robot.base,
         gravity: robot.gravity,
         tcp: robot.tcp,
-        seed: robot.seed,
+        seed: robot.seeds[0].clone(),
+        seeds: robot.seeds,
         object,
         trajectory,
         grasps: grasps.grasps,
@@ -180,7 +181,25 @@ fn robot(
             c.push(&format!("robot.locked.{k}"), "must be finite");
         }
     }
-    let source = match RobotSource::parse(&r.urdf, dir) {
+    let package_dirs: std::collections::BTreeMap<String, std::path::PathBuf> = r
+        .package_dirs
+        .iter()
+        .map(|(k, v)| (k.clone(), dir.join(v)))
+        .collect();
+    let parsed = if r.urdf.starts_with("package://") {
+        // `package://PKG/PATH` through robot.package_dirs, then ROS_PACKAGE_PATH.
+        let with = ModelOptions {
+            package_dirs: package_dirs.clone(),
+            use_ros_package_path: true,
+            ..ModelOptions::default()
+        };
+        crate::model::PackageResolver::new(&with, None)
+            .resolve(&r.urdf)
+            .map(RobotSource::Urdf)
+    } else {
+        RobotSource::parse(&r.urdf, dir)
+    };
+    let source = match parsed {
         Ok(s) => s,
         Err(crate::Error::InvalidArgument { message, .. }) => {
             c.push("robot.urdf", message);
@@ -194,11 +213,7 @@ fn robot(
     let options = ModelOptions {
         tcp: r.tcp.clone(),
         locked: r.locked.clone(),
-        package_dirs: r
-            .package_dirs
-            .iter()
-            .map(|(k, v)| (k.clone(), dir.join(v)))
-            .collect(),
+        package_dirs,
         use_ros_package_path: true,
         ..ModelOptions::default()
     };
@@ -236,24 +251,34 @@ fn robot(
         );
         return None;
     }
-    let seed = r
-        .seed
-        .clone()
-        .unwrap_or_else(|| source.default_seed(&model));
-    if seed.len() != model.nq() {
+    let seeds = match &r.seed {
+        Some(spec) => spec.seeds(),
+        None => vec![source.default_seed(&model)],
+    };
+    if seeds.is_empty() {
         c.push(
             "robot.seed",
-            format!(
-                "has {} values but the robot has {} active joints",
-                seed.len(),
-                model.nq()
-            ),
+            "the list of seeds is empty: give at least one seed, or leave robot.seed out",
         );
-    } else {
+        return None;
+    }
+    for (k, seed) in seeds.iter().enumerate() {
+        let path = r.seed.as_ref().map_or("robot.seed".into(), |s| s.path(k));
+        if seed.len() != model.nq() {
+            c.push(
+                &path,
+                format!(
+                    "has {} values but the robot has {} active joints",
+                    seed.len(),
+                    model.nq()
+                ),
+            );
+            continue;
+        }
         for (i, (q, j)) in seed.iter().zip(&model.joints).enumerate() {
             if !q.is_finite() || *q < j.lower || *q > j.upper {
                 c.push(
-                    &format!("robot.seed[{i}]"),
+                    &format!("{path}[{i}]"),
                     format!(
                         "{q} is outside the limits [{}, {}] of joint '{}'",
                         j.lower, j.upper, j.name
@@ -311,7 +336,7 @@ fn robot(
         base,
         gravity,
         tcp,
-        seed,
+        seeds,
         source,
     })
 }

@@ -1,0 +1,765 @@
+//! The evaluation of one grasp (`docs/method.md`): eq. (1), the IK branches of the first
+//! sample (`docs/method.md#ik-branches`), and per branch the trajectory IK, finite
+//! differences, the feasibility checks and the four objectives. [`Prepared`] is shared by
+//! the grasps of a scene, a [`Worker`] is one thread's scratch.
+use std::time::Instant;
+
+use super::feasibility::{effort_violation, velocity_violation, IkCause, Reason, ReasonCode};
+use super::objective::Costs;
+use super::objectives::{manipulability_cost, manipulability_index, safety_cost, torque_cost};
+use super::report::{Closest, Timings};
+use super::scene::Scene;
+use super::seed::restart_seed;
+use super::series::{self, Filled, SampleClearance, SampleSeries};
+use super::trajectory::{hand_targets, joint_differences, ObjectTrajectory};
+use crate::algorithm::{
+    compute_joint_jacobians, effective_mass, forward_kinematics, rnea, Payload,
+};
+use crate::cancel::Cancel;
+use crate::collision::{CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter};
+use crate::ik::{Branch, Continuation, FreshStarts, IkSolver, TrajectoryFailure};
+use crate::math::{Jacobian, Real, Vec3};
+use crate::model::{Data, Model};
+use crate::spatial::Se3;
+use rayon::prelude::*;
+
+/// Everything shared by the grasps of one scene.
+pub(super) struct Prepared<'s> {
+    pub(super) scene: &'s Scene,
+    pub(super) model: Model,
+    pub(super) object: ObjectTrajectory,
+    pub(super) pd: Vec<Vec3>,
+    /// The scene's world (built at validation, [`Scene::collision_world`]).
+    pub(super) world: std::sync::Arc<CollisionWorld>,
+    /// Collision worlds with the fingers set to a grasp's width, one per distinct width
+    /// (`gripper.finger_joints`), and which one each grasp uses (`None`: `world`).
+    pub(super) finger_worlds: Vec<CollisionWorld>,
+    pub(super) world_of: Vec<Option<usize>>,
+    pub(super) filter: SelfCollisionFilter,
+    pub(super) object_shape: Option<ObjectShape>,
+}
+
+pub(super) struct Worker {
+    pub(super) data: Data,
+    pub(super) ik: IkSolver,
+    pub(super) coll: CollisionScratch,
+    pub(super) targets: Vec<Se3>,
+    pub(super) q: Vec<Vec<Real>>,
+    pub(super) qd: Vec<Vec<Real>>,
+    pub(super) qdd: Vec<Vec<Real>>,
+    pub(super) tau: Vec<Vec<Real>>,
+    pub(super) a: Vec<Real>,
+    pub(super) m: Vec<Option<Real>>,
+    pub(super) jac: Jacobian,
+    /// Per sample, the nearest body and obstacle (kept only with trajectories).
+    pub(super) clear: Vec<Option<SampleClearance>>,
+    pub(super) filled: Filled,
+    pub(super) time: Timings,
+    /// The first-sample solutions of the grasp under way.
+    pub(super) branches: Vec<Branch>,
+    /// How many rows of `q` the candidate under way has solved.
+    pub(super) solved: usize,
+}
+
+impl Worker {
+    pub(super) fn new(p: &Prepared, cancel: &Cancel) -> Self {
+        let model = &p.model;
+        let n = p.object.len();
+        let nq = model.nq();
+        let mut ik = IkSolver::new(model, &p.scene.params.ik);
+        ik.cancel = cancel.clone();
+        Self {
+            data: Data::new(model),
+            ik,
+            coll: p.world.scratch(),
+            targets: Vec::with_capacity(n),
+            q: vec![vec![0.0; nq]; n],
+            qd: vec![vec![0.0; nq]; n],
+            qdd: vec![vec![0.0; nq]; n],
+            tau: vec![vec![0.0; nq]; n],
+            a: vec![0.0; n],
+            m: vec![None; n],
+            jac: Jacobian::zeros(nq),
+            clear: vec![None; n],
+            filled: Filled::default(),
+            time: Timings::default(),
+            branches: Vec::with_capacity(p.scene.params.ik.branches),
+            solved: 0,
+        }
+    }
+}
+
+/// What the evaluation of one candidate (a grasp's branch) gives, before the ranking.
+pub(super) struct Evaluation {
+    pub(super) reason: Option<Reason>,
+    pub(super) costs: Option<Costs>,
+    pub(super) min_clearance: Option<Real>,
+    pub(super) closest: Option<Closest>,
+    pub(super) trajectory: Option<Vec<Vec<Real>>>,
+    pub(super) series: Option<SampleSeries>,
+}
+
+/// One branch of a grasp, evaluated.
+pub(super) struct BranchEval {
+    /// Its first-sample solution.
+    pub(super) branch: Branch,
+    /// Samples solved afresh along the way (`docs/method.md#ik-failures`).
+    pub(super) recovered: usize,
+    /// Its evaluation.
+    pub(super) eval: Evaluation,
+}
+
+/// One grasp, evaluated: a failure before any branch (the gripper's width, no solution
+/// at the first sample), or its branches.
+pub(super) struct GraspEval {
+    pub(super) failure: Option<Evaluation>,
+    pub(super) branches: Vec<BranchEval>,
+}
+
+impl Evaluation {
+    pub(super) fn empty() -> Self {
+        Self {
+            reason: None,
+            costs: None,
+            min_clearance: None,
+            closest: None,
+            trajectory: None,
+            series: None,
+        }
+    }
+}
+
+/// Run `body` as one candidate's evaluation (fresh per-sample bookkeeping), then check
+/// the costs are finite and keep the trajectory and series when asked.
+fn candidate(
+    p: &Prepared,
+    w: &mut Worker,
+    keep_trajectory: bool,
+    body: impl FnOnce(&Prepared, &mut Worker, &mut Evaluation) -> Result<Costs, Reason>,
+) -> Evaluation {
+    let mut out = Evaluation::empty();
+    w.filled = Filled::default();
+    w.solved = 0;
+    if keep_trajectory {
+        w.clear.fill(None);
+    }
+    match body(p, w, &mut out) {
+        Ok(costs) => {
+            if costs.iter().all(|(_, c)| c.is_finite()) {
+                out.costs = Some(costs);
+            } else {
+                let bad: Vec<&str> = costs
+                    .iter()
+                    .filter(|(_, c)| !c.is_finite())
+                    .map(|(o, _)| o.name())
+                    .collect();
+                out.reason = Some(Reason::new(
+                    ReasonCode::NonFinite,
+                    format!("the {} cost is not a finite number", bad.join(" and ")),
+                    None,
+                ));
+            }
+        }
+        Err(reason) => out.reason = Some(reason),
+    }
+    if keep_trajectory {
+        // IK gives the samples before the one it failed at (none when that is sample 0;
+        // only the first for a branch screened out there).
+        let solved = w.solved.min(w.q.len());
+        if solved > 0 {
+            out.trajectory = Some(w.q[..solved].to_vec());
+        }
+        let n = p.object.len();
+        out.series = Some(series::collect(
+            &p.model, n, &w.clear, &w.tau, &w.a, &w.m, w.filled,
+        ));
+    }
+    if out.min_clearance.is_some_and(|c| !c.is_finite()) {
+        out.min_clearance = None;
+        out.closest = None;
+    }
+    out
+}
+
+/// Evaluate grasp `g`: every branch the first sample has (up to `params.ik.branches`).
+pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> GraspEval {
+    let scene = p.scene;
+    let grasp = &scene.grasps[g];
+    let model = &p.model;
+    let failed = |p: &Prepared, w: &mut Worker, r: Reason| GraspEval {
+        failure: Some(candidate(p, w, keep_trajectory, |_, _, _| Err(r))),
+        branches: Vec::new(),
+    };
+    // The gripper must open as wide as the grasp (checked before anything is solved).
+    if let (Some(width), Some(max)) = (grasp.width, scene.gripper.max_width) {
+        if width > max {
+            let r = Reason::new(
+                ReasonCode::GripperWidth,
+                format!("the grasp is {width:.4} m wide; the gripper opens {max:.4} m at most"),
+                None,
+            );
+            return failed(p, w, r);
+        }
+    }
+    // Eq. (1) and the first sample's branches.
+    let t0 = Instant::now();
+    hand_targets(&p.object, &grasp.t_cg, &mut w.targets);
+    let rng_seed = restart_seed(&grasp.t_cg, grasp.width);
+    let wanted = scene.params.ik.branches.max(1);
+    w.branches.clear();
+    let found =
+        w.ik.check_trajectory(
+            model,
+            &w.data,
+            &scene.tcp,
+            &w.targets,
+            &scene.seeds[0],
+            &mut w.q,
+        )
+        .and_then(|first| {
+            w.ik.branches_checked(
+                model,
+                &mut w.data,
+                &scene.tcp,
+                &first,
+                &scene.seeds,
+                rng_seed,
+                wanted,
+                &mut w.branches,
+            )
+        });
+    w.time.ik += t0.elapsed();
+    if let Err(f) = found {
+        return failed(p, w, ik_reason(model, &scene.params.ik, f));
+    }
+    let starts = FreshStarts {
+        seeds: &scene.seeds,
+        rng_seed,
+    };
+    let branches = std::mem::take(&mut w.branches);
+    let mut out = Vec::with_capacity(branches.len());
+    for branch in &branches {
+        let mut recovered = 0;
+        let eval = candidate(p, w, keep_trajectory, |p, w, out| {
+            if let Some(row) = w.q.first_mut() {
+                row.copy_from_slice(&branch.q0);
+                w.solved = 1;
+            }
+            if wanted > 1 {
+                screen(p, w, g, &branch.q0)?;
+            }
+            let t0 = Instant::now();
+            let tracked = w.ik.track_checked(
+                model,
+                &mut w.data,
+                &scene.tcp,
+                &w.targets,
+                &branch.q0,
+                &starts,
+                &mut w.q,
+            );
+            w.time.ik += t0.elapsed();
+            w.solved = match &tracked {
+                Ok(_) => w.q.len(),
+                Err(f) => f.sample(),
+            };
+            recovered = tracked.map_err(|f| ik_reason(model, &scene.params.ik, f))?;
+            evaluate_motion(p, w, g, keep_trajectory, out)
+        });
+        out.push(BranchEval {
+            branch: branch.clone(),
+            recovered,
+            eval,
+        });
+    }
+    w.branches = branches;
+    GraspEval {
+        failure: None,
+        branches: out,
+    }
+}
+
+/// With several branches, one whose first sample touches an obstacle, overlaps the held
+/// object or overlaps itself is not tracked: it is infeasible with that check's reason at
+/// sample 0, checked in the check order (`docs/method.md#ik-branches`).
+fn screen(p: &Prepared, w: &mut Worker, g: usize, q0: &[Real]) -> Result<(), Reason> {
+    let params = &p.scene.params;
+    let t0 = Instant::now();
+    let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
+    w.coll.reset();
+    let mut hit = None;
+    if forward_kinematics(&p.model, &mut w.data, q0).is_ok() {
+        if !params.allow_collision && world.num_obstacles() > 0 {
+            if let Some((b, h)) = world
+                .sample(&p.model, &w.data, &mut w.coll, params.delta)
+                .contact
+            {
+                hit = Some(collision_reason(world, b, h, 0));
+            }
+        }
+        if hit.is_none() {
+            if let Some(shape) = &p.object_shape {
+                hit = world
+                    .object_overlap(&p.model, &w.data, &mut w.coll, shape, &p.object.poses[0])
+                    .map(|b| object_reason(world, b, 0));
+            }
+        }
+        if hit.is_none() && params.checks.self_collision {
+            hit = world
+                .self_collision(&p.model, &w.data, &mut w.coll, &p.filter)
+                .map(|(a, b)| self_reason(world, a, b, 0));
+        }
+    }
+    w.coll.reset();
+    w.time.collision += t0.elapsed();
+    hit.map_or(Ok(()), Err)
+}
+
+fn object_reason(world: &CollisionWorld, b: usize, k: usize) -> Reason {
+    let link = world.body_link(b);
+    Reason {
+        link: Some(link.to_string()),
+        ..Reason::new(
+            ReasonCode::ObjectCollision,
+            format!("link '{link}' overlaps the held object at sample {k}"),
+            Some(k),
+        )
+    }
+}
+
+fn self_reason(world: &CollisionWorld, a: usize, b: usize, k: usize) -> Reason {
+    let (la, lb) = (world.body_link(a), world.body_link(b));
+    Reason {
+        link: Some(la.to_string()),
+        obstacle: Some(lb.to_string()),
+        ..Reason::new(
+            ReasonCode::SelfCollision,
+            format!("links '{la}' and '{lb}' overlap at sample {k}"),
+            Some(k),
+        )
+    }
+}
+
+fn collision_reason(world: &CollisionWorld, b: usize, h: usize, k: usize) -> Reason {
+    let (link, obstacle) = (world.body_link(b), world.obstacle_id(h));
+    Reason {
+        link: Some(link.to_string()),
+        obstacle: Some(obstacle.to_string()),
+        ..Reason::new(
+            ReasonCode::Collision,
+            format!("link '{link}' touches obstacle '{obstacle}' at sample {k}"),
+            Some(k),
+        )
+    }
+}
+
+/// The reason of a trajectory IK failure, with which of the three it is and the knob
+/// to try (`docs/method.md#ik-failures`).
+fn ik_reason(model: &Model, ik: &crate::ik::IkSettings, f: TrajectoryFailure) -> Reason {
+    let name = |j: usize| {
+        model
+            .joints
+            .get(j)
+            .map_or_else(|| format!("#{j}"), |j| j.name.clone())
+    };
+    let step_knobs = "try more branches (params.ik.branches), other seeds (robot.seed) or a \
+                      larger params.ik.max_joint_step";
+    match f {
+        TrajectoryFailure::Ik {
+            sample,
+            failure,
+            cause,
+        } => {
+            let errors = format!(
+                "best error {:.2e} m, {:.2e} rad{}",
+                failure.position_error,
+                failure.orientation_error,
+                if failure.reason == crate::ik::IkFailureReason::Singular {
+                    ", at a singular configuration"
+                } else {
+                    ""
+                }
+            );
+            let (message, cause, joint) = match cause {
+                None => (
+                    format!(
+                        "no IK solution at sample {sample} ({:?}; {errors})",
+                        failure.reason
+                    ),
+                    None,
+                    None,
+                ),
+                Some(Continuation::OutOfReach { attempts }) if sample == 0 => (
+                    format!(
+                        "sample 0 is out of reach: no IK solution from {attempts} starts (the \
+                         seeds, then random draws; {errors}); if the pose should be reachable, \
+                         give a seed near it (robot.seed) or more params.ik.restarts"
+                    ),
+                    Some(IkCause::OutOfReach),
+                    None,
+                ),
+                Some(Continuation::OutOfReach { attempts }) => (
+                    format!(
+                        "sample {sample} is out of reach: no IK solution from sample {}'s \
+                         configuration nor from {attempts} fresh starts ({errors}); the hand's \
+                         path leaves the arm's workspace there",
+                        sample - 1
+                    ),
+                    Some(IkCause::OutOfReach),
+                    None,
+                ),
+                Some(Continuation::StepLimit {
+                    step,
+                    joint,
+                    solutions,
+                }) => (
+                    format!(
+                        "sample {sample} is reachable but not within max_joint_step ({}) of \
+                         sample {}: of {solutions} solutions found afresh the closest steps \
+                         {step:.4} on joint '{}'; {step_knobs}",
+                        ik.max_joint_step,
+                        sample - 1,
+                        name(joint)
+                    ),
+                    Some(IkCause::StepLimit),
+                    Some(name(joint)),
+                ),
+                Some(Continuation::JointLimits {
+                    joint,
+                    upper,
+                    step,
+                    step_joint,
+                }) => {
+                    let j = &model.joints[joint.min(model.joints.len().saturating_sub(1))];
+                    let (side, value) = if upper {
+                        ("upper", j.upper)
+                    } else {
+                        ("lower", j.lower)
+                    };
+                    (
+                        format!(
+                            "joint limits block the continuation at sample {sample}: joint '{}' \
+                             is held at its {side} limit {value} and no solution lies within \
+                             max_joint_step ({}) of sample {} (the closest found steps {step:.4} \
+                             on joint '{}'); try more branches (params.ik.branches) or other \
+                             seeds (robot.seed)",
+                            j.name,
+                            ik.max_joint_step,
+                            sample - 1,
+                            name(step_joint)
+                        ),
+                        Some(IkCause::JointLimits),
+                        Some(j.name.clone()),
+                    )
+                }
+            };
+            Reason {
+                joint,
+                cause,
+                ..Reason::new(ReasonCode::IkFailed, message, Some(sample))
+            }
+        }
+        TrajectoryFailure::JointStep {
+            sample,
+            joint,
+            step,
+            limit,
+            cause,
+        } => {
+            let closest = match cause {
+                Continuation::StepLimit { step, joint, .. } => {
+                    format!(
+                        "the closest solution found steps {step:.4} on joint '{}'",
+                        name(joint)
+                    )
+                }
+                _ => "no closer solution was found".to_string(),
+            };
+            let n = name(joint);
+            Reason {
+                joint: Some(n.clone()),
+                cause: Some(IkCause::StepLimit),
+                ..Reason::new(
+                    ReasonCode::JointStep,
+                    format!(
+                        "joint '{n}' steps {step:.4} into sample {sample}, above the limit \
+                         {limit}: the pose is reachable but not within the step limit \
+                         ({closest}); {step_knobs}"
+                    ),
+                    Some(sample),
+                )
+            }
+        }
+    }
+}
+
+pub(super) fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
+    let object = scene.trajectory.resample();
+    let pd = object.com_velocities();
+    let model = scene.placed_model();
+    // Built once at validation, with every mesh read: a valid scene does not fail here.
+    let world = scene.collision_world()?;
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &scene.seed)?;
+    let filter = world.self_collision_filter(&model, &data);
+    let object_shape = match (&scene.object.shape, scene.params.checks.object_collision) {
+        (Some(s), true) => Some(ObjectShape::new(s)?),
+        _ => None,
+    };
+    let (finger_worlds, world_of) = finger_worlds(scene, &model, &world)?;
+    Ok(Prepared {
+        scene,
+        model,
+        object,
+        pd,
+        world,
+        finger_worlds,
+        world_of,
+        filter,
+        object_shape,
+    })
+}
+
+/// The collision worlds of the grasps whose width sets the fingers: one per distinct
+/// width, `base` with its bodies re-placed for the model with the finger joints moved
+/// (`docs/grasp-sources.md#the-gripper`).
+fn finger_worlds(
+    scene: &Scene,
+    model: &Model,
+    base: &CollisionWorld,
+) -> crate::Result<(Vec<CollisionWorld>, Vec<Option<usize>>)> {
+    let fingers = &scene.gripper.finger_joints;
+    let mut widths: Vec<Real> = Vec::new();
+    let mut world_of = vec![None; scene.grasps.len()];
+    if !fingers.is_empty() {
+        for (i, g) in scene.grasps.iter().enumerate() {
+            let Some(w) = g.width else { continue };
+            // A grasp wider than the gripper is rejected before any collision check.
+            if scene.gripper.max_width.is_some_and(|max| w > max) {
+                continue;
+            }
+            let k = match widths.iter().position(|x| x.to_bits() == w.to_bits()) {
+                Some(k) => k,
+                None => {
+                    widths.push(w);
+                    widths.len() - 1
+                }
+            };
+            world_of[i] = Some(k);
+        }
+    }
+    let worlds = widths
+        .par_iter()
+        .map(|&w| {
+            let values: Vec<(String, Real)> =
+                fingers.iter().map(|(j, k)| (j.clone(), k * w)).collect();
+            let moved = model.with_locked_values(&values)?;
+            Ok(base.with_moved_frames(model, &moved))
+        })
+        .collect::<crate::Result<Vec<_>>>()?;
+    Ok((worlds, world_of))
+}
+
+/// Stop a grasp's per-sample work once the ranking is cancelled. The reason is never
+/// reported: the ranking then returns [`crate::Error::Cancelled`] instead of any result.
+#[inline]
+fn stop_if_cancelled(w: &Worker, k: usize) -> Result<(), Reason> {
+    if w.ik.cancel.is_cancelled() {
+        return Err(Reason::new(
+            ReasonCode::NonFinite,
+            "cancelled".to_string(),
+            Some(k),
+        ));
+    }
+    Ok(())
+}
+
+/// The motion of one tracked branch (`w.q`): finite differences, the velocity and effort
+/// limits, torque, the collision field and overlap checks, manipulability and safety.
+fn evaluate_motion(
+    p: &Prepared,
+    w: &mut Worker,
+    g: usize,
+    keep_series: bool,
+    out: &mut Evaluation,
+) -> Result<Costs, Reason> {
+    let scene = p.scene;
+    let model = &p.model;
+    let params = &scene.params;
+    let grasp = &scene.grasps[g];
+    let n = p.object.len();
+    let dt = p.object.dt;
+
+    // Finite differences, velocity and effort limits, torque.
+    let t0 = Instant::now();
+    joint_differences(&w.q, dt, &mut w.qd, &mut w.qdd);
+    if params.checks.velocity_limit {
+        if let Some(r) = velocity_violation(model, &w.qd) {
+            w.time.dynamics += t0.elapsed();
+            return Err(r);
+        }
+    }
+    // T_LC = T_LG · T_CG⁻¹: the object rides on the TCP link.
+    let t_lc = scene.tcp.offset.mul(&grasp.t_cg.inverse());
+    let payload = Payload::new(
+        model,
+        scene.tcp.frame,
+        scene.object.mass,
+        &t_lc,
+        &scene.object.inertia,
+    )
+    .map_err(|e| Reason::new(ReasonCode::NonFinite, format!("payload: {e}"), None))?;
+    for k in 0..n {
+        stop_if_cancelled(w, k)?;
+        let tau = rnea(
+            model,
+            &mut w.data,
+            &w.q[k],
+            &w.qd[k],
+            &w.qdd[k],
+            Some(&payload),
+        )
+        .map_err(|e| Reason::new(ReasonCode::NonFinite, e.to_string(), Some(k)))?;
+        w.tau[k].copy_from_slice(tau.as_slice());
+        w.filled.tau = k + 1;
+    }
+    w.time.dynamics += t0.elapsed();
+    if params.checks.effort_limit {
+        if let Some(r) = effort_violation(model, &w.tau) {
+            return Err(r);
+        }
+    }
+    let j_t = torque_cost(&w.tau, dt);
+
+    // Collision field, object and self overlap.
+    let t0 = Instant::now();
+    let mut j_c = 0.0;
+    let mut min_c = Real::INFINITY;
+    let mut contact = None;
+    let mut object_hit = None;
+    let mut self_hit = None;
+    // The fingers at this grasp's width, where they are set from it.
+    let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
+    // Cold warm starts for every grasp: the result must not depend on which grasp this
+    // thread scored before.
+    w.coll.reset();
+    for k in 0..n {
+        stop_if_cancelled(w, k)?;
+        if forward_kinematics(model, &mut w.data, &w.q[k]).is_err() {
+            continue;
+        }
+        let f = world.sample(model, &w.data, &mut w.coll, params.delta);
+        j_c += f.cost;
+        if keep_series {
+            if let Some((b, h)) = f.closest {
+                w.clear[k] = Some(SampleClearance {
+                    distance: f.min_clearance,
+                    link: world.body_link(b).to_string(),
+                    obstacle: world.obstacle_id(h).to_string(),
+                });
+            }
+        }
+        if f.min_clearance < min_c {
+            min_c = f.min_clearance;
+            if let Some((b, h)) = f.closest {
+                out.closest = Some(Closest {
+                    sample: k,
+                    link: world.body_link(b).to_string(),
+                    obstacle: world.obstacle_id(h).to_string(),
+                });
+            }
+        }
+        if contact.is_none() {
+            contact = f.contact.map(|c| (k, c));
+        }
+        // The first failing check is the one reported: once an earlier check has failed,
+        // the later overlap checks cannot change the outcome.
+        if contact.is_some() && !params.allow_collision {
+            continue;
+        }
+        if object_hit.is_none() {
+            if let Some(shape) = &p.object_shape {
+                object_hit = world
+                    .object_overlap(model, &w.data, &mut w.coll, shape, &p.object.poses[k])
+                    .map(|b| (k, b));
+            }
+        }
+        if self_hit.is_none() && object_hit.is_none() && params.checks.self_collision {
+            self_hit = world
+                .self_collision(model, &w.data, &mut w.coll, &p.filter)
+                .map(|c| (k, c));
+        }
+    }
+    w.time.collision += t0.elapsed();
+    if min_c.is_finite() {
+        out.min_clearance = Some(min_c);
+    } else {
+        out.closest = None;
+    }
+    if !params.allow_collision {
+        if let Some((k, (b, h))) = contact {
+            return Err(collision_reason(world, b, h, k));
+        }
+    }
+    if let Some((k, b)) = object_hit {
+        return Err(object_reason(world, b, k));
+    }
+    if let Some((k, (a, b))) = self_hit {
+        return Err(self_reason(world, a, b, k));
+    }
+
+    // Manipulability (eqs. 6-7) and safety (eqs. 4-5).
+    let t0 = Instant::now();
+    let kind = params.manipulability_jacobian;
+    for k in 0..n {
+        stop_if_cancelled(w, k)?;
+        let a = compute_joint_jacobians(model, &mut w.data, &w.q[k])
+            .and_then(|_| manipulability_index(model, &w.data, &scene.tcp, kind, &mut w.jac))
+            .map_err(|e| Reason::new(ReasonCode::NonFinite, e.to_string(), Some(k)))?;
+        if a.is_nan() || a < 1e-12 {
+            w.time.dynamics += t0.elapsed();
+            return Err(Reason::new(
+                ReasonCode::Degenerate,
+                format!("the TCP Jacobian is degenerate at sample {k} (a = {a:e})"),
+                Some(k),
+            ));
+        }
+        w.a[k] = a;
+        w.filled.a = k + 1;
+    }
+    let j_m = manipulability_cost(&w.a, dt);
+    for k in 0..n {
+        stop_if_cancelled(w, k)?;
+        let v = p.pd[k];
+        w.m[k] = if v.norm() <= 1e-6 {
+            None
+        } else {
+            let m = effective_mass(
+                model,
+                &mut w.data,
+                &w.q[k],
+                scene.tcp.frame,
+                &t_lc.trans,
+                &v,
+                Some(&payload),
+            )
+            .map_err(|e| {
+                Reason::new(
+                    ReasonCode::NonFinite,
+                    format!("effective mass: {e}"),
+                    Some(k),
+                )
+            })?;
+            Some(m)
+        };
+        w.filled.m = k + 1;
+    }
+    let j_s = safety_cost(&w.m);
+    w.time.dynamics += t0.elapsed();
+    Ok(Costs {
+        collision: j_c,
+        torque: j_t,
+        safety: j_s,
+        manipulability: j_m,
+    })
+}
