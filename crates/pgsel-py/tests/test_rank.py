@@ -165,34 +165,62 @@ def test_arrays_mirror_the_json(ranked):
     assert "RankResult(grasps=" in repr(res)
 
 
+def candidates(res):
+    """Every feasible (grasp, branch) candidate: grasp indices, branch indices, costs."""
+    g, b, c = [], [], []
+    for i, br in enumerate(res.branches):
+        for x in br["list"]:
+            if x["feasible"]:
+                g.append(i)
+                b.append(x["index"])
+                c.append([x["costs"][o] for o in OBJ])
+    return np.array(g, dtype=int), np.array(b, dtype=int), np.array(c, dtype=float).reshape(-1, 4)
+
+
 def test_ranking_math_against_numpy(ranked):
     """z-scores, scores, ordinal ranks, winners and the Pareto front recomputed from the
-    raw costs (docs/method.md#pareto-front)."""
+    raw costs of every feasible (grasp, branch) candidate (docs/method.md#ik-branches,
+    #pareto-front); each grasp reporting its best candidate."""
     _, res = ranked
     feas = res.feasible
     if not feas.any():
         assert res.best is None
         return
     w = np.array([res.weights[o] for o in OBJ])
-    c = res.costs[feas]
+    cg, cb, c = candidates(res)
+    assert len(c) >= feas.sum()
     mu, sd = c.mean(axis=0), c.std(axis=0)
     z = np.where(sd > 1e-12 * np.maximum(1, np.abs(mu)), (c - mu) / np.where(sd > 0, sd, 1), 0.0)
-    np.testing.assert_allclose(res.zscores[feas], z, rtol=1e-9, atol=1e-12)
     score = z @ w
-    np.testing.assert_allclose(res.score[feas], score, rtol=1e-9, atol=1e-12)
+    # Candidates best first (equal scores: lower grasp, then branch, first).
+    corder = sorted(range(len(c)), key=lambda k: (score[k], cg[k], cb[k]))
+    crank = np.empty(len(c), dtype=int)
+    crank[corder] = np.arange(1, len(c) + 1)
+    kept = {}
+    for k in corder:
+        kept.setdefault(int(cg[k]), k)
     idx = np.flatnonzero(feas)
-    ordered = [i for _, i in sorted(zip(res.score[feas], idx))]
+    assert sorted(kept) == idx.tolist()
+    for i, k in kept.items():
+        br = res.branches[i]
+        assert br["kept"] == cb[k]
+        np.testing.assert_allclose(res.costs[i], c[k], rtol=0, atol=0)
+        np.testing.assert_allclose(res.zscores[i], z[k], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(res.score[i], score[k], rtol=1e-9, atol=1e-12)
+        for x in br["list"]:
+            if x["feasible"]:
+                kk = [m for m in range(len(c)) if cg[m] == i and cb[m] == x["index"]][0]
+                assert x["candidate_rank"] == crank[kk]
+    ordered = [i for _, i in sorted((crank[k], i) for i, k in kept.items())]
     assert res.best == ordered[0]
     assert res.order[: len(ordered)].tolist() == ordered
     np.testing.assert_array_equal(res.rank[ordered], np.arange(1, len(ordered) + 1))
     assert np.isnan(res.rank[~feas]).all() and np.isnan(res.costs[~feas]).all()
     for k, o in enumerate(OBJ):
-        assert res.winners[o] == idx[int(np.argmin(c[:, k]))]
-    for a in idx:
-        dominated = any(
-            np.all(res.costs[b] <= res.costs[a]) and np.any(res.costs[b] < res.costs[a]) for b in idx if b != a
-        )
-        assert res.pareto[a] == (not dominated)
+        assert res.winners[o] == cg[int(np.argmin(c[:, k]))]
+    for i, k in kept.items():
+        dominated = any(np.all(c[m] <= c[k]) and np.any(c[m] < c[k]) for m in range(len(c)) if m != k)
+        assert res.pareto[i] == (not dominated)
     assert not res.pareto[~feas].any()
 
 
@@ -342,7 +370,11 @@ def test_weights(ranked):
     a = pgsel.rank(scene, weights=w)
     b = pgsel.rank(scene, weights=[0.0, 2.0, 1.0, 0.5])
     assert a.to_dict() == b.to_dict() and a.weights == w
-    np.testing.assert_array_equal(a.costs, res.costs)  # weights change the score only
+    # Weights change the scores only: every candidate's costs are its own (a grasp's row
+    # may report another of its branches).
+    for x, y in zip(a.branches, res.branches):
+        assert [b["costs"] for b in x["list"]] == [b["costs"] for b in y["list"]]
+    np.testing.assert_array_equal(a.feasible, res.feasible)
     with pytest.raises(pgsel.ArgumentError):
         pgsel.rank(scene, weights=[-1, 1, 1, 1])
     with pytest.raises(pgsel.ArgumentError):

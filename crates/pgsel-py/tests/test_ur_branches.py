@@ -76,7 +76,10 @@ def first_pose(fk, branches: dict) -> np.ndarray:
 def test_branches_are_the_analytic_solutions_and_cover_them(ur5):
     scene, fk, _ = ur5
     res = pgsel.rank(scene)
-    k = scene.to_dict().get("params", {}).get("ik", {}).get("branches", 8)
+    # branches: 0 (auto) is 8 for a 6-joint arm.
+    k = scene.to_dict().get("params", {}).get("ik", {}).get("branches", 0) or 8
+    assert all(br["tried"] <= k for br in res.branches)
+    assert max(br["tried"] for br in res.branches) == 8
     covered_all = 0
     for g, br in enumerate(res.branches):
         assert br["tried"] >= 1, res.ids[g]

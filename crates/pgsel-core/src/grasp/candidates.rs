@@ -79,11 +79,15 @@ impl Candidates {
     }
 }
 
-/// The branch a grasp's row reports when none is feasible: the one that passed the most
-/// checks (the latest failed check in check order, then the latest sample), the lowest
-/// index on ties.
+/// The branch a grasp's row reports when none is feasible: the one that got furthest
+/// (the most samples solved by IK, then the latest failed check in check order, then the
+/// latest sample), the lowest index on ties.
 fn furthest(e: &GraspEval) -> Option<usize> {
-    let key = |ev: &Evaluation| ev.reason.as_ref().map(|r| (r.code, r.sample.unwrap_or(0)));
+    let key = |ev: &Evaluation| {
+        ev.reason
+            .as_ref()
+            .map(|r| (ev.solved, r.code, r.sample.unwrap_or(0)))
+    };
     let mut best: Option<usize> = None;
     for (b, br) in e.branches.iter().enumerate() {
         if best.is_none_or(|k| key(&br.eval) > key(&e.branches[k].eval)) {

@@ -83,7 +83,7 @@ impl Worker {
             clear: vec![None; n],
             filled: Filled::default(),
             time: Timings::default(),
-            branches: Vec::with_capacity(p.scene.params.ik.branches),
+            branches: Vec::with_capacity(p.scene.params.ik.branches_for(p.model.nq())),
             solved: 0,
         }
     }
@@ -97,7 +97,13 @@ pub(super) struct Evaluation {
     pub(super) closest: Option<Closest>,
     pub(super) trajectory: Option<Vec<Vec<Real>>>,
     pub(super) series: Option<SampleSeries>,
+    /// Samples its IK solved (the whole trajectory once tracked).
+    pub(super) solved: usize,
 }
+
+/// The generator seed of the branch search (more than one branch) and of the fresh
+/// solves of a failed continuation: the same for every grasp (`docs/method.md#ik-branches`).
+pub const BRANCH_DRAWS_SEED: u64 = 0x7067_7365_6c16; // "pgsel" and the issue number
 
 /// One branch of a grasp, evaluated.
 pub(super) struct BranchEval {
@@ -125,6 +131,7 @@ impl Evaluation {
             closest: None,
             trajectory: None,
             series: None,
+            solved: 0,
         }
     }
 }
@@ -178,6 +185,7 @@ fn candidate(
         out.min_clearance = None;
         out.closest = None;
     }
+    out.solved = w.solved.min(w.q.len());
     out
 }
 
@@ -204,8 +212,15 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
     // Eq. (1) and the first sample's branches.
     let t0 = Instant::now();
     hand_targets(&p.object, &grasp.t_cg, &mut w.targets);
-    let rng_seed = restart_seed(&grasp.t_cg, grasp.width);
-    let wanted = scene.params.ik.branches.max(1);
+    let wanted = scene.params.ik.branches_for(model.nq()).max(1);
+    // One branch: restarts from the grasp's pose hash (as before branches). Several: the
+    // same sequence of starts for every grasp, so that nearby grasps get nearby branches
+    // (IK from a fixed start moves continuously with the target; a hash does not).
+    let rng_seed = if wanted == 1 {
+        restart_seed(&grasp.t_cg, grasp.width)
+    } else {
+        BRANCH_DRAWS_SEED
+    };
     w.branches.clear();
     let found =
         w.ik.check_trajectory(
@@ -234,7 +249,7 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
     }
     let starts = FreshStarts {
         seeds: &scene.seeds,
-        rng_seed,
+        rng_seed: BRANCH_DRAWS_SEED,
     };
     let branches = std::mem::take(&mut w.branches);
     let mut out = Vec::with_capacity(branches.len());

@@ -119,7 +119,8 @@ pub struct Branches {
     /// How many passed every check.
     pub feasible: usize,
     /// The branch the grasp's row reports: its best-ranked feasible one, else the one
-    /// that passed the most checks (lowest index on ties); `null` when none was found.
+    /// that got furthest (the most samples solved by IK, then the latest failed check,
+    /// then the latest sample; lowest index on ties); `null` when none was found.
     pub kept: Option<usize>,
     /// Every branch, in the order found.
     pub list: Vec<BranchReport>,

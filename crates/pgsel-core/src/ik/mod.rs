@@ -47,7 +47,7 @@ pub use branches::{
     branch_distance, Branch, BranchOrigin, FreshStarts, DRAWS_PER_BRANCH, LOCAL_DRAWS,
 };
 pub use pose::{rotation_log, target_from_xyzw};
-pub use settings::{IkSettings, Preference, DEFAULT_BRANCHES, MAX_BRANCHES};
+pub use settings::{IkSettings, Preference, AUTO_BRANCHES, MAX_BRANCHES};
 pub use single::ik;
 pub use solver::IkSolver;
 pub use types::{Continuation, IkFailure, IkFailureReason, IkSolution, Tcp, TrajectoryFailure};

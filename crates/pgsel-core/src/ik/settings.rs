@@ -6,8 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::Real;
 
-/// The default of [`IkSettings::branches`].
-pub const DEFAULT_BRANCHES: usize = 1;
+/// The branches per grasp of `branches: 0` (auto) for an arm of at most six active
+/// joints ([`IkSettings::branches_for`]).
+pub const AUTO_BRANCHES: usize = 8;
 /// The largest [`IkSettings::branches`].
 pub const MAX_BRANCHES: usize = 64;
 
@@ -73,7 +74,10 @@ pub struct IkSettings {
     pub preference_weight: Real,
     /// Branches per grasp (`docs/method.md#ik-branches`): at the first sample, up to this
     /// many distinct IK solutions are found and each is tracked along the trajectory as
-    /// its own candidate of the ranking. 1 tracks the first solution found only.
+    /// its own candidate of the ranking. 1 tracks the first solution found only; 0 (the
+    /// default) is auto: 8 for an arm of at most six active joints (whose solutions are
+    /// isolated: a UR's eight), 1 for a redundant arm (a continuum of solutions, where
+    /// the null-space `preference` chooses).
     pub branches: usize,
     /// Two first-sample solutions are the same branch when no revolute joint differs by
     /// more than this (rad) modulo 2π, and no prismatic joint by more than
@@ -107,7 +111,7 @@ impl Default for IkSettings {
             orientation_weight: 1.0,
             preference: Preference::None,
             preference_weight: 0.5,
-            branches: DEFAULT_BRANCHES,
+            branches: 0,
             branch_separation: 0.1,
             refine_position_tolerance: 1e-10,
             refine_orientation_tolerance: 1e-9,
@@ -154,13 +158,23 @@ impl IkSettings {
         if self.max_iterations == 0 {
             return Err("ik.max_iterations must be at least 1".into());
         }
-        if self.branches == 0 || self.branches > MAX_BRANCHES {
+        if self.branches > MAX_BRANCHES {
             return Err(format!(
-                "ik.branches must be between 1 and {MAX_BRANCHES}, got {}",
+                "ik.branches must be between 0 (auto) and {MAX_BRANCHES}, got {}",
                 self.branches
             ));
         }
         Ok(())
+    }
+
+    /// The branches per grasp for an arm of `nq` active joints: `branches`, or for 0
+    /// (auto) [`AUTO_BRANCHES`] when `nq <= 6` and 1 for a redundant arm.
+    pub fn branches_for(&self, nq: usize) -> usize {
+        match self.branches {
+            0 if nq <= 6 => AUTO_BRANCHES,
+            0 => 1,
+            k => k,
+        }
     }
 
     /// Check the budgets against the limits in force (`docs/limits.md`): `restarts`
