@@ -90,6 +90,40 @@ fn bench_rank(c: &mut Criterion) {
         });
     }
     g.finish();
+    // The UR5 scene (example-robot-data, found through ROS_PACKAGE_PATH as the scene's
+    // header says; skipped without it): 1 branch, where every grasp collides at sample 0
+    // after its whole trajectory is tracked, against the auto 8, where branches that
+    // collide at sample 0 are screened out before tracking.
+    let ur5 =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/erd/ur5_table.yaml");
+    let Ok(ur5) = load_scene(&ur5) else {
+        eprintln!(
+            "UR5 scene skipped: set ROS_PACKAGE_PATH to example-robot-data's share directory"
+        );
+        return;
+    };
+    let mut g = c.benchmark_group("rank_ur5_table_branches");
+    for k in [1, 8] {
+        let mut s = ur5.clone();
+        s.params.ik.branches = k;
+        let r = pool.install(|| rank(&s, &RankOptions::default())).unwrap();
+        let screened: usize = r
+            .grasps
+            .iter()
+            .flat_map(|g| &g.branches.list)
+            .filter(|b| b.reason.as_ref().is_some_and(|r| r.sample == Some(0)))
+            .count();
+        let tried: usize = r.grasps.iter().map(|g| g.branches.tried).sum();
+        eprintln!(
+            "UR5 K = {k}: {tried} branches, {screened} failing at sample 0, {} of {} grasps feasible",
+            r.feasible_count(),
+            r.grasps.len()
+        );
+        g.bench_function(format!("k_{k}"), |b| {
+            b.iter(|| pool.install(|| rank(black_box(&s), &RankOptions::default()).unwrap()))
+        });
+    }
+    g.finish();
 }
 
 criterion_group! {

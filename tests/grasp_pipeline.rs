@@ -335,6 +335,18 @@ fn one_and_two_threads_give_identical_output() {
         one == two && two == three,
         "output depends on the thread count"
     );
+    // With eight IK branches per grasp (every candidate ranked together) too.
+    let mut scene = scene;
+    scene.params.ik.branches = 8;
+    let one = json_with_threads(&scene, 1);
+    assert!(
+        one.contains("\"tried\":8"),
+        "the scene should have eight branches"
+    );
+    assert!(
+        one == json_with_threads(&scene, 2) && one == json_with_threads(&scene, 3),
+        "output with branches depends on the thread count"
+    );
 }
 
 /// Every bundled scene against its golden output (`tests/data/golden_<scene>.json`,

@@ -248,3 +248,43 @@ fn finger_values_must_be_finite() {
         "{m}"
     );
 }
+
+/// `robot.seed` takes one seed or a list of seeds (issue 16); each is checked at its own
+/// path, and a list that mixes numbers and lists, or is empty, is refused.
+#[test]
+fn seed_lists_are_checked_seed_by_seed() {
+    let with = |seed: &str| {
+        BASE.replace(
+            "  urdf: builtin:panda\n",
+            &format!("  urdf: builtin:panda\n  seed: {seed}\n"),
+        )
+    };
+    let ready = "[0, -0.785, 0, -2.356, 0, 1.571, 0.785]";
+    let one = load(&with(ready), Format::Yaml).unwrap();
+    assert_eq!(one.seeds.len(), 1);
+    assert_eq!(one.seed, one.seeds[0]);
+    let two = load(
+        &with(&format!("[{ready}, [0.3, -0.5, 0, -2.0, 0, 1.6, 0.8]]")),
+        Format::Yaml,
+    )
+    .unwrap();
+    assert_eq!(two.seeds.len(), 2);
+    assert_eq!(two.seed, two.seeds[0]);
+    assert!((two.seeds[1][0] - 0.3).abs() < 1e-15);
+    let m = at(&with(&format!("[{ready}, [0, 0, 0]]")), "robot.seed[1]");
+    assert!(m.contains("has 3 values but the robot has 7"), "{m}");
+    let m = at(
+        &with(&format!("[{ready}, [0, -0.785, 0, 9.0, 0, 1.571, 0.785]]")),
+        "robot.seed[1][3]",
+    );
+    assert!(m.contains("outside the limits"), "{m}");
+    let m = at(&with("[0.1, [0, 0]]"), "robot.seed");
+    assert!(m.contains("mixes numbers and lists"), "{m}");
+    let m = at(&with("[]"), "robot.seed");
+    assert!(m.contains("empty") || m.contains("has 0 values"), "{m}");
+    let m = at(&with("[a, b]"), "robot.seed");
+    assert!(
+        m.contains("one seed [q1, ..., qn] or a list of seeds"),
+        "{m}"
+    );
+}
