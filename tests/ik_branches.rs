@@ -456,7 +456,7 @@ fn one_branch_gives_the_ranking_of_before_the_branches() {
                     assert_eq!(&a[k], v, "{stem} {}: {k}", b["id"]);
                 }
             }
-            assert_eq!(a["branches"]["tried"].as_u64().unwrap() <= 1, true);
+            assert!(a["branches"]["tried"].as_u64().unwrap() <= 1);
         }
     }
 }
