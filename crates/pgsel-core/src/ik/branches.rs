@@ -164,7 +164,9 @@ struct Fresh {
 }
 
 impl IkSolver {
-    fn tracking_goal(&self) -> Goal {
+    /// The goal of a tracking step: the feasibility tolerances, stall check and
+    /// preference on, no deadline.
+    pub(super) fn tracking_goal(&self) -> Goal {
         let s = &self.settings;
         Goal {
             pos_tol: s.position_tolerance,

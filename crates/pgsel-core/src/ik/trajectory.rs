@@ -62,15 +62,7 @@ impl IkSolver {
         tcp: &Tcp,
         target: &Se3,
     ) -> Result<(), IkFailure> {
-        let s = &self.settings;
-        let goal = Goal {
-            pos_tol: s.position_tolerance,
-            ori_tol: s.orientation_tolerance,
-            max_iterations: s.max_iterations,
-            deadline: None,
-            stall_check: true,
-            centring: true,
-        };
+        let goal = self.tracking_goal();
         let a = self.attempt(model, data, tcp, target, &goal, None);
         if !a.converged {
             let best_q = self.best_q.clone();
