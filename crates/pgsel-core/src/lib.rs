@@ -30,6 +30,7 @@ pub mod io;
 pub mod limits;
 pub mod math;
 pub mod model;
+pub mod seeding;
 mod simd;
 pub mod spatial;
 

@@ -199,6 +199,19 @@ impl ConvexShape {
         }
     }
 
+    /// The support point of the whole shape (its radius included) in the local
+    /// direction `d`: a point of the shape maximising `p · d` (`d` need not be a unit
+    /// vector; for `d = 0`, the core's support point).
+    pub fn support_point(&self, d: &Vec3) -> Vec3 {
+        let p = self.core.support(d);
+        let n = d.norm();
+        if n > 0.0 && self.radius > 0.0 {
+            p + d * (self.radius / n)
+        } else {
+            p
+        }
+    }
+
     /// The bounding sphere: centre in the shape frame and radius.
     pub fn bounding_sphere(&self) -> (Vec3, Real) {
         (self.bound_center, self.bound_radius)

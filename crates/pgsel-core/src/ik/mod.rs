@@ -44,6 +44,6 @@ mod types;
 
 pub use pose::{rotation_log, target_from_xyzw};
 pub use settings::IkSettings;
-pub use single::ik;
+pub use single::{ik, reach_bound, reach_origin};
 pub use solver::IkSolver;
 pub use types::{IkFailure, IkFailureReason, IkSolution, Tcp, TrajectoryFailure};

@@ -514,16 +514,17 @@ impl IkSolver {
     }
 }
 
-/// `Some(d − R)` when the target position lies farther than the chain's reach `R` (plus
-/// `tolerance`) from the first joint's origin `o₀`, `d = ‖p_target − o₀‖`. Every joint
-/// only rotates about an axis or slides along one, so by the triangle inequality
+/// The chain's reach bound `R`: every configuration keeps the TCP within `R` of the
+/// first joint's origin `o₀` (world position [`reach_origin`]). Every joint only rotates
+/// about an axis or slides along one, so by the triangle inequality
 /// `‖p_TCP − o₀‖ ≤ Σ ‖placement translations after joint 0‖ + Σ prismatic strokes +
-/// ‖TCP offset in its body‖` for every configuration (a rotation about an axis through
-/// `o₀` keeps the distance to `o₀`).
-fn out_of_reach(model: &Model, tcp: &Tcp, target: &Se3, tolerance: Real) -> Option<Real> {
+/// ‖TCP offset in its body‖` (a rotation about an axis through `o₀` keeps the distance
+/// to `o₀`). `None` when the model has no joint, the TCP frame does not exist or is
+/// fixed to the base, or the bound is not finite.
+pub fn reach_bound(model: &Model, tcp: &Tcp) -> Option<Real> {
     let frame = model.frames.get(tcp.frame)?;
     let body = frame.body?;
-    let first = model.joints.first()?;
+    model.joints.first()?;
     let stroke = |j: &crate::model::Joint| {
         if matches!(j.kind, JointKind::Prismatic) {
             j.lower.abs().max(j.upper.abs())
@@ -538,9 +539,22 @@ fn out_of_reach(model: &Model, tcp: &Tcp, target: &Se3, tolerance: Real) -> Opti
             reach += j.placement.trans.norm();
         }
     }
-    let origin = model.base.mul(&first.placement).trans;
-    let d = (target.trans - origin).norm();
-    (reach.is_finite() && d > reach + tolerance).then_some(d - reach)
+    reach.is_finite().then_some(reach)
+}
+
+/// The world position of the first joint's origin `o₀`, the centre of [`reach_bound`]
+/// (`None` for a model without joints).
+pub fn reach_origin(model: &Model) -> Option<Vec3> {
+    Some(model.base.mul(&model.joints.first()?.placement).trans)
+}
+
+/// `Some(d − R)` when the target position lies farther than the chain's reach `R`
+/// ([`reach_bound`], plus `tolerance`) from the first joint's origin `o₀`,
+/// `d = ‖p_target − o₀‖`.
+fn out_of_reach(model: &Model, tcp: &Tcp, target: &Se3, tolerance: Real) -> Option<Real> {
+    let reach = reach_bound(model, tcp)?;
+    let d = (target.trans - reach_origin(model)?).norm();
+    (d > reach + tolerance).then_some(d - reach)
 }
 
 impl IkSolver {
