@@ -409,3 +409,92 @@ grasps: [{id: g}]
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("meshes/gone.stl"), "{}", stderr(&o));
 }
+
+/// The numbers of `inspect`'s `  seed: [...]` line (`None` without one).
+fn seed_line(out: &str) -> Option<Vec<f64>> {
+    let line = out.lines().find(|l| l.starts_with("  seed: ["))?;
+    let inner = line.trim_start_matches("  seed: [").trim_end_matches(']');
+    Some(inner.split(", ").map(|v| v.parse().unwrap()).collect())
+}
+
+/// `inspect` prints the default seed and a suggested one as a line to paste into a
+/// scene (docs/method.md#default-seed-of-a-robot-other-than-the-bundled-panda): the
+/// pasted scene validates; a robot whose meshes are missing gets no suggestion and why,
+/// still with exit 0.
+#[test]
+fn inspect_prints_a_suggested_seed() {
+    let o = pgsel(&["inspect", "builtin:panda"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("default seed (robot.seed when a scene gives none): [0.0000, -0.7850, 0.0000, -2.3560, 0.0000, 1.5710, 0.7850]"),
+        "{out}"
+    );
+    assert!(out.contains("suggested seed (a typical pose in front of the robot"));
+    assert!(out.contains("  reaches: TCP at [") && out.contains("(pointing down)"));
+    assert!(out.contains("  how: target 1 of 4"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("  seed: [")).unwrap();
+    let q = seed_line(&out).unwrap();
+    assert_eq!(q.len(), 7, "{line}");
+    assert!(line
+        .split(", ")
+        .all(|v| v.split('.').nth(1).unwrap().trim_end_matches(']').len() == 4));
+    let pasted = tmp(
+        "pasted_seed.yaml",
+        &BASE.replace(
+            "  urdf: builtin:panda\n",
+            &format!("  urdf: builtin:panda\n{line}\n"),
+        ),
+    );
+    let o = pgsel(&["validate", pasted.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    let urdf = tmp(
+        "seed_no_meshes.urdf",
+        r#"<robot name="m">
+  <link name="base"/>
+  <link name="l1">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision>
+  </link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
+</robot>"#,
+    );
+    let o = pgsel(&["inspect", urdf.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("suggested seed: none (the collision geometry cannot be built")
+            && out.contains("gone.stl"),
+        "{out}"
+    );
+    assert!(seed_line(&out).is_none());
+}
+
+/// example-robot-data's UR5 (meshes through `ROS_PACKAGE_PATH`): a suggestion, not the
+/// all-zero middle of its ranges.
+#[test]
+fn inspect_suggests_a_seed_for_the_erd_ur5() {
+    let Some(erd) = std::env::var_os("PGSEL_ERD_DIR").map(PathBuf::from) else {
+        assert!(
+            std::env::var("PGSEL_REQUIRE_REFERENCES").as_deref() != Ok("1"),
+            "PGSEL_REQUIRE_REFERENCES=1 but PGSEL_ERD_DIR is not set"
+        );
+        eprintln!("skipping: PGSEL_ERD_DIR not set");
+        return;
+    };
+    let urdf = erd.join("robots/ur_description/urdf/ur5_robot.urdf");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_pgsel"))
+        .args(["inspect", urdf.to_str().unwrap(), "--tcp", "tool0"])
+        .env("ROS_PACKAGE_PATH", &erd)
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("default seed (robot.seed when a scene gives none): [0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000]"), "{out}");
+    let q = seed_line(&out).unwrap_or_else(|| panic!("{out}"));
+    assert_eq!(q.len(), 6);
+    assert!(q.iter().any(|v| v.abs() > 0.1), "{q:?}");
+}

@@ -1,8 +1,12 @@
-//! `pgsel inspect URDF|builtin:panda [--tcp LINK]`: the chain, joints, limits, masses.
+//! `pgsel inspect URDF|builtin:panda [--tcp LINK]`: the chain, joints, limits, masses,
+//! the default IK seed and a suggested one (`pgsel_core::seeding`).
 use std::path::Path;
 
+use pgsel_core::ik::Tcp;
 use pgsel_core::io::{ModelOptions, RobotSource};
-use pgsel_core::model::JointKind;
+use pgsel_core::math::Real;
+use pgsel_core::model::{GeometryModel, JointKind, Model};
+use pgsel_core::seeding::search_seed_for_robot;
 
 use std::fmt::Write as _;
 
@@ -14,9 +18,8 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         tcp: tcp.map(str::to_string),
         ..ModelOptions::default()
     };
-    let (model, geometry) = RobotSource::parse(urdf, Path::new(""))
-        .and_then(|source| source.load_with_geometry(&options))
-        .map_err(from_core)?;
+    let source = RobotSource::parse(urdf, Path::new("")).map_err(from_core)?;
+    let (model, geometry) = source.load_with_geometry(&options).map_err(from_core)?;
     let mut text = String::new();
     macro_rules! o {
         ($($t:tt)*) => {{
@@ -82,5 +85,66 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         model.total_mass(),
         model.root_inertia.mass
     );
+    let limits: Vec<(Real, Real)> = model.joints.iter().map(|j| (j.lower, j.upper)).collect();
+    o!(
+        "default seed (robot.seed when a scene gives none): {}",
+        seed_list(&source.default_seed(&model), &limits)
+    );
+    text.push_str(&suggestion(&model, &geometry, &limits));
     emit(&text)
+}
+
+/// The suggested seed as lines to paste under a scene's `robot:`, with the TCP pose it
+/// reaches and how it was chosen; or why there is none.
+fn suggestion(model: &Model, geometry: &GeometryModel, limits: &[(Real, Real)]) -> String {
+    let search = match search_seed_for_robot(model, geometry, &Tcp::of_model(model)) {
+        Ok(s) => s,
+        Err(e) => {
+            return format!("suggested seed: none (the collision geometry cannot be built: {e})\n")
+        }
+    };
+    let Some(s) = search.suggestion else {
+        return format!("suggested seed: none ({})\n", search.why);
+    };
+    let p = s.target.trans;
+    let r = s.target.quaternion();
+    let (qv, qw) = (r.imag(), r.scalar());
+    format!(
+        "suggested seed (a typical pose in front of the robot; paste under the scene's robot:):\n  seed: {}\n  reaches: TCP at [{}, {}, {}] m, quaternion [{}, {}, {}, {}] (pointing down)\n  how: {}\n",
+        seed_list(&s.q, limits),
+        fixed(p.x),
+        fixed(p.y),
+        fixed(p.z),
+        fixed(qv.x),
+        fixed(qv.y),
+        fixed(qv.z),
+        fixed(qw),
+        s.description
+    )
+}
+
+/// `v` with 4 decimals, no negative zero.
+fn fixed(v: Real) -> String {
+    let r = (v * 1e4).round() / 1e4;
+    format!("{:.4}", if r == 0.0 { 0.0 } else { r })
+}
+
+/// `[a, b, ...]` with 4 decimals, each rounded toward the inside of its joint's limits
+/// when rounding to nearest would leave them (a pasted seed must be within the limits).
+fn seed_list(q: &[Real], limits: &[(Real, Real)]) -> String {
+    let items: Vec<String> = q
+        .iter()
+        .zip(limits)
+        .map(|(&v, &(lo, hi))| {
+            let mut r = (v * 1e4).round() / 1e4;
+            if r > hi {
+                r = (v * 1e4).floor() / 1e4;
+            }
+            if r < lo {
+                r = (v * 1e4).ceil() / 1e4;
+            }
+            fixed(r)
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
 }
