@@ -1,10 +1,13 @@
-//! `pgsel.IkResult`: what `Robot.ik` returns.
+//! `pgsel.IkResult`: what `Robot.ik` returns, and the checks and settings of that call.
 use numpy::PyArray1;
+use pgsel_core::ik::{IkFailure, IkFailureReason, IkSettings, IkSolution};
 use pgsel_core::math::Real;
+use pgsel_core::Model;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::convert::{py_str, vec_out};
+use crate::errors::{new_err, Kind};
 
 /// The result of :meth:`Robot.ik`.
 #[pyclass(module = "pgsel", name = "IkResult", frozen)]
@@ -16,6 +19,83 @@ pub struct PyIkResult {
     pub(crate) orientation_error: Real,
     pub(crate) iterations: usize,
     pub(crate) reason: Option<String>,
+}
+
+impl PyIkResult {
+    /// The result of a solve; bad input is `IkError`, a cancelled solve
+    /// `KeyboardInterrupt`'s error.
+    pub(crate) fn from_solve(r: Result<IkSolution, IkFailure>) -> PyResult<Self> {
+        match r {
+            Ok(s) => Ok(PyIkResult {
+                q: s.q,
+                success: true,
+                position_error: s.position_error,
+                orientation_error: s.orientation_error,
+                iterations: s.iterations,
+                reason: None,
+            }),
+            Err(f) => {
+                let reason = match f.reason {
+                    IkFailureReason::BadInput(m) => return Err(new_err(Kind::Ik, m)),
+                    IkFailureReason::Unreachable => "unreachable",
+                    IkFailureReason::Singular => "singular",
+                    IkFailureReason::Cancelled => {
+                        return Err(crate::errors::to_py(pgsel_core::Error::Cancelled))
+                    }
+                };
+                Ok(PyIkResult {
+                    q: f.best_q,
+                    success: false,
+                    position_error: f.position_error,
+                    orientation_error: f.orientation_error,
+                    iterations: f.iterations,
+                    reason: Some(reason.to_string()),
+                })
+            }
+        }
+    }
+}
+
+/// `IkError` unless every entry of `seed` is within its joint's limits (1e-12 slack).
+pub(crate) fn check_seed(model: &Model, seed: &[Real]) -> PyResult<()> {
+    for (i, j) in model.joints.iter().enumerate() {
+        if !(j.lower - 1e-12..=j.upper + 1e-12).contains(&seed[i]) {
+            return Err(new_err(
+                Kind::Ik,
+                format!(
+                    "seed[{i}] ({}) = {} is outside the joint limits [{}, {}]",
+                    j.name, seed[i], j.lower, j.upper
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The default IK settings with `Robot.ik`'s keyword arguments, validated and checked
+/// against the limits.
+pub(crate) fn ik_settings(
+    position_tolerance: Option<Real>,
+    orientation_tolerance: Option<Real>,
+    restarts: Option<usize>,
+    max_iterations: Option<usize>,
+) -> PyResult<IkSettings> {
+    let mut settings = IkSettings::default();
+    if let Some(v) = position_tolerance {
+        settings.position_tolerance = v;
+    }
+    if let Some(v) = orientation_tolerance {
+        settings.orientation_tolerance = v;
+    }
+    if let Some(v) = restarts {
+        settings.restarts = v;
+    }
+    if let Some(v) = max_iterations {
+        settings.max_iterations = v;
+    }
+    settings.validate().map_err(|m| new_err(Kind::Ik, m))?;
+    settings.check_limits().map_err(crate::errors::to_py)?;
+    Ok(settings)
 }
 
 #[pymethods]

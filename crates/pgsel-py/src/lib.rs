@@ -16,6 +16,7 @@ mod pool;
 mod result;
 mod robot;
 mod scene;
+mod seeding;
 
 /// Panics on purpose, inside the same guard as every computation: the test that a Rust
 /// panic becomes `pgsel.InternalError` instead of a crash (private).

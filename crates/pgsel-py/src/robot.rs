@@ -10,6 +10,7 @@ use pgsel_core::io::{
     mid_range_seed, read_text, urdf, Builtin, FileKind, ModelOptions, ReadTextError, RobotSource,
 };
 use pgsel_core::math::{Jacobian, Real, Vec3};
+use pgsel_core::model::GeometryModel;
 use pgsel_core::spatial::Se3;
 use pgsel_core::{Data, Model};
 use pyo3::prelude::*;
@@ -20,7 +21,7 @@ use crate::convert::{
     read_vec3, rows_of, same_batch, type_name, vec_out,
 };
 use crate::errors::{guard_core, new_err, Failure, Kind};
-use crate::ik_result::PyIkResult;
+use crate::ik_result::{check_seed, ik_settings, PyIkResult};
 use crate::payload::PyPayload;
 use crate::pool::DataPool;
 
@@ -88,16 +89,18 @@ pub struct PyRobot {
     tcp: Tcp,
     /// The default IK seed.
     seed: Vec<Real>,
+    /// The collision geometry (meshes read only when a seed is suggested).
+    geometry: Arc<GeometryModel>,
     source: Source,
     options: Options,
 }
 
 fn build(source: Source, options: Options) -> Result<PyRobot, Failure> {
     let mo = options.model_options();
-    let model = guard_core("Robot construction", || match &source {
-        Source::Panda => RobotSource::Builtin(Builtin::Panda).load(&mo),
+    let (model, geometry) = guard_core("Robot construction", || match &source {
+        Source::Panda => RobotSource::Builtin(Builtin::Panda).load_with_geometry(&mo),
         Source::Urdf { text, origin, dir } => {
-            urdf::from_str_with_geometry(text, origin, dir.as_deref(), &mo).map(|(m, _)| m)
+            urdf::from_str_with_geometry(text, origin, dir.as_deref(), &mo)
         }
     })?;
     let frame_index = model
@@ -120,6 +123,7 @@ fn build(source: Source, options: Options) -> Result<PyRobot, Failure> {
         frame_index,
         tcp,
         seed,
+        geometry: Arc::new(geometry),
         source,
         options,
     })
@@ -667,40 +671,18 @@ impl PyRobot {
     ) -> PyResult<PyIkResult> {
         let as_ik = |e: PyErr| new_err(Kind::Ik, e.to_string());
         let t = read_pose(target, "T").map_err(as_ik)?;
-        let n = self.model.dof();
         let seed = match seed {
-            Some(s) if !s.is_none() => read_vec(s, "seed", n).map_err(as_ik)?,
+            Some(s) if !s.is_none() => read_vec(s, "seed", self.model.dof()).map_err(as_ik)?,
             _ => self.seed.clone(),
         };
-        for (i, j) in self.model.joints.iter().enumerate() {
-            if !(j.lower - 1e-12..=j.upper + 1e-12).contains(&seed[i]) {
-                return Err(new_err(
-                    Kind::Ik,
-                    format!(
-                        "seed[{i}] ({}) = {} is outside the joint limits [{}, {}]",
-                        j.name, seed[i], j.lower, j.upper
-                    ),
-                ));
-            }
-        }
-        let mut settings = pgsel_core::ik::IkSettings::default();
-        if let Some(v) = position_tolerance {
-            settings.position_tolerance = v;
-        }
-        if let Some(v) = orientation_tolerance {
-            settings.orientation_tolerance = v;
-        }
-        if let Some(v) = restarts {
-            settings.restarts = v;
-        }
-        if let Some(v) = max_iterations {
-            settings.max_iterations = v;
-        }
-        settings.validate().map_err(|m| new_err(Kind::Ik, m))?;
-        settings.check_limits().map_err(crate::errors::to_py)?;
-        let tcp = self.tcp;
-        let model = &self.model;
-        let pool = &self.pool;
+        check_seed(&self.model, &seed)?;
+        let settings = ik_settings(
+            position_tolerance,
+            orientation_tolerance,
+            restarts,
+            max_iterations,
+        )?;
+        let (tcp, model, pool) = (self.tcp, &self.model, &self.pool);
         let r = py.detach(|| {
             guard_core("ik", || {
                 pool.with(model, |d| {
@@ -709,36 +691,30 @@ impl PyRobot {
                 })
             })
         });
-        match r.map_err(PyErr::from)? {
-            Ok(s) => Ok(PyIkResult {
-                q: s.q,
-                success: true,
-                position_error: s.position_error,
-                orientation_error: s.orientation_error,
-                iterations: s.iterations,
-                reason: None,
-            }),
-            Err(f) => {
-                let reason = match f.reason {
-                    pgsel_core::ik::IkFailureReason::BadInput(m) => {
-                        return Err(new_err(Kind::Ik, m))
-                    }
-                    pgsel_core::ik::IkFailureReason::Unreachable => "unreachable",
-                    pgsel_core::ik::IkFailureReason::Singular => "singular",
-                    pgsel_core::ik::IkFailureReason::Cancelled => {
-                        return Err(crate::errors::to_py(pgsel_core::Error::Cancelled))
-                    }
-                };
-                Ok(PyIkResult {
-                    q: f.best_q,
-                    success: false,
-                    position_error: f.position_error,
-                    orientation_error: f.orientation_error,
-                    iterations: f.iterations,
-                    reason: Some(reason.to_string()),
-                })
-            }
-        }
+        PyIkResult::from_solve(r.map_err(PyErr::from)?)
+    }
+
+    /// A suggested IK seed for this robot alone: "a typical pose in front of the robot"
+    /// (docs/method.md, "Default seed of a robot other than the bundled Panda"), the TCP
+    /// (``tcp_offset`` included) low in front of the first joint, pointing down, at the
+    /// solution nearest the middle of the joint ranges that is free of self-collision
+    /// and keeps every collision body above the base's xy-plane. Deterministic; reads
+    /// the collision meshes (a few milliseconds). ``pgsel inspect`` prints the pose it
+    /// reaches and why. The GIL is released while it computes.
+    ///
+    /// Returns the configuration (dof,), or ``None`` when no target has an acceptable
+    /// solution.
+    ///
+    /// Raises:
+    ///     ArgumentError: a collision element cannot be built: its mesh does not
+    ///         resolve (see ``package_dirs``), cannot be read or is not a valid mesh (the
+    ///         message names the link and the file).
+    fn suggested_seed<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        let (model, geometry, tcp) = (&self.model, &self.geometry, self.tcp);
+        let q = py
+            .detach(|| crate::seeding::suggested_seed(model, geometry, &tcp))
+            .map_err(PyErr::from)?;
+        Ok(q.map(|q| vec_out(py, &q)))
     }
 
     fn __repr__(&self) -> String {

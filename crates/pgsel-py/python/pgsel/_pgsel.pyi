@@ -167,6 +167,9 @@ class Robot:
         max_iterations: Optional[int] = None,
         rng_seed: int = 0,
     ) -> IkResult: ...
+    def suggested_seed(self) -> Optional[F64Array]:
+        """A suggested IK seed for the robot alone, "a typical pose in front of the robot"
+        (docs/method.md), or None when no target has an acceptable solution."""
     def __reduce__(self) -> Tuple[Any, ...]: ...
 
 class Scene:
