@@ -48,6 +48,6 @@ pub use branches::{
 };
 pub use pose::{rotation_log, target_from_xyzw};
 pub use settings::{IkSettings, Preference, AUTO_BRANCHES, MAX_BRANCHES};
-pub use single::ik;
+pub use single::{ik, reach_bound, reach_origin};
 pub use solver::IkSolver;
 pub use types::{Continuation, IkFailure, IkFailureReason, IkSolution, Tcp, TrajectoryFailure};

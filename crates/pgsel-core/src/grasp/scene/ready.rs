@@ -253,3 +253,30 @@ pub(super) fn object_path_warnings(
     }
     out
 }
+
+/// The suggested seed of a robot other than the bundled Panda in this scene
+/// (`docs/method.md#default-seed-of-a-robot-other-than-the-bundled-panda`):
+/// [`crate::seeding::suggest_seed`] with acceptable meaning no contact with the scene's
+/// obstacles, no self-collision (the filter made at `mid`, the middle of the ranges) and
+/// every moving collision body at least [`crate::seeding::GROUND_CLEARANCE`] above the
+/// base frame's xy-plane. `None` when no target has an acceptable solution.
+pub(super) fn suggested_seed(
+    built: &BuiltWorld,
+    model: &Model,
+    tcp: &crate::ik::Tcp,
+    mid: &[Real],
+    delta: Real,
+) -> Option<Vec<Real>> {
+    let world = &built.world;
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, mid).ok()?;
+    let filter = world.self_collision_filter(model, &data);
+    let mut scratch = world.scratch();
+    let mut accept = |m: &Model, d: &mut Data, _q: &[Real]| {
+        scratch.reset();
+        world.sample(m, d, &mut scratch, delta).contact.is_none()
+            && world.self_collision(m, d, &mut scratch, &filter).is_none()
+            && crate::seeding::lowest_body_height(world, m, d) >= crate::seeding::GROUND_CLEARANCE
+    };
+    crate::seeding::suggest_seed(model, tcp, &mut accept).map(|s| s.q)
+}

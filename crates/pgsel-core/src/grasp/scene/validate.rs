@@ -87,6 +87,7 @@ pub(super) fn build_scene(
     // What `rank` does before its first IK step, so that a valid scene never fails it.
     let mut built = None;
     let mut warnings = Vec::new();
+    let mut robot = robot;
     if let (Some(r), Some(t), true) = (&robot, &trajectory, c.issues.is_empty()) {
         let inputs = WorldInputs {
             model: &r.model,
@@ -104,6 +105,19 @@ pub(super) fn build_scene(
         ready::finger_values(&mut c, &gripper.finger_joints, &widths);
         if let (Some(b), Some(shape)) = (&built, &object.shape) {
             warnings = ready::object_path_warnings(&mut c, shape, t, &b.world);
+        }
+    }
+    // A robot other than the bundled Panda, with no robot.seed: the suggested seed of a
+    // typical pose in front of it first, then the middle of the ranges.
+    if let (Some(r), Some(b), None) = (robot.as_mut(), &built, &spec.robot.seed) {
+        if matches!(r.source, RobotSource::Urdf(_)) {
+            let placed = Model::clone(&r.model)
+                .with_base(r.base)
+                .with_gravity(r.gravity);
+            let mid = r.seeds[0].clone();
+            if let Some(q) = ready::suggested_seed(b, &placed, &r.tcp, &mid, spec.params.delta) {
+                r.seeds.insert(0, q);
+            }
         }
     }
     let (Some(robot), Some(trajectory), Some(built), true) =
