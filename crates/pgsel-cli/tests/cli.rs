@@ -493,7 +493,7 @@ fn inspect_suggests_a_seed_for_the_erd_ur5() {
         .unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("default seed (robot.seed when a scene gives none): [0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000]"), "{out}");
+    assert!(out.contains("middle of the joint ranges (a scene with no robot.seed tries the suggested seed below first, free of its obstacles, then this): [0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000]"), "{out}");
     let q = seed_line(&out).unwrap_or_else(|| panic!("{out}"));
     assert_eq!(q.len(), 6);
     assert!(q.iter().any(|v| v.abs() > 0.1), "{q:?}");

@@ -645,9 +645,9 @@ impl PyRobot {
     }
 
     /// Inverse kinematics of the TCP (``tcp_offset`` included) to the 4×4 world pose ``T``
-    /// from ``seed`` (default: the robot's default seed, as a scene without
-    /// ``robot.seed`` uses: the ready pose for :meth:`panda`, the middle of each joint's
-    /// range otherwise), joint limits as hard constraints. Deterministic for a
+    /// from ``seed`` (default: :attr:`default_seed`: the ready pose for :meth:`panda`,
+    /// the middle of each joint's range otherwise; a scene without ``robot.seed`` on a
+    /// URDF robot tries :meth:`suggested_seed` first), joint limits as hard constraints. Deterministic for a
     /// given ``rng_seed`` (used by the restarts). The GIL is released while it solves.
     ///
     /// Returns an :class:`IkResult`; an unreachable pose is ``success=False``, not an

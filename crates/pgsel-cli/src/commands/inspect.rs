@@ -86,10 +86,14 @@ pub fn run(urdf: &str, tcp: Option<&str>) -> Result<(), Failure> {
         model.root_inertia.mass
     );
     let limits: Vec<(Real, Real)> = model.joints.iter().map(|j| (j.lower, j.upper)).collect();
-    o!(
-        "default seed (robot.seed when a scene gives none): {}",
-        seed_list(&source.default_seed(&model), &limits)
-    );
+    let default = seed_list(&source.default_seed(&model), &limits);
+    if matches!(source, pgsel_core::io::RobotSource::Builtin(_)) {
+        o!("default seed (robot.seed when a scene gives none): {default}");
+    } else {
+        o!(
+            "middle of the joint ranges (a scene with no robot.seed tries the suggested seed below first, free of its obstacles, then this): {default}"
+        );
+    }
     text.push_str(&suggestion(&model, &geometry, &limits));
     emit(&text)
 }
