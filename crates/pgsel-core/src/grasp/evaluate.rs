@@ -213,6 +213,12 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
     let t0 = Instant::now();
     hand_targets(&p.object, &grasp.t_cg, &mut w.targets);
     let wanted = scene.params.ik.branches_for(model.nq()).max(1);
+    // `seeds` as validation made it; `seed` alone for a scene whose list was emptied.
+    let seeds = if scene.seeds.is_empty() {
+        std::slice::from_ref(&scene.seed)
+    } else {
+        &scene.seeds[..]
+    };
     // One branch: restarts from the grasp's pose hash (as before branches). Several: the
     // same sequence of starts for every grasp, so that nearby grasps get nearby branches
     // (IK from a fixed start moves continuously with the target; a hash does not).
@@ -223,32 +229,25 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
     };
     w.branches.clear();
     let found =
-        w.ik.check_trajectory(
-            model,
-            &w.data,
-            &scene.tcp,
-            &w.targets,
-            &scene.seeds[0],
-            &mut w.q,
-        )
-        .and_then(|first| {
-            w.ik.branches_checked(
-                model,
-                &mut w.data,
-                &scene.tcp,
-                &first,
-                &scene.seeds,
-                rng_seed,
-                wanted,
-                &mut w.branches,
-            )
-        });
+        w.ik.check_trajectory(model, &w.data, &scene.tcp, &w.targets, &seeds[0], &mut w.q)
+            .and_then(|first| {
+                w.ik.branches_checked(
+                    model,
+                    &mut w.data,
+                    &scene.tcp,
+                    &first,
+                    seeds,
+                    rng_seed,
+                    wanted,
+                    &mut w.branches,
+                )
+            });
     w.time.ik += t0.elapsed();
     if let Err(f) = found {
         return failed(p, w, ik_reason(model, &scene.params.ik, f));
     }
     let starts = FreshStarts {
-        seeds: &scene.seeds,
+        seeds,
         rng_seed: BRANCH_DRAWS_SEED,
     };
     let branches = std::mem::take(&mut w.branches);
@@ -261,7 +260,7 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
                 w.solved = 1;
             }
             if wanted > 1 {
-                screen(p, w, g, &branch.q0)?;
+                screen(p, w, g, &branch.q0, out)?;
             }
             let t0 = Instant::now();
             let tracked = w.ik.track_checked(
@@ -278,7 +277,8 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
                 Ok(_) => w.q.len(),
                 Err(f) => f.sample(),
             };
-            recovered = tracked.map_err(|f| ik_reason(model, &scene.params.ik, f))?;
+            recovered = w.ik.recovered;
+            tracked.map_err(|f| ik_reason(model, &scene.params.ik, f))?;
             evaluate_motion(p, w, g, keep_trajectory, out)
         });
         out.push(BranchEval {
@@ -297,7 +297,13 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
 /// With several branches, one whose first sample touches an obstacle, overlaps the held
 /// object or overlaps itself is not tracked: it is infeasible with that check's reason at
 /// sample 0, checked in the check order (`docs/method.md#ik-branches`).
-fn screen(p: &Prepared, w: &mut Worker, g: usize, q0: &[Real]) -> Result<(), Reason> {
+fn screen(
+    p: &Prepared,
+    w: &mut Worker,
+    g: usize,
+    q0: &[Real],
+    out: &mut Evaluation,
+) -> Result<(), Reason> {
     let params = &p.scene.params;
     let t0 = Instant::now();
     let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
@@ -305,10 +311,15 @@ fn screen(p: &Prepared, w: &mut Worker, g: usize, q0: &[Real]) -> Result<(), Rea
     let mut hit = None;
     if forward_kinematics(&p.model, &mut w.data, q0).is_ok() {
         if !params.allow_collision && world.num_obstacles() > 0 {
-            if let Some((b, h)) = world
-                .sample(&p.model, &w.data, &mut w.coll, params.delta)
-                .contact
-            {
+            let f = world.sample(&p.model, &w.data, &mut w.coll, params.delta);
+            if let Some((b, h)) = f.contact {
+                // The clearance of the only sample checked.
+                out.min_clearance = Some(f.min_clearance);
+                out.closest = f.closest.map(|(b, h)| Closest {
+                    sample: 0,
+                    link: world.body_link(b).to_string(),
+                    obstacle: world.obstacle_id(h).to_string(),
+                });
                 hit = Some(collision_reason(world, b, h, 0));
             }
         }
@@ -423,15 +434,11 @@ fn ik_reason(model: &Model, ik: &crate::ik::IkSettings, f: TrajectoryFailure) ->
                     Some(IkCause::OutOfReach),
                     None,
                 ),
-                Some(Continuation::StepLimit {
-                    step,
-                    joint,
-                    solutions,
-                }) => (
+                Some(Continuation::StepLimit { step, joint, .. }) => (
                     format!(
                         "sample {sample} is reachable but not within max_joint_step ({}) of \
-                         sample {}: of {solutions} solutions found afresh the closest steps \
-                         {step:.4} on joint '{}'; {step_knobs}",
+                         sample {}: the closest solution found steps {step:.4} on joint '{}'; \
+                         {step_knobs}",
                         ik.max_joint_step,
                         sample - 1,
                         name(joint)

@@ -282,8 +282,11 @@ impl IkSolver {
                 if k == 0 {
                     self.q.copy_from_slice(&self.seed);
                 } else {
+                    // Checked by the public entry and by scene validation; a short or
+                    // non-finite seed built in code starts from the first seed there.
                     for (i, j) in model.joints.iter().enumerate() {
-                        self.q[i] = seeds[k][i].clamp(j.lower, j.upper);
+                        let v = seeds[k].get(i).copied().filter(|v| v.is_finite());
+                        self.q[i] = v.unwrap_or(self.seed[i]).clamp(j.lower, j.upper);
                     }
                 }
                 BranchOrigin::Seed(k)
@@ -406,6 +409,7 @@ impl IkSolver {
         tcp: &Tcp,
         target: &Se3,
         prev: &[Real],
+        branch_start: &[Real],
         starts: &FreshStarts,
         k: usize,
     ) -> Fresh {
@@ -444,7 +448,8 @@ impl IkSolver {
             } else {
                 self.draw_restart(model, &mut rng);
             }
-            self.reference.copy_from_slice(&self.q);
+            // The seed preference pulls toward the branch's start, as along the branch.
+            self.reference.copy_from_slice(branch_start);
             let a = self.attempt(model, data, tcp, target, &goal, None);
             out.attempts += 1;
             if self.cancel.is_cancelled() {
@@ -500,7 +505,8 @@ impl IkSolver {
     /// `max_joint_step` / `max_prismatic_step`), the sample is solved afresh
     /// ([`LOCAL_DRAWS`] starts near the previous sample, the seeds, `restarts` draws);
     /// a solution within the step limit continues the branch, otherwise the failure
-    /// says which it is ([`Continuation`]). Returns how many samples were so recovered.
+    /// says which it is ([`Continuation`]). Returns how many samples were so recovered
+    /// (also left in [`IkSolver::recovered`], failure or not).
     /// Allocates only when a continuation fails.
     ///
     /// # Errors
@@ -554,7 +560,7 @@ impl IkSolver {
             self.settings.max_joint_step,
             self.settings.max_prismatic_step,
         );
-        let mut recovered = 0;
+        self.recovered = 0;
         for k in 1..targets.len() {
             if self.cancel.is_cancelled() {
                 return Err(TrajectoryFailure::Ik {
@@ -594,7 +600,7 @@ impl IkSolver {
                 Err(_) => None,
             };
             let tracked_q = self.q.clone();
-            let fresh = self.solve_afresh(model, data, tcp, &target, prev, starts, k);
+            let fresh = self.solve_afresh(model, data, tcp, &target, prev, &before[0], starts, k);
             if self.cancel.is_cancelled() {
                 return Err(TrajectoryFailure::Ik {
                     sample: k,
@@ -604,7 +610,7 @@ impl IkSolver {
             }
             if fresh.within {
                 rest[0].copy_from_slice(&self.q);
-                recovered += 1;
+                self.recovered += 1;
                 continue;
             }
             // The smallest step found, the tracker's converged jump included.
@@ -670,6 +676,6 @@ impl IkSolver {
                 }
             });
         }
-        Ok(recovered)
+        Ok(self.recovered)
     }
 }

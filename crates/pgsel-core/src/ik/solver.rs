@@ -41,6 +41,9 @@ pub struct IkSolver {
     /// The configuration of the `seed` preference: where the current attempt started
     /// (first sample), the branch's first-sample solution (tracking).
     pub(super) reference: Vec<Real>,
+    /// Samples the last branch tracked re-solved afresh within the step limit
+    /// (`docs/method.md#ik-failures`), whether it then failed or not.
+    pub recovered: usize,
     /// [`IkSolver::solve_trajectory`]'s seed as a list of fresh starts, kept between
     /// calls.
     pub(super) seed_store: Vec<Vec<Real>>,
@@ -70,6 +73,7 @@ impl IkSolver {
             seed: vec![0.0; n],
             tcp_point: Vec3::zeros(),
             reference: vec![0.0; n],
+            recovered: 0,
             seed_store: Vec::new(),
         }
     }

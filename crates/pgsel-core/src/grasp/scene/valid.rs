@@ -97,7 +97,8 @@ pub struct Scene {
     pub gravity: Vec3,
     /// TCP frame and `T_LG`.
     pub tcp: Tcp,
-    /// The first IK seed (`seeds[0]`): where the self-collision filter is made.
+    /// The first IK seed, equal to `seeds[0]` (keep them equal when changing either):
+    /// where the self-collision filter is made (`docs/method.md#feasibility`).
     pub seed: Vec<Real>,
     /// Every IK seed of the first sample, in order: `robot.seed` (one or a list) or the
     /// robot's default (`docs/method.md#ik-branches`).
