@@ -373,14 +373,8 @@ fn no_feasible_grasp_exits_0_with_best_null() {
     assert!(v["grasps"][0]["costs"].is_null());
 }
 
-/// Issue 12: the kinematic model loads without touching meshes, so `inspect` works on a
-/// URDF whose meshes are missing; `rank` (which builds the collision world) then fails
-/// with exit 2 naming the mesh.
-#[test]
-fn inspect_works_without_meshes_and_rank_names_the_missing_one() {
-    let urdf = tmp(
-        "no_meshes.urdf",
-        r#"<robot name="m">
+/// A one-joint URDF whose only collision mesh does not exist.
+const NO_MESH_URDF: &str = r#"<robot name="m">
   <link name="base"/>
   <link name="l1">
     <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
@@ -388,8 +382,14 @@ fn inspect_works_without_meshes_and_rank_names_the_missing_one() {
   </link>
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
-</robot>"#,
-    );
+</robot>"#;
+
+/// Issue 12: the kinematic model loads without touching meshes, so `inspect` works on a
+/// URDF whose meshes are missing; `rank` (which builds the collision world) then fails
+/// with exit 2 naming the mesh.
+#[test]
+fn inspect_works_without_meshes_and_rank_names_the_missing_one() {
+    let urdf = tmp("no_meshes.urdf", NO_MESH_URDF);
     let o = pgsel(&["inspect", urdf.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
@@ -449,18 +449,7 @@ fn inspect_prints_a_suggested_seed() {
     let o = pgsel(&["validate", pasted.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 
-    let urdf = tmp(
-        "seed_no_meshes.urdf",
-        r#"<robot name="m">
-  <link name="base"/>
-  <link name="l1">
-    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><mesh filename="meshes/gone.stl"/></geometry></collision>
-  </link>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
-    <limit lower="-1" upper="1" effort="100" velocity="10"/></joint>
-</robot>"#,
-    );
+    let urdf = tmp("seed_no_meshes.urdf", NO_MESH_URDF);
     let o = pgsel(&["inspect", urdf.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = String::from_utf8_lossy(&o.stdout);
