@@ -3,6 +3,10 @@
 //! grasp·samples per second, and the time split (IK / dynamics / collision / ranking)
 //! printed before the timed runs. Targets (issue 5): ≤ 20 ms on one thread, ≤ 12 ms on
 //! two. Then the same on one thread with 1, 2, 4 and 8 IK branches per grasp (issue 16).
+//! Then (issue 17) the bundled pick-and-place and sliding door against the same scenes on
+//! example-robot-data's Panda with its collision meshes (`assets/scenes/erd/panda_*.yaml`,
+//! skipped without `ROS_PACKAGE_PATH`), one thread, with the mesh Panda's time per
+//! grasp-sample over the bundled Panda's printed first (target: at most 1.5).
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use std::hint::black_box;
@@ -126,9 +130,62 @@ fn bench_rank(c: &mut Criterion) {
     g.finish();
 }
 
+/// Mean wall time of one ranking on `pool`, over `runs` rankings.
+fn mean_rank_time(pool: &rayon::ThreadPool, scene: &pgsel_core::grasp::Scene, runs: u32) -> Duration {
+    let start = std::time::Instant::now();
+    for _ in 0..runs {
+        pool.install(|| rank(black_box(scene), &RankOptions::default()))
+            .unwrap();
+    }
+    start.elapsed() / runs
+}
+
+/// Issue 17: each bundled Panda scene against its twin on example-robot-data's Panda
+/// with meshes (the same object, trajectory, grasps, obstacles and seed), one thread.
+fn bench_mesh_panda(c: &mut Criterion) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for (bundled, mesh) in [
+        ("cylinder_pick_place", "panda_pick_place"),
+        ("sliding_door", "panda_door"),
+    ] {
+        let b = load_scene(&dir.join(format!("{bundled}.yaml"))).unwrap();
+        let Ok(m) = load_scene(&dir.join(format!("erd/{mesh}.yaml"))) else {
+            eprintln!(
+                "erd/{mesh}.yaml skipped: set ROS_PACKAGE_PATH to example-robot-data's share directory"
+            );
+            continue;
+        };
+        let work = |s: &pgsel_core::grasp::Scene| (s.grasps.len() * s.trajectory.sample_count()) as f64;
+        let (tb, tm) = (mean_rank_time(&pool, &b, 10), mean_rank_time(&pool, &m, 10));
+        let (pb, pm) = (tb.as_secs_f64() / work(&b), tm.as_secs_f64() / work(&m));
+        let fm = pool.install(|| rank(&m, &RankOptions::default())).unwrap();
+        eprintln!(
+            "{mesh} (mesh Panda, {} of {} feasible) / {bundled} (bundled Panda), 1 thread, mean of 10: \
+             {:.3} / {:.3} µs per grasp-sample = {:.2}",
+            fm.feasible_count(),
+            fm.grasps.len(),
+            pm * 1e6,
+            pb * 1e6,
+            pm / pb
+        );
+        let mut g = c.benchmark_group(format!("rank_mesh_panda_{mesh}"));
+        for (name, s) in [("bundled_panda", &b), ("mesh_panda", &m)] {
+            g.throughput(Throughput::Elements(work(s) as u64));
+            g.bench_function(name, |bch| {
+                bch.iter(|| pool.install(|| rank(black_box(s), &RankOptions::default()).unwrap()))
+            });
+        }
+        g.finish();
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).measurement_time(Duration::from_secs(4));
-    targets = bench_rank
+    targets = bench_rank, bench_mesh_panda
 }
 criterion_main!(benches);

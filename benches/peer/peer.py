@@ -248,7 +248,7 @@ class Robot:
         if seed is None:  # pgsel's suggested seed is not reproduced; the middle of the ranges
             seed = [0.5 * (a + b) if np.isfinite(a + b) else 0.0 for a, b in zip(self.lo, self.hi)]
         self.seeds = [np.array(s, float) for s in (seed if isinstance(seed[0], list) else [seed])]
-        self.worlds = {}
+        self._world, self._placed, self._placements = None, None, {}
 
     def lock_values(self, extra: dict) -> tuple[list[int], np.ndarray]:
         full = self.full
@@ -286,13 +286,41 @@ class Robot:
         return model, geom
 
     def world(self, width):
-        """The collision world for a grasp width (the fingers at `k * width`)."""
+        """The collision world, its finger bodies placed for a grasp width (the fingers
+        at `k * width`, docs/grasp-sources.md#the-gripper)."""
+        if self._world is None:
+            self._world = World(self, self.geom)
+            self._placed = None
         fingers = self.gripper.get("finger_joints") or {}
         key = width if (width is not None and fingers) else None
-        if key not in self.worlds:
-            geom = self.geom if key is None else self.reduced({j: k * width for j, k in fingers.items()})[1]
-            self.worlds[key] = World(self, geom)
-        return self.worlds[key]
+        if key != self._placed:
+            extra = {} if key is None else {j: k * width for j, k in fingers.items()}
+            for i, x in self.locked_placements(extra).items():
+                self._world.geom.geometryObjects[i].placement = x
+                self._world.checks.geometryObjects[i].placement = x
+            self._placed = key
+        return self._world
+
+    def locked_placements(self, extra: dict) -> dict:
+        """Placements in their reduced joint of the bodies on locked joints, with the
+        locked joints at their values plus `extra`."""
+        key = tuple(sorted(extra.items()))
+        if key in self._placements:
+            return self._placements[key]
+        full, fg = self.full, self.full_geom
+        _, q_ref = self.lock_values(extra)
+        fd, gd = full.createData(), fg.createData()
+        pin.updateGeometryPlacements(full, fd, fg, gd, q_ref)
+        chain = {full.getJointId(self.model.names[j]) for j in range(1, self.model.njoints)}
+        out = {}
+        for i, go in enumerate(fg.geometryObjects):
+            if go.parentJoint != 0 and go.parentJoint not in chain:
+                jr = self.geom.geometryObjects[i].parentJoint
+                assert self.geom.geometryObjects[i].name == go.name
+                jf = full.getJointId(self.model.names[jr]) if jr != 0 else 0
+                out[i] = fd.oMi[jf].inverse() * gd.oMg[i]
+        self._placements[key] = out
+        return out
 
 
 def shape(spec: dict):
@@ -331,11 +359,17 @@ class World:
             self.obst_id.append(oid)
             self.link.append(None)
         allowed = {(c["link"], c["obstacle"]) for c in r.params.get("allowed_contacts", []) or []}
-        for b in self.bodies:  # the field: every moving arm body against every obstacle
+        # the field: every moving arm body against every obstacle; pair_body[p] is the
+        # body (column of the field) of pair p, the field takes the nearest obstacle
+        self.pair_body, field_bodies = [], {}
+        for b in self.bodies:
             for h, oid in zip(self.obst, self.obst_id):
                 if (self.link[b], oid) not in allowed:
                     self.geom.addCollisionPair(pin.CollisionPair(b, h))
+                    self.pair_body.append(field_bodies.setdefault(b, len(field_bodies)))
         self.n_field = len(self.geom.collisionPairs)
+        self.n_field_bodies = len(field_bodies)
+        self.pair_body = np.array(self.pair_body, dtype=int)
         self.field_data = self.geom.createData()
         for req in self.field_data.distanceRequests:
             req.gjk_tolerance = 1e-12
@@ -568,7 +602,9 @@ class Evaluator:
             pin.computeDistances(r.model, w.data, w.geom, w.field_data, q[k])
             dist[k] = [res.min_distance for res in w.field_data.distanceResults]
         dist = np.maximum(dist, 0.0)
-        j_c = float(np.sum(1.0 / (dist + self.delta)))
+        nearest = np.full((n_s, w.n_field_bodies), np.inf)  # C_jk = min_h distance
+        np.minimum.at(nearest, (slice(None), w.pair_body), dist)
+        j_c = float(np.sum(1.0 / (nearest + self.delta)))
         if check and not self.allow_collision and w.n_field:
             hit = np.argwhere(dist <= 0.0)
             if len(hit):
