@@ -131,7 +131,11 @@ fn bench_rank(c: &mut Criterion) {
 }
 
 /// Mean wall time of one ranking on `pool`, over `runs` rankings.
-fn mean_rank_time(pool: &rayon::ThreadPool, scene: &pgsel_core::grasp::Scene, runs: u32) -> Duration {
+fn mean_rank_time(
+    pool: &rayon::ThreadPool,
+    scene: &pgsel_core::grasp::Scene,
+    runs: u32,
+) -> Duration {
     let start = std::time::Instant::now();
     for _ in 0..runs {
         pool.install(|| rank(black_box(scene), &RankOptions::default()))
@@ -159,7 +163,8 @@ fn bench_mesh_panda(c: &mut Criterion) {
             );
             continue;
         };
-        let work = |s: &pgsel_core::grasp::Scene| (s.grasps.len() * s.trajectory.sample_count()) as f64;
+        let work =
+            |s: &pgsel_core::grasp::Scene| (s.grasps.len() * s.trajectory.sample_count()) as f64;
         let (tb, tm) = (mean_rank_time(&pool, &b, 10), mean_rank_time(&pool, &m, 10));
         let (pb, pm) = (tb.as_secs_f64() / work(&b), tm.as_secs_f64() / work(&m));
         let fm = pool.install(|| rank(&m, &RankOptions::default())).unwrap();

@@ -437,6 +437,7 @@ class Ik:
         self.it_step = np.where(r.revolute, p["iteration_step"], p["iteration_prismatic_step"])
         self.max_step = np.where(r.revolute, p["max_joint_step"], p["max_prismatic_step"])
         self.rng = np.random.default_rng(0)
+        self.reach = None
 
     def error(self, q, target):
         r = self.r
@@ -445,42 +446,100 @@ class Ik:
         e = np.concatenate([target.translation - x.translation, pin.log3(target.rotation @ x.rotation.T)])
         return e
 
-    def solve(self, q, target, tol_p, tol_o, iters):
-        """Damped least squares from q; (q, converged, |e_p|, |e_o|)."""
-        r, p = self.r, self.p
+    def box_qp(self, H, g, lb, ub):
+        """min ½ xᵀHx − gᵀx subject to lb ≤ x ≤ ub: the unconstrained minimiser when it
+        is inside the box, else a primal active set (fix violated bounds, solve the free
+        block, release bounds whose multiplier has the wrong sign)."""
+        x = np.linalg.solve(H, g)
+        if np.all((x >= lb) & (x <= ub)):
+            return x
+        state = np.where(x < lb, -1, np.where(x > ub, 1, 0))
+        for _ in range(2 * len(x) + 2):
+            x = np.where(state < 0, lb, np.where(state > 0, ub, 0.0))
+            free = state == 0
+            if free.any():
+                rhs = g[free] - H[np.ix_(free, ~free)] @ x[~free]
+                x[free] = np.linalg.solve(H[np.ix_(free, free)], rhs)
+            lo_v, hi_v = free & (x < lb), free & (x > ub)
+            if lo_v.any() or hi_v.any():
+                state[lo_v], state[hi_v] = -1, 1
+                continue
+            grad = H @ x - g  # multipliers of the fixed bounds
+            release = ((state < 0) & (grad < 0)) | ((state > 0) & (grad > 0))
+            if not release.any():
+                return x
+            state[release] = 0
+        return np.clip(x, lb, ub)
+
+    def attempt(self, q, target, tol_p, tol_o, iters, stall):
+        """Damped least squares from q with Levenberg-Marquardt trust control (a step
+        that does not reduce the weighted error is undone and retried with the damping
+        raised); (best q, converged, |e_p|, |e_o|)."""
+        r, p, w = self.r, self.p, self.w
         q = q.copy()
-        hist = []
-        for it in range(iters + 1):
+        best = (np.inf, np.inf, np.inf)
+        best_q = q.copy()
+        nu, it, checkpoint = 1.0, 0, np.inf
+        while True:
             e = self.error(q, target)
-            ep, eo = np.linalg.norm(e[:3]), np.linalg.norm(e[3:])
+            err2 = float(e @ (w * e))
+            ep, eo = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
             if ep <= tol_p and eo <= tol_o:
                 return q, True, ep, eo
-            if it == iters:
+            if err2 < best[0]:
+                best, best_q = (err2, ep, eo), q.copy()
+                nu = max(nu * 0.25, 1.0)
+            else:
+                if it == 0 or nu >= 1e12:
+                    break
+                q = best_q.copy()
+                e = self.error(q, target)
+                nu *= 4.0
+            if it >= iters:
                 break
-            werr = float(e @ (self.w * e))
-            hist.append(werr)
-            if len(hist) > 10 and hist[-1] > 0.97 * hist[-11]:
-                break
+            if stall and it % 10 == 0:
+                if it > 0 and best[0] > 0.97 * checkpoint:
+                    break
+                checkpoint = best[0]
             J = pin.computeFrameJacobian(r.model, r.data, q, r.fid, LWA)
-            JW = J.T * self.w
-            dq = np.linalg.solve(JW @ J + (werr + p["damping"]) * np.eye(r.n), JW @ e)
-            s = np.max(np.abs(dq) / self.it_step)
-            if s > 1.0:
-                dq /= s
-            q = np.clip(q + dq, r.lo, r.hi)
-        return q, False, ep, eo
+            lam = nu * (float(e @ (w * e)) + p["damping"])
+            JW = J.T * w
+            H = JW @ J + lam * np.eye(r.n)
+            lb = np.minimum(np.maximum(r.lo - q, -self.it_step), 0.0)
+            ub = np.maximum(np.minimum(r.hi - q, self.it_step), 0.0)
+            q = np.clip(q + self.box_qp(H, JW @ e, lb, ub), r.lo, r.hi)
+            it += 1
+        return best_q, False, best[1], best[2]
 
     def point(self, q0, target):
+        """One solve from q0, refined toward the refinement tolerances (kept only when
+        it still meets the feasibility tolerances)."""
         p = self.p
-        q, ok, ep, eo = self.solve(q0, target, p["position_tolerance"], p["orientation_tolerance"], p["max_iterations"])
+        q, ok, _, _ = self.attempt(q0, target, p["position_tolerance"], p["orientation_tolerance"], p["max_iterations"], True)
         if not ok:
             return q, False
-        q2, _, ep2, eo2 = self.solve(
-            q, target, p["refine_position_tolerance"], p["refine_orientation_tolerance"], p["refine_iterations"]
+        q2, _, ep2, eo2 = self.attempt(
+            q, target, p["refine_position_tolerance"], p["refine_orientation_tolerance"], p["refine_iterations"], False
         )
-        if ep2 <= p["position_tolerance"] and eo2 <= p["orientation_tolerance"] and ep2 + eo2 < ep + eo:
+        if ep2 <= p["position_tolerance"] and eo2 <= p["orientation_tolerance"]:
             q = q2
         return q, True
+
+    def reachable(self, target) -> bool:
+        """The chain's reach bound (docs/method.md#ik-tracking): the TCP stays within
+        sum of the placement translations after the first joint, the prismatic strokes
+        and the TCP's offset in its body, of the first joint's origin."""
+        if self.reach is None:
+            m = self.r.model
+            reach = float(np.linalg.norm(self.r.t_jg.translation))
+            for j in range(1, self.r.tcp_joint + 1):
+                if not self.r.revolute[j - 1]:
+                    reach += max(abs(self.r.lo[j - 1]), abs(self.r.hi[j - 1]))
+                if j > 1:
+                    reach += float(np.linalg.norm(m.jointPlacements[j].translation))
+            self.reach = (reach, m.jointPlacements[1].translation.copy())
+        reach, origin = self.reach
+        return np.linalg.norm(target.translation - origin) <= reach + self.p["position_tolerance"]
 
     def draws(self, k):
         r = self.r
@@ -492,6 +551,8 @@ class Ik:
         """Joint path along the targets; (q array, None) or (q so far, reason)."""
         p, r = self.p, self.r
         q = None
+        if not self.reachable(targets[0]):
+            return np.zeros((0, r.n)), ("ik_failed", 0)
         for s in self.r.seeds + self.draws(p["restarts"]):
             q, ok = self.point(s, targets[0])
             if ok:
