@@ -5,7 +5,8 @@ For every scene, `--runs` rounds (default 5), each running `pgsel rank SCENE --f
 json` and then `python peer.py SCENE` as fresh processes and timing each from spawn to
 exit (wall clock: interpreter start-up, imports, model and mesh loading included, as a
 user waits for it). Prints per scene the medians, their ratio, pgsel's time per
-grasp-sample, and how many grasps each found feasible; then, for the example-robot-data
+grasp-sample, the CPU time of each (user + system, all threads: the figure a loaded
+machine disturbs least), and how many grasps each found feasible; then, for the example-robot-data
 Panda with meshes, its pgsel time per grasp-sample over the bundled Panda's on the same
 scene.
 
@@ -24,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -44,10 +46,15 @@ SCENES = [
 PAIRS = {"erd/panda_pick_place.yaml": "cylinder_pick_place.yaml", "erd/panda_door.yaml": "sliding_door.yaml"}
 
 
-def timed(cmd: list[str], env: dict) -> float:
+def timed(cmd: list[str], env: dict) -> tuple[float, float]:
+    """(wall, CPU) seconds of one process, spawn to exit; CPU is user + system of the
+    child (all its threads)."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    return time.perf_counter() - t
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
 def erd_ok(scene: Path) -> bool:
@@ -87,10 +94,14 @@ def main() -> int:
         pg = json.loads(pg_out.read_text())
         pe = json.loads(peer_out.read_text())
         work = len(pg["grasps"]) * len(pg["object_trajectory"]["t"])
-        t_pg, t_pe = [], []
+        t_pg, t_pe, c_pg, c_pe = [], [], [], []
         for _ in range(args.runs):
-            t_pg.append(timed([args.pgsel, "rank", str(scene), "--format", "json"], penv))
-            t_pe.append(timed([args.python, str(HERE / "peer.py"), str(scene), "--quiet"], env))
+            w, c = timed([args.pgsel, "rank", str(scene), "--format", "json"], penv)
+            t_pg.append(w)
+            c_pg.append(c)
+            w, c = timed([args.python, str(HERE / "peer.py"), str(scene), "--quiet"], env)
+            t_pe.append(w)
+            c_pe.append(c)
         rows.append(
             {
                 "scene": str(scene.relative_to(REPO / "assets/scenes")) if scene.is_relative_to(REPO / "assets/scenes") else str(scene),
@@ -98,6 +109,8 @@ def main() -> int:
                 "grasps": len(pg["grasps"]),
                 "pgsel": statistics.median(t_pg),
                 "peer": statistics.median(t_pe),
+                "pgsel_cpu": statistics.median(c_pg),
+                "peer_cpu": statistics.median(c_pe),
                 "feasible": (sum(g["feasible"] for g in pg["grasps"]), sum(g["costs"] is not None for g in pe["grasps"])),
             }
         )
@@ -105,14 +118,19 @@ def main() -> int:
         print(f"{r['scene']}: pgsel {[round(x * 1e3) for x in t_pg]} ms, peer {[round(x * 1e3) for x in t_pe]} ms", flush=True)
     print()
     print(f"whole process, median of {args.runs} (pgsel threads: {args.threads or 'default'})")
-    print("| scene | grasps × samples | pgsel ms | peer ms | peer / pgsel | pgsel µs per grasp-sample | feasible pgsel / peer |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| scene | grasps × samples | pgsel ms | peer ms | peer / pgsel | pgsel µs per grasp-sample "
+        "| CPU: pgsel ms | CPU: peer ms | CPU: peer / pgsel | feasible pgsel / peer |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
     by = {}
     for r in rows:
         by[r["scene"]] = r
         print(
             f"| {r['scene']} | {r['work']} | {r['pgsel'] * 1e3:.1f} | {r['peer'] * 1e3:.0f} | "
-            f"{r['peer'] / r['pgsel']:.0f}× | {r['pgsel'] / r['work'] * 1e6:.2f} | {r['feasible'][0]} / {r['feasible'][1]} |"
+            f"{r['peer'] / r['pgsel']:.0f}× | {r['pgsel'] / r['work'] * 1e6:.2f} | "
+            f"{r['pgsel_cpu'] * 1e3:.1f} | {r['peer_cpu'] * 1e3:.0f} | {r['peer_cpu'] / r['pgsel_cpu']:.0f}× | "
+            f"{r['feasible'][0]} / {r['feasible'][1]} |"
         )
     for mesh, bundled in PAIRS.items():
         if mesh in by and bundled in by:
