@@ -675,7 +675,10 @@ class Evaluator:
                 w.checks.geometryObjects[w.object].placement = t_jc
             for k in range(n_s):
                 if pin.computeCollisions(r.model, w.data, w.checks, w.check_data, q[k], True):
-                    p = next(i for i, res in enumerate(w.check_data.collisionResults) if res.isCollision())
+                    active = w.check_data.activeCollisionPairs
+                    p = next(
+                        i for i, res in enumerate(w.check_data.collisionResults) if active[i] and res.isCollision()
+                    )
                     return None, ("object_collision" if p < w.n_object else "self_collision", k)
         # torque, eq. (3)
         imp = 0.5 * (tau[:-1] + tau[1:]) * dt
