@@ -2,6 +2,12 @@
 //! without payload), CRBA and effective mass, with the `k` crate (openrr) as the Rust
 //! peer where it has the same function. `benches/compare_pinocchio.sh` runs this and
 //! Pinocchio's C++ library in one sitting and prints the ratios.
+//!
+//! Another robot: `PGSEL_BENCH_URDF=path/to/robot.urdf PGSEL_BENCH_TIP=tcp_link` times
+//! FK, Jacobians, RNEA and CRBA (group `pgsel`) on the chain from the URDF root to the
+//! tip link (every other joint locked), without the `k` peer; `package://` URIs are not
+//! needed (no geometry is built). `PGSEL_BENCH_QUICK=1` shortens criterion's
+//! measurement (0.3 s warm-up, 1 s measuring, 30 samples) for the per-robot runs.
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix3, Vector3};
 use pgsel_core::algorithm::{
@@ -34,7 +40,15 @@ fn inputs(model: &Model) -> Inputs {
             model
                 .joints
                 .iter()
-                .map(|j| rng.random_range(j.lower..=j.upper))
+                .map(|j| {
+                    // Continuous joints: one turn (Pinocchio draws their angle there too).
+                    let (lo, hi) = if j.lower.is_finite() && j.upper.is_finite() {
+                        (j.lower, j.upper)
+                    } else {
+                        (-std::f64::consts::PI, std::f64::consts::PI)
+                    };
+                    rng.random_range(lo..=hi)
+                })
                 .collect(),
         );
         v.push((0..n).map(|_| rng.random_range(-1.0..1.0)).collect());
@@ -43,7 +57,50 @@ fn inputs(model: &Model) -> Inputs {
     Inputs { q, v, a }
 }
 
+/// The robot from `PGSEL_BENCH_URDF` / `PGSEL_BENCH_TIP`, when set.
+fn env_robot() -> Option<Model> {
+    let path = std::env::var_os("PGSEL_BENCH_URDF")?;
+    let tip = std::env::var("PGSEL_BENCH_TIP").expect("PGSEL_BENCH_TIP names the tip link");
+    let opts = pgsel_core::io::urdf::ModelOptions::with_tcp(&tip);
+    Some(
+        pgsel_core::io::urdf::from_file(std::path::Path::new(&path), &opts)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.to_string_lossy())),
+    )
+}
+
+/// FK, all joint Jacobians, RNEA and CRBA on another robot (`PGSEL_BENCH_URDF`).
+fn bench_robot(c: &mut Criterion, model: &Model) {
+    let mut data = Data::new(model);
+    let inp = inputs(model);
+    let mut g = c.benchmark_group("pgsel");
+    let mut i = 0usize;
+    let mut next = || {
+        i = (i + 1) % N;
+        i
+    };
+    g.bench_function("fk", |b| {
+        b.iter(|| forward_kinematics(model, &mut data, black_box(&inp.q[next()])))
+    });
+    g.bench_function("jacobians", |b| {
+        b.iter(|| compute_joint_jacobians(model, &mut data, black_box(&inp.q[next()])))
+    });
+    g.bench_function("rnea", |b| {
+        b.iter(|| {
+            let k = next();
+            rnea(model, &mut data, black_box(&inp.q[k]), &inp.v[k], &inp.a[k], None).map(|t| t[0])
+        })
+    });
+    g.bench_function("crba", |b| {
+        b.iter(|| crba(model, &mut data, black_box(&inp.q[next()]), None).map(|m| m[(0, 0)]))
+    });
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
+    if let Some(model) = env_robot() {
+        bench_robot(c, &model);
+        return;
+    }
     let model = Model::panda();
     let mut data = Data::new(&model);
     let inp = inputs(&model);
@@ -147,9 +204,24 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+fn config() -> Criterion {
+    use std::time::Duration;
+    if std::env::var_os("PGSEL_BENCH_QUICK").is_some() {
+        Criterion::default()
+            .sample_size(30)
+            .warm_up_time(Duration::from_millis(300))
+            .measurement_time(Duration::from_secs(1))
+    } else {
+        Criterion::default()
+            .sample_size(60)
+            .warm_up_time(Duration::from_millis(500))
+            .measurement_time(Duration::from_secs(2))
+    }
+}
+
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(60).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    config = config();
     targets = bench
 }
 criterion_main!(benches);

@@ -15,7 +15,8 @@
 // 2000 states in turn, 200 times over (400,000 calls; cycling through many states keeps
 // the branch predictor and the caches from specialising on one). Each algorithm runs 5
 // rounds and the fastest round's mean per call is printed: on a shared machine the
-// fastest round is the one least disturbed by other processes. The clock is
+// fastest round is the one least disturbed by other processes. PIN_BENCH_PASSES (an
+// environment variable) sets another number of passes per round, for quicker runs. The clock is
 // std::chrono::steady_clock, read once per round.
 //
 // Output, one `name value` pair a line (benches/compare_pinocchio.sh parses it):
@@ -23,12 +24,15 @@
 //   fk_ns 191.7
 //   ...
 //
-// usage: pin_bench URDF [LAST_CHAIN_JOINT_INDEX]
+// usage: pin_bench URDF [LAST_CHAIN_JOINT_INDEX | --tip LINK]
 // Pinocchio numbers its joints from 1 in URDF order (0 is the universe). Joints with an
 // index above LAST_CHAIN_JOINT_INDEX are locked at their neutral value (0 for revolute
 // and prismatic joints) and removed, so that for the bundled Panda `7` leaves the seven
-// arm joints and locks the two finger joints, as pgsel's model does. Without the index
-// every joint of the URDF stays movable.
+// arm joints and locks the two finger joints, as pgsel's model does. With `--tip LINK`
+// every joint not on the path from the root to LINK is locked at its neutral value and
+// removed (pgsel's model of a robot with TCP LINK: the chain from the root to it, the
+// rest locked; for a tree such as Baxter or Tiago, one arm). Without either every joint
+// of the URDF stays movable.
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
@@ -51,7 +55,7 @@ namespace pin = pinocchio;
 namespace {
 
 constexpr int kStates = 2000;  // distinct states, cycled through
-constexpr int kPasses = 200;   // passes over them per round: 400,000 calls
+int kPasses = 200;             // passes over them per round: 400,000 calls (PIN_BENCH_PASSES)
 constexpr int kRounds = 5;     // the fastest round is reported
 
 struct States {
@@ -95,10 +99,11 @@ double best_ns_per_call(Call call) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || argc > 3) {
-    std::cerr << "usage: " << argv[0] << " URDF [LAST_CHAIN_JOINT_INDEX]\n";
+  if (argc < 2 || argc > 4 || (argc == 4 && std::string(argv[2]) != "--tip")) {
+    std::cerr << "usage: " << argv[0] << " URDF [LAST_CHAIN_JOINT_INDEX | --tip LINK]\n";
     return 2;
   }
+  if (const char* p = std::getenv("PIN_BENCH_PASSES")) kPasses = std::max(1, std::atoi(p));
   pin::Model urdf_model;
   try {
     pin::urdf::buildModel(std::string(argv[1]), urdf_model);
@@ -108,7 +113,25 @@ int main(int argc, char** argv) {
   }
 
   pin::Model model = urdf_model;
-  if (argc == 3) {
+  if (argc == 4) {
+    const std::string tip = argv[3];
+    if (!urdf_model.existFrame(tip)) {
+      std::cerr << "no link named " << tip << "\n";
+      return 2;
+    }
+    std::vector<bool> on_path(urdf_model.njoints, false);
+    for (pin::JointIndex j = urdf_model.frames[urdf_model.getFrameId(tip)].parentJoint; j > 0;
+         j = urdf_model.parents[j]) {
+      on_path[j] = true;
+    }
+    std::vector<pin::JointIndex> locked;
+    for (pin::JointIndex j = 1; j < pin::JointIndex(urdf_model.njoints); ++j) {
+      if (!on_path[j]) locked.push_back(j);
+    }
+    if (!locked.empty()) {
+      model = pin::buildReducedModel(urdf_model, locked, pin::neutral(urdf_model));
+    }
+  } else if (argc == 3) {
     char* end = nullptr;
     const long last = std::strtol(argv[2], &end, 10);
     if (*end != '\0' || last < 1 || last >= long(urdf_model.njoints)) {

@@ -5,9 +5,11 @@
 # the joint limits, 200 passes over them per round (400,000 calls), best of 5 rounds.
 # See the comment at the top of pin_bench.cpp for the details of the protocol.
 #
-# usage: benches/peers/pin_bench.sh URDF [LAST_CHAIN_JOINT_INDEX]
+# usage: benches/peers/pin_bench.sh URDF [LAST_CHAIN_JOINT_INDEX | --tip LINK]
 #   joints numbered above LAST_CHAIN_JOINT_INDEX (Pinocchio's numbering, 1 = the first
-#   URDF joint) are locked at 0; e.g. `assets/robots/panda/panda.urdf 7`.
+#   URDF joint) are locked at 0; e.g. `assets/robots/panda/panda.urdf 7`. With
+#   `--tip LINK` every joint off the root-to-LINK path is locked at 0 (pgsel's model
+#   with TCP LINK); e.g. `.../baxter.urdf --tip left_hand`.
 #
 # Needs python3 (with the venv module) and g++. The first run makes a virtualenv
 # (PIN_BENCH_VENV, default ~/.cache/pgsel/pin-bench-venv) and installs Pinocchio's PyPI
@@ -18,7 +20,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 if [ $# -lt 1 ]; then
-  echo "usage: $0 URDF [LAST_CHAIN_JOINT_INDEX]" >&2
+  echo "usage: $0 URDF [LAST_CHAIN_JOINT_INDEX | --tip LINK]" >&2
   exit 2
 fi
 venv=${PIN_BENCH_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/pgsel/pin-bench-venv}

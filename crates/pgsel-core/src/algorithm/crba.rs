@@ -1,12 +1,17 @@
 use crate::error::Result;
 use crate::math::{DMat, Real, Vec3};
-use crate::model::{AxisRot, Data, FastJoint, Joint, Model};
+use crate::model::{AxisRot, Data, Model, Step};
 use crate::spatial::{Force, OriginInertia};
 
-use super::kinematics::{axis_rots, fk_axes_unchecked};
+use super::kinematics::axis_rots;
+#[cfg(test)]
+use super::kinematics::fk_axes_unchecked;
 use super::payload::Payload;
-use super::perm::{force_to_parent, with_z_perm, SignedPerm};
-use super::shared::{check_len, check_payload, world_inertias};
+use super::perm::{force_to_parent, force_to_parent_prismatic, with_rot, ConstRot};
+use super::shared::check_len;
+use super::shared::check_payload;
+#[cfg(test)]
+use super::shared::world_inertias;
 use crate::simd::F64x2;
 
 /// Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (both triangles),
@@ -26,23 +31,21 @@ pub fn crba<'d>(
     Ok(&data.m)
 }
 
-/// CRBA into `data.m` (inputs checked by the caller). Chains whose joints are all
-/// revolute about `±z` with signed-permutation placements (after snapping, most arms)
-/// take [`crba_z_chain`]; any other joint sends the whole call to [`crba_world`].
+/// CRBA into `data.m` (inputs checked by the caller), in aligned body frames
+/// ([`crba_z_chain`]) for every chain.
 pub(crate) fn crba_unchecked(
     model: &Model,
     data: &mut Data,
     q: &[Real],
     payload: Option<&Payload>,
 ) {
-    if !crba_z_chain(model, data, q, payload) {
-        crba_world(model, data, q, payload);
-    }
+    crba_z_chain(model, data, q, payload);
 }
 
 /// The general CRBA, in the world frame: forward kinematics with the joint axes, every
 /// body inertia rotated to the world, composite inertias as a plain sum down the chain
-/// and `M_ij = S_j · (Ic_i S_i)`.
+/// and `M_ij = S_j · (Ic_i S_i)`. The tests' reference.
+#[cfg(test)]
 pub(crate) fn crba_world(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) {
     fk_axes_unchecked(model, data, q);
     world_inertias(model, data, payload);
@@ -111,55 +114,72 @@ impl SymInertia {
         }
     }
 
-    /// The body expressed in the parent frame of joint `j` (placement rotation `p`)
-    /// turned by `r`: rotated
-    /// about `z` (double-angle form), permuted by `p`, then moved to the parent origin
-    /// with the parallel-axis rule written in `h` (no division by the mass).
+    /// `Ic S` for `S` the unit linear motion along `+z`: `(m e_z, h × e_z)`.
     #[inline(always)]
-    fn in_parent<P: SignedPerm>(&self, p: P, r: AxisRot, j: &Joint) -> Self {
-        let [xx, yy, zz, xy, xz, yz] = self.i;
-        let (c, s) = (r.c, r.s);
-        let (c2, s2) = (c * c - s * s, 2.0 * c * s);
-        let avg = 0.5 * (xx + yy);
-        let dif = 0.5 * (xx - yy);
-        let e = c2 * dif - s2 * xy;
-        let rotated = [
-            [avg + e, s2 * dif + c2 * xy, c * xz - s * yz],
-            [s2 * dif + c2 * xy, avg - e, s * xz + c * yz],
-            [c * xz - s * yz, s * xz + c * yz, zz],
-        ];
-        // P I Pᵀ: entry (row a, row b) is sign a · sign b · I[a][b].
-        let mut q = [[0.0; 3]; 3];
-        for a in 0..3 {
-            for b in 0..3 {
-                q[p.row(a)][p.row(b)] = p.sign(a) * p.sign(b) * rotated[a][b];
-            }
+    fn apply_z_lin(&self) -> Force {
+        Force {
+            lin: Vec3::new(0.0, 0.0, self.mass),
+            ang: Vec3::new(self.h.y, -self.h.x, 0.0),
         }
-        let mut h = p.mul_vec(&rot_z(r, &self.h));
-        let mut i = [q[0][0], q[1][1], q[2][2], q[0][1], q[0][2], q[1][2]];
-        // Moved to the parent origin one non-zero entry of the joint origin `t` at a
-        // time (translations compose), each a parallel-axis shift along one axis `a`
-        // by `τ`, written in `h` (no division by the mass): the diagonal entries but
-        // `a`'s grow by `2 τ h_a + m τ²`, the off-diagonal ones of row `a` lose
-        // `τ h_b`, and `h_a` grows by `m τ`.
-        const OTHERS: [(usize, usize, usize, usize); 3] =
-            [(1, 2, 3, 4), (0, 2, 3, 5), (0, 1, 4, 5)];
-        for (a, &(b, c, ab, ac)) in OTHERS.iter().enumerate() {
-            if j.placement_trans_nonzero[a] {
-                let tau = j.placement.trans[a];
-                let d = tau * (2.0 * h[a] + self.mass * tau);
-                i[b] += d;
-                i[c] += d;
-                i[ab] -= tau * h[b];
-                i[ac] -= tau * h[c];
-                h[a] += self.mass * tau;
-            }
-        }
-        Self {
+    }
+
+    /// The same body seen from a frame displaced by `-τ e_a` (the body moved by `τ`
+    /// along axis `a`): the parallel-axis shift written in `h` (no division by the
+    /// mass): the diagonal entries but `a`'s grow by `2 τ h_a + m τ²`, the off-diagonal
+    /// ones of row `a` lose `τ h_b`, and `h_a` grows by `m τ`.
+    #[inline(always)]
+    fn shift(&mut self, a: usize, tau: Real) {
+        const OTHERS: [(usize, usize, usize, usize); 3] = [(1, 2, 3, 4), (0, 2, 3, 5), (0, 1, 4, 5)];
+        let (b, c, ab, ac) = OTHERS[a];
+        let (h, i) = (&mut self.h, &mut self.i);
+        let d = tau * (2.0 * h[a] + self.mass * tau);
+        i[b] += d;
+        i[c] += d;
+        i[ab] -= tau * h[b];
+        i[ac] -= tau * h[c];
+        h[a] += self.mass * tau;
+    }
+
+    /// The body expressed in the parent's aligned frame of step `st` (constant rotation
+    /// `p`): turned by `r` about `z` (double-angle form) for a revolute joint, or moved
+    /// by `d` along `z` for a prismatic one, rotated by `p`, then moved to the parent
+    /// origin one non-zero entry of the step's origin at a time (translations compose).
+    #[inline(always)]
+    fn in_parent<P: ConstRot>(&self, p: P, r: AxisRot, d: Real, st: &Step) -> Self {
+        let mut body = *self;
+        let (rotated, h) = if st.prismatic {
+            body.shift(2, d);
+            let [xx, yy, zz, xy, xz, yz] = body.i;
+            ([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], body.h)
+        } else {
+            let [xx, yy, zz, xy, xz, yz] = self.i;
+            let (c, s) = (r.c, r.s);
+            let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+            let avg = 0.5 * (xx + yy);
+            let dif = 0.5 * (xx - yy);
+            let e = c2 * dif - s2 * xy;
+            (
+                [
+                    [avg + e, s2 * dif + c2 * xy, c * xz - s * yz],
+                    [s2 * dif + c2 * xy, avg - e, s * xz + c * yz],
+                    [c * xz - s * yz, s * xz + c * yz, zz],
+                ],
+                rot_z(r, &self.h),
+            )
+        };
+        let q = p.congruence(&rotated);
+        let h = p.rot([h.x, h.y, h.z]);
+        let mut out = Self {
             mass: self.mass,
-            h,
-            i,
+            h: Vec3::new(h[0], h[1], h[2]),
+            i: [q[0][0], q[1][1], q[2][2], q[0][1], q[0][2], q[1][2]],
+        };
+        for a in 0..3 {
+            if st.trans_nonzero[a] {
+                out.shift(a, st.trans[a]);
+            }
         }
+        out
     }
 }
 
@@ -169,37 +189,46 @@ fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
     Vec3::new(r.c * v.x - r.s * v.y, r.s * v.x + r.c * v.y, v.z)
 }
 
-/// Featherstone's CRBA in body frames for chains of revolute joints about `±z` with
-/// signed-permutation placements: every joint's motion axis is its body's `z`, so
-/// `F_i = Ic_i S_i` is one column of the composite inertia and `S_k · F` one entry of
-/// the force, and each step to the parent body is a rotation about `z`, a permutation
-/// (free when known at compile time) and a shift. Walking from the tip, each joint `k`
-/// moves the composite inertia and the forces of all the bodies beyond to its parent
-/// together, two chains per SSE2 register (chain `i` in pair `(n-1-i)/2`, lane
-/// `(n-1-i)%2`). Returns false, leaving `data.m` partly written, when a joint is of
-/// another kind.
-fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) -> bool {
+/// Featherstone's CRBA in aligned body frames ([`Step`]): every joint's motion axis is
+/// its body's `z` (angular for revolute joints, linear for prismatic ones), so
+/// `F_i = Ic_i S_i` is read off the composite inertia and `S_k · F` is one entry of the
+/// force, and each step to the parent body is a rotation about (or a shift along) `z`,
+/// a constant rotation (free for permutations known at compile time) and a shift.
+/// Walking from the tip, each joint `k` moves the composite inertia and the forces of
+/// all the bodies beyond to its parent together, two chains per SSE2 register (chain
+/// `i` in pair `(n-1-i)/2`, lane `(n-1-i)%2`).
+fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) {
     let n = model.nq();
-    let joints = &model.joints;
-    if n == 0 || joints[0].fast == FastJoint::General {
-        return n == 0;
+    if n == 0 {
+        return;
     }
+    let steps = &model.steps;
+    let payload_body = payload.and_then(|p| p.body);
+    let payload_aligned = payload
+        .zip(payload_body)
+        .map(|(p, b)| SymInertia::of(&crate::model::aligned_inertia(&p.inertia, &steps[b])));
     let body = |k: usize| {
-        let mut b = SymInertia::of(&model.inertias_origin[k]);
-        if let Some(p) = payload.filter(|p| p.body == Some(k)) {
-            b = b.add(&SymInertia::of(&p.inertia_origin));
+        let b = SymInertia::of(&model.inertias_aligned[k]);
+        match &payload_aligned {
+            Some(p) if payload_body == Some(k) => b.add(p),
+            _ => b,
         }
-        b
     };
-    axis_rots(joints, q, &mut data.axis_rot);
+    // `S_k · F` for a force `[f; n]`: entry 5 (`n_z`) or 2 (`f_z`), times the sign.
+    let z_of = |st: &Step| if st.prismatic { 2 } else { 5 };
+    axis_rots(&model.joints, q, &mut data.axis_rot);
     let rot = &data.axis_rot[..n];
     let pairs = &mut data.force_pairs[..n.div_ceil(2)];
     let m = data.m.as_mut_slice();
     let mut ic = body(n - 1);
     for k in (0..n).rev() {
-        let jk = &joints[k];
+        let sk = &steps[k];
         // Chain k starts: F_k = Ic_k S_k in body k, M_kk = S_k · F_k.
-        let f = ic.apply_z() * jk.axis_sign;
+        let (f, mkk) = if sk.prismatic {
+            (ic.apply_z_lin() * sk.sign, ic.mass)
+        } else {
+            (ic.apply_z() * sk.sign, ic.i[2])
+        };
         let fk = [f.lin.x, f.lin.y, f.lin.z, f.ang.x, f.ang.y, f.ang.z];
         let (pk, lane) = ((n - 1 - k) / 2, (n - 1 - k) % 2);
         let pair = &mut pairs[pk];
@@ -210,36 +239,38 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
                 *e = F64x2::new(e.lo(), x);
             }
         }
-        m[k * n + k] = ic.i[2];
+        m[k * n + k] = mkk;
         if k == 0 {
             break;
         }
         let r = rot[k];
+        let d = sk.sign * q[k];
         let cs = (F64x2::splat(r.c), F64x2::splat(r.s));
-        let sign = joints[k - 1].axis_sign;
-        let ok = with_z_perm!(jk, p => {
+        let dd = F64x2::splat(d);
+        let sign = steps[k - 1].sign;
+        let z = z_of(&steps[k - 1]);
+        with_rot!(sk.rot, p => {
             for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
-                *v = force_to_parent(p, cs, jk, v);
+                *v = if sk.prismatic {
+                    force_to_parent_prismatic(p, dd, sk, v)
+                } else {
+                    force_to_parent(p, cs, sk, v)
+                };
                 // M_{k-1, i} = S_{k-1} · F_i for the chains of this pair (the second
                 // lane of the last pair is not a chain yet when k is its first).
                 let i = n - 1 - 2 * pi;
-                let mki = v[5].lo() * sign;
+                let mki = v[z].lo() * sign;
                 m[i * n + k - 1] = mki;
                 m[(k - 1) * n + i] = mki;
                 if i > k {
-                    let mki = v[5].hi() * sign;
+                    let mki = v[z].hi() * sign;
                     m[(i - 1) * n + k - 1] = mki;
                     m[(k - 1) * n + i - 1] = mki;
                 }
             }
-            ic = body(k - 1).add(&ic.in_parent(p, r, jk));
-            true
-        }, _ => false);
-        if !ok {
-            return false;
-        }
+            ic = body(k - 1).add(&ic.in_parent(p, r, d, sk));
+        });
     }
-    true
 }
 
 /// In-place Cholesky `m = L Lᵀ` into the lower triangle of `l`; false when `m` is not
@@ -280,27 +311,24 @@ pub(crate) fn forward_substitute(l: &DMat, b: &mut [Real]) {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::math::Mat3;
     use crate::spatial::Se3;
 
-    /// The body-frame fast path against the general world-frame CRBA, with and without
-    /// a payload, on random configurations of the Panda, with its placements
-    /// specialised at compile time and (`runtime`) as run-time permutations.
-    fn z_chain_matches_the_world_frame_crba(runtime: bool) {
-        let [compiled, permuted, _] = crate::algorithm::panda_fast_path_variants();
-        assert!(compiled.joints.iter().all(|j| j.fast != FastJoint::General));
-        let model = if runtime { permuted } else { compiled };
+    /// The aligned body-frame CRBA against the world-frame one, with and without a
+    /// payload, on random configurations.
+    fn matches_the_world_frame_crba(model: &Model, tol: Real) {
         let payload = Payload::new(
-            &model,
+            model,
             model.tcp_frame,
             0.8,
             &Se3::from_xyz_rpy([0.01, -0.02, 0.05], [0.1, 0.2, 0.3]),
             &Mat3::from_diagonal(&Vec3::new(2e-3, 3e-3, 1e-3)),
         )
         .expect("payload");
-        let mut data = Data::new(&model);
+        let mut data = Data::new(model);
         let mut x: Real = 0.3;
         for case in 0..200 {
             let q: Vec<Real> = model
@@ -312,21 +340,32 @@ mod tests {
                 })
                 .collect();
             let pl = (case % 2 == 1).then_some(&payload);
-            assert!(crba_z_chain(&model, &mut data, &q, pl));
+            crba_unchecked(model, &mut data, &q, pl);
             let fast = data.m.clone();
-            crba_world(&model, &mut data, &q, pl);
+            crba_world(model, &mut data, &q, pl);
             let err = (&fast - &data.m).abs().max();
-            assert!(err <= 1e-13 * data.m.abs().max(), "case {case}: {err:e}");
+            assert!(err <= tol * data.m.abs().max(), "case {case}: {err:e}");
         }
     }
 
     #[test]
-    fn z_chain_matches_the_world_frame_crba_fixed_permutations() {
-        z_chain_matches_the_world_frame_crba(false);
+    fn panda_steps_match_the_world_frame_crba() {
+        let models = crate::algorithm::panda_fast_path_variants();
+        use crate::model::StepRot;
+        assert!(models[0].steps.iter().all(|s| s.rot.class != StepRot::General));
+        for m in &models {
+            matches_the_world_frame_crba(m, 1e-13);
+        }
     }
 
     #[test]
-    fn z_chain_matches_the_world_frame_crba_runtime_permutations() {
-        z_chain_matches_the_world_frame_crba(true);
+    fn random_arms_match_the_world_frame_crba() {
+        for (n, seed) in [(6, 1), (7, 2), (7, 3), (9, 4)] {
+            let m = crate::algorithm::random_arm(n, seed);
+            assert_eq!(m.nq(), n);
+            assert!(m.steps.iter().any(|s| s.prismatic));
+            assert!(m.steps.iter().any(|s| s.align.is_some()));
+            matches_the_world_frame_crba(&m, 1e-12);
+        }
     }
 }

@@ -1,9 +1,9 @@
 use crate::error::{Error, Result};
 use crate::math::{Jacobian, Mat3, Real, Vec3};
-use crate::model::{AxisKind, AxisRot, Data, Joint, JointKind, Model};
+use crate::model::{AxisKind, AxisRot, Data, Joint, JointKind, Model, Step};
 use crate::spatial::{Motion, Se3};
 
-use super::perm::{with_z_perm, SignedPerm};
+use super::perm::{with_rot, ConstRot};
 use super::shared::check_len;
 
 /// Every joint's [`AxisRot`] at `q` into `out`, two joints at a time.
@@ -57,38 +57,34 @@ fn child_origin(parent: &Se3, j: &Joint) -> Vec3 {
     trans
 }
 
-/// [`child_placement`] for a revolute joint about `±z` with the signed-permutation
-/// placement rotation `p`: `R P Rz` is two columns of `R` mixed by the rotation and one
-/// copied.
+/// A body's world placement from its parent's and its aligned step `st`:
+/// `oMi = oMp · (P A) · Rz(q) · Aᵀ` (revolute) or `oMp · (P A) · Tz(q) · Aᵀ`
+/// (prismatic), with `p` the constant `P A` as a [`ConstRot`]: `oMp (P A) Rz` is two
+/// columns of `oMp (P A)` mixed by the rotation and one copied, and `Aᵀ` is skipped
+/// where it is the identity (axes along `±z`) and a permutation for the other
+/// coordinate axes.
 #[inline(always)]
-fn child_placement_z<P: SignedPerm>(parent: &Se3, j: &Joint, p: P, r: AxisRot) -> Se3 {
+fn child_placement<P: ConstRot>(parent: &Se3, j: &Joint, st: &Step, p: P, r: AxisRot, q: Real) -> Se3 {
     let m = &parent.rot;
-    let a = p.right_mul_col(m, 0);
-    let b = p.right_mul_col(m, 1);
-    Se3 {
-        rot: Mat3::from_columns(&[a * r.c + b * r.s, b * r.c - a * r.s, p.right_mul_col(m, 2)]),
-        trans: child_origin(parent, j),
-    }
-}
-
-fn child_placement_general(parent: &Se3, j: &Joint, q: Real, r: AxisRot) -> Se3 {
-    let p = &j.placement;
-    let a = j.placement_rot.right_mul(&p.rot, &parent.rot);
-    let trans = child_origin(parent, j);
-    if let JointKind::Prismatic = j.kind {
-        return Se3 {
-            rot: a,
-            trans: trans + a * (j.axis * q),
-        };
-    }
-    Se3 {
-        rot: r.right_mul(j, &a),
-        trans,
-    }
+    let a = p.right_col(m, 0);
+    let b = p.right_col(m, 1);
+    let z = p.right_col(m, 2);
+    let mut trans = child_origin(parent, j);
+    let w = if st.prismatic {
+        trans += z * (st.sign * q);
+        Mat3::from_columns(&[a, b, z])
+    } else {
+        Mat3::from_columns(&[a * r.c + b * r.s, b * r.c - a * r.s, z])
+    };
+    let rot = match &st.unalign {
+        None => w,
+        Some(u) => with_rot!(u, pu => Mat3::from_columns(&[0, 1, 2].map(|k| pu.right_col(&w, k)))),
+    };
+    Se3 { rot, trans }
 }
 
 /// The joint's motion subspace `S` in its child body frame.
-#[inline]
+#[cfg(test)]
 pub(crate) fn joint_subspace(j: &Joint) -> Motion {
     if j.is_revolute() {
         Motion::new(Vec3::zeros(), j.axis)
@@ -113,13 +109,17 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[Real]) -> Result<
 pub(crate) fn fk_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     axis_rots(&model.joints, q, &mut data.axis_rot);
     let omi = &mut data.omi[..model.nq()];
-    for (i, ((j, &qi), &r)) in model.joints.iter().zip(q).zip(&data.axis_rot).enumerate() {
+    let steps = &model.steps[..omi.len()];
+    for (i, ((j, st), (&qi, &r))) in model
+        .joints
+        .iter()
+        .zip(steps)
+        .zip(q.iter().zip(&data.axis_rot))
+        .enumerate()
+    {
         let (done, rest) = omi.split_at_mut(i);
         let parent = done.last().unwrap_or(&model.base);
-        let o = &mut rest[0];
-        with_z_perm!(j, p => *o = child_placement_z(parent, j, p, r), _ => {
-            *o = child_placement_general(parent, j, qi, r)
-        });
+        rest[0] = with_rot!(st.urdf_rot, p => child_placement(parent, j, st, p, r, qi));
     }
 }
 
@@ -227,15 +227,12 @@ pub fn frame_jacobian(model: &Model, data: &Data, frame: usize, out: &mut Jacobi
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
-    /// The specialised placements (compile-time and run-time permutations) against the
-    /// general path, on the Panda.
-    #[test]
-    fn fast_paths_match_the_general_forward_kinematics() {
-        let models = crate::algorithm::panda_fast_path_variants();
-        let model = &models[0];
+    /// The aligned steps against composing the plain joint transforms.
+    fn matches_the_plain_forward_kinematics(model: &Model, tol: Real) {
         let mut data = Data::new(model);
         let mut x: Real = 0.7;
         for _ in 0..100 {
@@ -245,19 +242,27 @@ mod tests {
                     6.0 * x - 3.0
                 })
                 .collect();
-            let omi: Vec<Vec<Se3>> = models
-                .iter()
-                .map(|m| {
-                    forward_kinematics(m, &mut data, &q).expect("fk");
-                    data.omi.clone()
-                })
-                .collect();
-            for o in &omi[..2] {
-                for (a, b) in o.iter().zip(&omi[2]) {
-                    let err = (a.rot - b.rot).abs().max() + (a.trans - b.trans).abs().max();
-                    assert!(err < 1e-14, "{err:e}");
-                }
+            forward_kinematics(model, &mut data, &q).expect("fk");
+            let mut want = model.base;
+            for ((j, &qi), got) in model.joints.iter().zip(&q).zip(&data.omi) {
+                want = want.mul(&joint_transform(j, qi));
+                let err = (got.rot - want.rot).abs().max() + (got.trans - want.trans).abs().max();
+                assert!(err < tol, "{err:e}");
             }
+        }
+    }
+
+    #[test]
+    fn panda_steps_match_the_plain_forward_kinematics() {
+        for m in &crate::algorithm::panda_fast_path_variants() {
+            matches_the_plain_forward_kinematics(m, 1e-14);
+        }
+    }
+
+    #[test]
+    fn random_arms_match_the_plain_forward_kinematics() {
+        for (n, seed) in [(6, 1), (7, 2), (7, 3), (9, 4)] {
+            matches_the_plain_forward_kinematics(&crate::algorithm::random_arm(n, seed), 1e-13);
         }
     }
 }

@@ -1,11 +1,13 @@
-//! Signed permutations, the right-angle joint placements [`RotKind`] snaps to, applied
-//! with the permutation known at compile time for the common cases (identity and ±90°
-//! about x, the modified-DH chains), so that they cost nothing but register renaming.
+//! The constant rotations of the aligned steps ([`Step`]): signed permutations, the
+//! right-angle placements [`RotKind`] snaps to, applied with the permutation known at
+//! compile time for the common cases (identity and ±90° about x, the modified-DH
+//! chains), so that they cost nothing but register renaming; and general rotations,
+//! applied as matrices. One step kernel serves both ([`ConstRot`]).
 //!
 //! [`RotKind`]: crate::model::RotKind
 
 use crate::math::{Mat3, Real, Vec3};
-use crate::model::{Joint, RotKind};
+use crate::model::{RotKind, Step};
 use crate::simd::Lanes;
 
 /// A signed permutation matrix `P`: column `k` is `sign(k)` times `e_{row(k)}`.
@@ -14,12 +16,6 @@ pub(crate) trait SignedPerm: Copy {
     fn row(self, k: usize) -> usize;
     /// Its sign, `±1`.
     fn sign(self, k: usize) -> Real;
-
-    /// `P v`.
-    #[inline(always)]
-    fn mul_vec(self, v: &Vec3) -> Vec3 {
-        Vec3::from(self.permute([v.x, v.y, v.z]))
-    }
 
     /// `P v` for a vector of anything that scales: plain numbers or lanes of them.
     #[inline(always)]
@@ -105,12 +101,84 @@ impl SignedPerm for Runtime {
     }
 }
 
-/// `acc + t × l` for the origin `t` of joint `j`, its zero entries skipped (DH-style
+/// A constant rotation `P` as the hot loops apply it: a signed permutation (free, or
+/// nearly) or a general 3×3 matrix, lane-generic.
+pub(crate) trait ConstRot: Copy {
+    /// `P v` for one vector or one per lane.
+    fn rot<T: Lanes>(self, v: [T; 3]) -> [T; 3];
+    /// `Pᵀ v`.
+    fn rot_t<T: Lanes>(self, v: [T; 3]) -> [T; 3];
+    /// Column `k` of `M P`.
+    fn right_col(self, m: &Mat3, k: usize) -> Vec3;
+    /// `P S Pᵀ` for a symmetric `S` (rows).
+    fn congruence(self, s: &[[Real; 3]; 3]) -> [[Real; 3]; 3];
+}
+
+impl<P: SignedPerm> ConstRot for P {
+    #[inline(always)]
+    fn rot<T: Lanes>(self, v: [T; 3]) -> [T; 3] {
+        self.permute(v)
+    }
+    #[inline(always)]
+    fn rot_t<T: Lanes>(self, v: [T; 3]) -> [T; 3] {
+        self.permute_t(v)
+    }
+    #[inline(always)]
+    fn right_col(self, m: &Mat3, k: usize) -> Vec3 {
+        self.right_mul_col(m, k)
+    }
+    #[inline(always)]
+    fn congruence(self, s: &[[Real; 3]; 3]) -> [[Real; 3]; 3] {
+        // Entry (row a, row b) is sign a · sign b · S[a][b].
+        let mut q = [[0.0; 3]; 3];
+        for a in 0..3 {
+            for b in 0..3 {
+                q[self.row(a)][self.row(b)] = self.sign(a) * self.sign(b) * s[a][b];
+            }
+        }
+        q
+    }
+}
+
+/// Any rotation matrix, applied as one.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct General<'a>(pub(crate) &'a Mat3);
+
+impl ConstRot for General<'_> {
+    #[inline(always)]
+    fn rot<T: Lanes>(self, v: [T; 3]) -> [T; 3] {
+        let m = self.0;
+        [0, 1, 2].map(|r| v[0] * m[(r, 0)] + v[1] * m[(r, 1)] + v[2] * m[(r, 2)])
+    }
+    #[inline(always)]
+    fn rot_t<T: Lanes>(self, v: [T; 3]) -> [T; 3] {
+        let m = self.0;
+        [0, 1, 2].map(|c| v[0] * m[(0, c)] + v[1] * m[(1, c)] + v[2] * m[(2, c)])
+    }
+    #[inline(always)]
+    fn right_col(self, m: &Mat3, k: usize) -> Vec3 {
+        let p = self.0;
+        m.column(0) * p[(0, k)] + m.column(1) * p[(1, k)] + m.column(2) * p[(2, k)]
+    }
+    #[inline(always)]
+    fn congruence(self, s: &[[Real; 3]; 3]) -> [[Real; 3]; 3] {
+        // (P S) then (P S) Pᵀ, the lower triangle mirrored.
+        let p = self.0;
+        let ps: [[Real; 3]; 3] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| p[(r, 0)] * s[0][c] + p[(r, 1)] * s[1][c] + p[(r, 2)] * s[2][c])
+        });
+        let e = |r: usize, c: usize| ps[r][0] * p[(c, 0)] + ps[r][1] * p[(c, 1)] + ps[r][2] * p[(c, 2)];
+        let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
+        [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
+    }
+}
+
+/// `acc + t × l` for the origin `t` of step `st`, its zero entries skipped (DH-style
 /// origins have one or two).
 #[inline(always)]
-fn add_origin_cross<T: Lanes>(j: &Joint, l: &[T; 3], mut acc: [T; 3]) -> [T; 3] {
-    let t = &j.placement.trans;
-    let nz = &j.placement_trans_nonzero;
+fn add_origin_cross<T: Lanes>(st: &Step, l: &[T; 3], mut acc: [T; 3]) -> [T; 3] {
+    let t = &st.trans;
+    let nz = &st.trans_nonzero;
     if nz[0] {
         acc[1] = acc[1] - l[2] * t.x;
         acc[2] = acc[2] + l[1] * t.x;
@@ -126,38 +194,55 @@ fn add_origin_cross<T: Lanes>(j: &Joint, l: &[T; 3], mut acc: [T; 3]) -> [T; 3] 
     acc
 }
 
-/// A spatial force `[f; n]` of the child body of a revolute joint `j` about `±z`
-/// (placement rotation `p`, turned by the cosine and sine `(c, s)`) in its parent's
-/// frame: `f ← P Rz f`, `n ← P Rz n + t × f`. Lane-generic: one force, or one per lane.
+/// A spatial force `[f; n]` of the child body of a revolute step `st` (constant
+/// rotation `p`, turned about `z` by the cosine and sine `(c, s)`) in its parent's
+/// aligned frame: `f ← P Rz f`, `n ← P Rz n + t × f`. Lane-generic: one force, or one
+/// per lane.
 #[inline(always)]
-pub(crate) fn force_to_parent<T: Lanes, P: SignedPerm>(
+pub(crate) fn force_to_parent<T: Lanes, P: ConstRot>(
     p: P,
     (c, s): (T, T),
-    j: &Joint,
+    st: &Step,
     v: &[T; 6],
 ) -> [T; 6] {
-    let f = p.permute([v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]]);
-    let n = p.permute([v[3] * c - v[4] * s, v[3] * s + v[4] * c, v[5]]);
-    let n = add_origin_cross(j, &f, n);
+    let f = p.rot([v[0] * c - v[1] * s, v[0] * s + v[1] * c, v[2]]);
+    let n = p.rot([v[3] * c - v[4] * s, v[3] * s + v[4] * c, v[5]]);
+    let n = add_origin_cross(st, &f, n);
     [f[0], f[1], f[2], n[0], n[1], n[2]]
 }
 
-/// A spatial motion `[v; w]` of the parent of a revolute joint `j` about `±z` (as in
-/// [`force_to_parent`]) in the child's frame: `w ← Rzᵀ Pᵀ w`, `v ← Rzᵀ Pᵀ (v - t × w)`.
+/// [`force_to_parent`] for a prismatic step, shifted by `d` along `z`:
+/// `f ← P f`, `n ← P (n + d e_z × f) + t × P f`.
 #[inline(always)]
-pub(crate) fn motion_to_child<T: Lanes, P: SignedPerm>(
+pub(crate) fn force_to_parent_prismatic<T: Lanes, P: ConstRot>(
+    p: P,
+    d: T,
+    st: &Step,
+    v: &[T; 6],
+) -> [T; 6] {
+    let f = p.rot([v[0], v[1], v[2]]);
+    let n = p.rot([v[3] - d * v[1], v[4] + d * v[0], v[5]]);
+    let n = add_origin_cross(st, &f, n);
+    [f[0], f[1], f[2], n[0], n[1], n[2]]
+}
+
+/// A spatial motion `[v; w]` of the parent of a revolute step `st` (as in
+/// [`force_to_parent`]) in the child's aligned frame: `w ← Rzᵀ Pᵀ w`,
+/// `v ← Rzᵀ Pᵀ (v - t × w)`.
+#[inline(always)]
+pub(crate) fn motion_to_child<T: Lanes, P: ConstRot>(
     p: P,
     (c, s): (T, T),
-    j: &Joint,
+    st: &Step,
     m: &[T; 6],
 ) -> [T; 6] {
     let w = [m[3], m[4], m[5]];
-    let v = p.permute_t(add_origin_cross(
-        j,
+    let v = p.rot_t(add_origin_cross(
+        st,
         &w.map(|x| x * -1.0),
         [m[0], m[1], m[2]],
     ));
-    let w = p.permute_t(w);
+    let w = p.rot_t(w);
     [
         v[0] * c + v[1] * s,
         v[1] * c - v[0] * s,
@@ -168,33 +253,55 @@ pub(crate) fn motion_to_child<T: Lanes, P: SignedPerm>(
     ]
 }
 
-/// Evaluates `$body` with `$p` bound to the joint's placement rotation as a
-/// [`SignedPerm`] (a compile-time one where it can), for revolute joints about `±z`;
-/// `$general` for every other joint.
-macro_rules! with_z_perm {
-    ($j:expr, $p:ident => $body:expr, _ => $general:expr) => {
-        match $j.fast {
-            $crate::model::FastJoint::RzIdentity => {
+/// [`motion_to_child`] for a prismatic step shifted by `d` along `z`:
+/// `w ← Pᵀ w`, `v ← Pᵀ (v - t × w) - d e_z × w`.
+#[inline(always)]
+pub(crate) fn motion_to_child_prismatic<T: Lanes, P: ConstRot>(
+    p: P,
+    d: T,
+    st: &Step,
+    m: &[T; 6],
+) -> [T; 6] {
+    let w = [m[3], m[4], m[5]];
+    let v = p.rot_t(add_origin_cross(
+        st,
+        &w.map(|x| x * -1.0),
+        [m[0], m[1], m[2]],
+    ));
+    let w = p.rot_t(w);
+    [v[0] + d * w[1], v[1] - d * w[0], v[2], w[0], w[1], w[2]]
+}
+
+/// Evaluates `$body` with `$p` bound to the constant rotation `$s` (a
+/// [`crate::model::Rot`]) as a [`ConstRot`]: a compile-time signed permutation where it
+/// can, a run-time one, or the general matrix.
+macro_rules! with_rot {
+    ($s:expr, $p:ident => $body:expr) => {
+        match $s.class {
+            $crate::model::StepRot::Identity => {
                 let $p = $crate::algorithm::perm::Identity {};
                 $body
             }
-            $crate::model::FastJoint::RzRxPos => {
+            $crate::model::StepRot::RxPos => {
                 let $p = $crate::algorithm::perm::RxPos {};
                 $body
             }
-            $crate::model::FastJoint::RzRxNeg => {
+            $crate::model::StepRot::RxNeg => {
                 let $p = $crate::algorithm::perm::RxNeg {};
                 $body
             }
-            $crate::model::FastJoint::RzPermutation => {
-                let $p = $crate::algorithm::perm::Runtime::of(&$j.placement_rot);
+            $crate::model::StepRot::Permutation => {
+                let $p = $crate::algorithm::perm::Runtime::of(&$s.kind);
                 $body
             }
-            $crate::model::FastJoint::General => $general,
+            $crate::model::StepRot::General => {
+                let $p = $crate::algorithm::perm::General(&$s.m);
+                $body
+            }
         }
     };
 }
-pub(crate) use with_z_perm;
+pub(crate) use with_rot;
 
 #[cfg(test)]
 mod tests {
@@ -213,6 +320,6 @@ mod tests {
         assert!(close(&matrix(RxNeg {}), &rx(-std::f64::consts::FRAC_PI_2)));
         let v = Vec3::new(0.3, -1.2, 2.5);
         let p = RxPos {};
-        assert_eq!(p.mul_vec(&v), matrix(p) * v);
+        assert_eq!(Vec3::from(p.permute([v.x, v.y, v.z])), matrix(p) * v);
     }
 }

@@ -81,24 +81,100 @@ pub(crate) fn check_payload(model: &Model, payload: Option<&Payload>) -> Result<
     Ok(())
 }
 
-/// The bundled Panda three ways, for the fast-path tests: as loaded (placements
-/// specialised at compile time), every joint as a run-time permutation, and every joint
-/// on the general path.
+/// The bundled Panda three ways, for the fast-path tests: as loaded (constant
+/// rotations specialised at compile time), every step's rotation as a run-time
+/// permutation, and every one as a general matrix.
 #[cfg(test)]
 pub(crate) fn panda_fast_path_variants() -> [Model; 3] {
-    use crate::model::FastJoint;
-    let with = |fast: Option<FastJoint>| {
+    use crate::model::StepRot;
+    let with = |class: Option<StepRot>| {
         let mut m = Model::panda();
-        if let Some(f) = fast {
-            for j in &mut m.joints {
-                j.fast = f;
+        if let Some(c) = class {
+            for s in &mut m.steps {
+                s.rot.class = c;
+                s.urdf_rot.class = c;
             }
         }
         m
     };
     [
         with(None),
-        with(Some(FastJoint::RzPermutation)),
-        with(Some(FastJoint::General)),
+        with(Some(StepRot::Permutation)),
+        with(Some(StepRot::General)),
     ]
+}
+
+/// A random chain for the tests, as URDF text: `n` joints with random origins (any
+/// rotation), random axes (some along coordinate axes, some negated, some oblique),
+/// some prismatic, random inertias, and a fixed TCP link. Deterministic in `seed`.
+#[cfg(test)]
+pub(crate) fn random_arm_urdf(n: usize, seed: u64) -> String {
+    let mut x = (seed as f64 * 0.618_034 + 0.123).fract();
+    let mut next = || {
+        x = (x * 9.73 + 0.311).fract();
+        x
+    };
+    let mut u = |a: f64, b: f64| a + (b - a) * next();
+    let mut out = String::from("<robot name=\"random\">\n");
+    let link = |name: &str, u: &mut dyn FnMut(f64, f64) -> f64| {
+        let (a, b, c) = (u(0.01, 0.05), u(0.01, 0.05), u(0.01, 0.05));
+        let (xy, xz, yz) = (u(-0.003, 0.003), u(-0.003, 0.003), u(-0.003, 0.003));
+        format!(
+            "<link name=\"{name}\"><inertial><origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/>\
+             <mass value=\"{}\"/><inertia ixx=\"{}\" iyy=\"{}\" izz=\"{}\" ixy=\"{xy}\" \
+             ixz=\"{xz}\" iyz=\"{yz}\"/></inertial></link>\n",
+            u(-0.1, 0.1),
+            u(-0.1, 0.1),
+            u(-0.1, 0.1),
+            u(-3.0, 3.0),
+            u(-1.5, 1.5),
+            u(-3.0, 3.0),
+            u(0.2, 3.0),
+            a + b,
+            b + c,
+            a + c
+        )
+    };
+    out += &link("l0", &mut u);
+    for i in 0..n {
+        out += &link(&format!("l{}", i + 1), &mut u);
+        let kind = if i % 3 == 1 { "prismatic" } else { "revolute" };
+        let axis = match i % 5 {
+            0 => "0 0 1".to_string(),
+            1 => "0 -1 0".to_string(),
+            2 => "-1 0 0".to_string(),
+            _ => {
+                let v = [u(-1.0, 1.0), u(-1.0, 1.0), u(-1.0, 1.0)];
+                let r = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                format!("{} {} {}", v[0] / r, v[1] / r, v[2] / r)
+            }
+        };
+        let rpy = if i % 4 == 0 {
+            "1.5707963267948966 0 0".to_string()
+        } else {
+            format!("{} {} {}", u(-3.0, 3.0), u(-1.5, 1.5), u(-3.0, 3.0))
+        };
+        out += &format!(
+            "<joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{i}\"/><child link=\"l{}\"/>\
+             <origin xyz=\"{} {} {}\" rpy=\"{rpy}\"/><axis xyz=\"{axis}\"/>\
+             <limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"1\"/></joint>\n",
+            i + 1,
+            u(-0.3, 0.3),
+            u(-0.3, 0.3),
+            u(-0.3, 0.3),
+        );
+    }
+    out += &format!(
+        "<link name=\"tcp\"/><joint name=\"tcp_joint\" type=\"fixed\"><parent link=\"l{n}\"/>\
+         <child link=\"tcp\"/><origin xyz=\"0 0 0.1\" rpy=\"0.3 0.2 0.1\"/></joint>\n</robot>\n"
+    );
+    out
+}
+
+/// [`random_arm_urdf`] loaded, TCP `tcp`.
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+pub(crate) fn random_arm(n: usize, seed: u64) -> Model {
+    let opts = crate::io::urdf::ModelOptions::with_tcp("tcp");
+    crate::io::urdf::from_str(&random_arm_urdf(n, seed), "random", &opts).unwrap()
 }

@@ -260,6 +260,11 @@ pub struct Model {
     pub inertias: Vec<Inertia>,
     /// The same in the `(m, m c, I_origin)` form the algorithms apply.
     pub inertias_origin: Vec<OriginInertia>,
+    /// Each joint's step between aligned body frames (joint axis along `z`), derived
+    /// from `joints` when loading ([`steps_of`](super::steps_of)).
+    pub steps: Vec<super::Step>,
+    /// Each body's inertia in its aligned frame, origin form (RNEA and CRBA apply these).
+    pub inertias_aligned: Vec<OriginInertia>,
     /// Inertia of everything fixed to the base (irrelevant for a fixed base; kept for
     /// totals).
     pub root_inertia: Inertia,

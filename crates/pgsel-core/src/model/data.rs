@@ -24,8 +24,6 @@ pub struct Data {
     pub(crate) iw: Vec<OriginInertia>,
     /// Spatial forces (body frames), RNEA scratch.
     pub(crate) f: Vec<Force>,
-    /// Placement of each body in its parent, `liMi` (RNEA scratch).
-    pub(crate) limi: Vec<Se3>,
     /// Joint torques of the last RNEA.
     pub tau: DVec,
     /// Mass matrix of the last CRBA (both triangles filled).
@@ -50,7 +48,6 @@ impl Data {
         Self {
             omi: vec![Se3::identity(); n],
             omf: vec![Se3::identity(); nf],
-            limi: vec![Se3::identity(); n],
             s: vec![Motion::zero(); n],
             j: Jacobian::zeros(n),
             iw: vec![OriginInertia::default(); n],

@@ -6,6 +6,7 @@
 //! plus the root body fixed to the base. Every URDF link survives as a [`Frame`] attached
 //! to one of these bodies.
 
+mod aligned;
 mod chain;
 mod data;
 mod geometry;
@@ -16,6 +17,8 @@ pub use chain::{
     AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, RotKind, PANDA_TCP,
     PANDA_URDF,
 };
+pub use aligned::{aligned_inertias, steps_of, Rot, Step, StepRot};
+pub(crate) use aligned::aligned_inertia;
 pub use data::Data;
 pub use geometry::{Geometry, GeometryModel, PackageResolver, Shape};
 pub(crate) use scratch::AxisRot;

@@ -410,11 +410,15 @@ pub(super) fn build(
     }
 
     let inertias_origin = inertias.iter().map(Inertia::to_origin_form).collect();
+    let steps = crate::model::steps_of(&joints);
+    let inertias_aligned = crate::model::aligned_inertias(&inertias, &steps);
     let model = Model {
         name: robot.name.clone(),
         joints,
         inertias,
         inertias_origin,
+        steps,
+        inertias_aligned,
         root_inertia,
         frames,
         links,
