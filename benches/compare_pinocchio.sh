@@ -100,14 +100,23 @@ tiago-arm|$out/tiago.urdf|arm_tool_link
 random6|$out/random6.urdf|tcp
 random7|$out/random7.urdf|tcp"
 want=${ROBOTS:-}
-cargo bench -q -p pgsel-core --bench dynamics --no-run >"$out/build.log" 2>&1
+# The bench binary and the peer's binary are run directly in the loop below (cargo's
+# and the peer script's start-up checks would cost more than the timings).
+cargo bench -p pgsel-core --bench dynamics --no-run >"$out/build.log" 2>&1
+bench_bin=$(sed -n 's/.*Executable .*(\(.*\)).*/\1/p' "$out/build.log" | tail -1)
+[ -x "$bench_bin" ] || { echo "bench binary not found, see $out/build.log" >&2; cat "$out/build.log" >&2; exit 1; }
+if [ -z "${PIN_BENCH:-}" ]; then
+  "$peer" "$root/assets/robots/panda/panda.urdf" 7 >/dev/null 2>&1 || true  # builds it
+  venv=${PIN_BENCH_VENV:-${XDG_CACHE_HOME:-$HOME/.cache}/pgsel/pin-bench-venv}
+  [ -x "$venv/pgsel_pin_bench" ] && peer=$venv/pgsel_pin_bench
+fi
 for run in $(seq 1 "${RUNS:-3}"); do
   while IFS='|' read -r name urdf tip; do
     if [ -n "$want" ] && ! [[ " $want " == *" $name "* ]]; then continue; fi
     dir=$out/run$run/$name
     mkdir -p "$dir"
     CRITERION_HOME=$dir/criterion PGSEL_BENCH_URDF=$urdf PGSEL_BENCH_TIP=$tip PGSEL_BENCH_QUICK=1 \
-      cargo bench -q -p pgsel-core --bench dynamics -- --noplot >"$dir/pgsel.log" 2>&1 ||
+      "$bench_bin" --bench --noplot >"$dir/pgsel.log" 2>&1 ||
       { echo "$name: pgsel bench failed, see below" >&2; tail -5 "$dir/pgsel.log" >&2; continue; }
     PIN_BENCH_PASSES=${PIN_BENCH_PASSES:-40} "$peer" "$urdf" --tip "$tip" >"$dir/pin.txt" 2>"$dir/pin.err" ||
       { echo "$name: pin_bench failed: $(cat "$dir/pin.err")" >&2; continue; }

@@ -214,8 +214,6 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
             _ => b,
         }
     };
-    // `S_k · F` for a force `[f; n]`: entry 5 (`n_z`) or 2 (`f_z`), times the sign.
-    let z_of = |st: &Step| if st.prismatic { 2 } else { 5 };
     axis_rots(&model.joints, q, &mut data.axis_rot);
     let rot = &data.axis_rot[..n];
     let pairs = &mut data.force_pairs[..n.div_ceil(2)];
@@ -248,24 +246,32 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
         let cs = (F64x2::splat(r.c), F64x2::splat(r.s));
         let dd = F64x2::splat(d);
         let sign = steps[k - 1].sign;
-        let z = z_of(&steps[k - 1]);
+        let prev_prismatic = steps[k - 1].prismatic;
         with_rot!(sk.rot, p => {
-            for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
-                *v = if sk.prismatic {
-                    force_to_parent_prismatic(p, dd, sk, v)
-                } else {
-                    force_to_parent(p, cs, sk, v)
-                };
-                // M_{k-1, i} = S_{k-1} · F_i for the chains of this pair (the second
-                // lane of the last pair is not a chain yet when k is its first).
+            // M_{k-1, i} = S_{k-1} · F_i for the chains of pair `pi` (the second lane of
+            // the last pair is not a chain yet when k is its first). Constant indices
+            // only, so the forces stay in registers.
+            let mut entries = |pi: usize, v: &[F64x2; 6]| {
                 let i = n - 1 - 2 * pi;
-                let mki = v[z].lo() * sign;
+                let e = if prev_prismatic { v[2] } else { v[5] };
+                let mki = e.lo() * sign;
                 m[i * n + k - 1] = mki;
                 m[(k - 1) * n + i] = mki;
                 if i > k {
-                    let mki = v[z].hi() * sign;
+                    let mki = e.hi() * sign;
                     m[(i - 1) * n + k - 1] = mki;
                     m[(k - 1) * n + i - 1] = mki;
+                }
+            };
+            if sk.prismatic {
+                for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
+                    *v = force_to_parent_prismatic(p, dd, sk, v);
+                    entries(pi, v);
+                }
+            } else {
+                for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
+                    *v = force_to_parent(p, cs, sk, v);
+                    entries(pi, v);
                 }
             }
             ic = body(k - 1).add(&ic.in_parent(p, r, d, sk));

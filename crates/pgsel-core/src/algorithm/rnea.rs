@@ -73,15 +73,16 @@ pub fn rnea<'d>(
         // a = a_in + S q̈ + v ×ₘ S q̇, written out.
         let (sqd, sqdd) = (st.sign * qd[i], st.sign * qdd[i]);
         let (mut v, mut a) = (v_in, a_in);
-        let z = if st.prismatic { 2 } else { 5 };
-        v[z] += sqd;
-        a[z] += sqdd;
         // v ×ₘ (S q̇): `(w × s q̇ e_z, 0)` for prismatic, `(v × s q̇ e_z, w × s q̇ e_z)`
-        // for revolute.
+        // for revolute. (Constant indices only: the vectors stay in registers.)
         if st.prismatic {
+            v[2] += sqd;
+            a[2] += sqdd;
             a[0] += v[4] * sqd;
             a[1] -= v[3] * sqd;
         } else {
+            v[5] += sqd;
+            a[5] += sqdd;
             a[0] += v[1] * sqd;
             a[1] -= v[0] * sqd;
             a[3] += v[4] * sqd;
