@@ -87,7 +87,15 @@ fn bench_robot(c: &mut Criterion, model: &Model) {
     g.bench_function("rnea", |b| {
         b.iter(|| {
             let k = next();
-            rnea(model, &mut data, black_box(&inp.q[k]), &inp.v[k], &inp.a[k], None).map(|t| t[0])
+            rnea(
+                model,
+                &mut data,
+                black_box(&inp.q[k]),
+                &inp.v[k],
+                &inp.a[k],
+                None,
+            )
+            .map(|t| t[0])
         })
     });
     g.bench_function("crba", |b| {

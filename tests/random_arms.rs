@@ -62,20 +62,35 @@ fn run(fix: &Value, model: &Model) -> usize {
     let mut data = Data::new(model);
     let mut jac = Jacobian::zeros(n);
     let mut count = 0;
-    for (k, s) in fix["samples"].as_array().expect("samples").iter().enumerate() {
+    for (k, s) in fix["samples"]
+        .as_array()
+        .expect("samples")
+        .iter()
+        .enumerate()
+    {
         let (q, qd, qdd) = (vec(&s["q"]), vec(&s["qd"]), vec(&s["qdd"]));
         forward_kinematics(model, &mut data, &q).expect("fk");
         update_frame_placements(model, &mut data);
         let mut cmp4 = |what: &str, got: &Matrix4<f64>, want: &Vec<Vec<f64>>| {
             for r in 0..4 {
                 for c in 0..4 {
-                    check(name, &format!("{what}[{r},{c}]"), k, got[(r, c)], want[r][c]);
+                    check(
+                        name,
+                        &format!("{what}[{r},{c}]"),
+                        k,
+                        got[(r, c)],
+                        want[r][c],
+                    );
                     count += 1;
                 }
             }
         };
         for (i, want) in s["omi"].as_array().expect("omi").iter().enumerate() {
-            cmp4(&format!("oMi {i}"), &data.omi[i].to_homogeneous(), &mat(want));
+            cmp4(
+                &format!("oMi {i}"),
+                &data.omi[i].to_homogeneous(),
+                &mat(want),
+            );
         }
         cmp4(
             "fk tcp",
@@ -87,13 +102,21 @@ fn run(fix: &Value, model: &Model) -> usize {
         let want = mat(&s["jacobian_tcp"]);
         for r in 0..6 {
             for c in 0..n {
-                check(name, &format!("jacobian[{r},{c}]"), k, jac[(r, c)], want[r][c]);
+                check(
+                    name,
+                    &format!("jacobian[{r},{c}]"),
+                    k,
+                    jac[(r, c)],
+                    want[r][c],
+                );
                 count += 1;
             }
         }
         for (key, pl) in [("rnea", None), ("rnea_payload", Some(&payload))] {
             let want = vec(&s[key]);
-            let tau = rnea(model, &mut data, &q, &qd, &qdd, pl).expect("rnea").clone();
+            let tau = rnea(model, &mut data, &q, &qd, &qdd, pl)
+                .expect("rnea")
+                .clone();
             for i in 0..n {
                 check(name, &format!("{key}[{i}]"), k, tau[i], want[i]);
                 count += 1;
@@ -124,7 +147,9 @@ fn random_arms_match_pinocchio() {
     let fix = fixture();
     let mut arms = 0;
     for r in fix["robots"].as_array().expect("robots") {
-        let Some(text) = r["urdf"]["text"].as_str() else { continue };
+        let Some(text) = r["urdf"]["text"].as_str() else {
+            continue;
+        };
         let opts = ModelOptions::with_tcp(r["tcp"].as_str().expect("tcp"));
         let model = from_str(text, "random arm", &opts).expect("random arm loads");
         assert!(model.steps.iter().any(|s| s.align.is_some()));
@@ -140,7 +165,9 @@ fn example_robot_data_arms_match_pinocchio() {
     let fix = fixture();
     let mut arms = 0;
     for r in fix["robots"].as_array().expect("robots") {
-        let Some(rel) = r["urdf"]["erd_path"].as_str() else { continue };
+        let Some(rel) = r["urdf"]["erd_path"].as_str() else {
+            continue;
+        };
         let path = dir.join(rel);
         let opts = ModelOptions::with_tcp(r["tcp"].as_str().expect("tcp"));
         let model = from_file(&path, &opts).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -129,7 +129,8 @@ impl SymInertia {
     /// ones of row `a` lose `τ h_b`, and `h_a` grows by `m τ`.
     #[inline(always)]
     fn shift(&mut self, a: usize, tau: Real) {
-        const OTHERS: [(usize, usize, usize, usize); 3] = [(1, 2, 3, 4), (0, 2, 3, 5), (0, 1, 4, 5)];
+        const OTHERS: [(usize, usize, usize, usize); 3] =
+            [(1, 2, 3, 4), (0, 2, 3, 5), (0, 1, 4, 5)];
         let (b, c, ab, ac) = OTHERS[a];
         let (h, i) = (&mut self.h, &mut self.i);
         let d = tau * (2.0 * h[a] + self.mass * tau);
@@ -358,7 +359,10 @@ mod tests {
     fn panda_steps_match_the_world_frame_crba() {
         let models = crate::algorithm::panda_fast_path_variants();
         use crate::model::StepRot;
-        assert!(models[0].steps.iter().all(|s| s.rot.class != StepRot::General));
+        assert!(models[0]
+            .steps
+            .iter()
+            .all(|s| s.rot.class != StepRot::General));
         for m in &models {
             matches_the_world_frame_crba(m, 1e-13);
         }

@@ -64,7 +64,14 @@ fn child_origin(parent: &Se3, j: &Joint) -> Vec3 {
 /// where it is the identity (axes along `±z`) and a permutation for the other
 /// coordinate axes.
 #[inline(always)]
-fn child_placement<P: ConstRot>(parent: &Se3, j: &Joint, st: &Step, p: P, r: AxisRot, q: Real) -> Se3 {
+fn child_placement<P: ConstRot>(
+    parent: &Se3,
+    j: &Joint,
+    st: &Step,
+    p: P,
+    r: AxisRot,
+    q: Real,
+) -> Se3 {
     let m = &parent.rot;
     let a = p.right_col(m, 0);
     let b = p.right_col(m, 1);

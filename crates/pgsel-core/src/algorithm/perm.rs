@@ -167,7 +167,8 @@ impl ConstRot for General<'_> {
         let ps: [[Real; 3]; 3] = std::array::from_fn(|r| {
             std::array::from_fn(|c| p[(r, 0)] * s[0][c] + p[(r, 1)] * s[1][c] + p[(r, 2)] * s[2][c])
         });
-        let e = |r: usize, c: usize| ps[r][0] * p[(c, 0)] + ps[r][1] * p[(c, 1)] + ps[r][2] * p[(c, 2)];
+        let e =
+            |r: usize, c: usize| ps[r][0] * p[(c, 0)] + ps[r][1] * p[(c, 1)] + ps[r][2] * p[(c, 2)];
         let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
         [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
     }

@@ -13,12 +13,12 @@ mod geometry;
 mod locked;
 mod scratch;
 
+pub(crate) use aligned::aligned_inertia;
+pub use aligned::{aligned_inertias, steps_of, Rot, Step, StepRot};
 pub use chain::{
     AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, RotKind, PANDA_TCP,
     PANDA_URDF,
 };
-pub use aligned::{aligned_inertias, steps_of, Rot, Step, StepRot};
-pub(crate) use aligned::aligned_inertia;
 pub use data::Data;
 pub use geometry::{Geometry, GeometryModel, PackageResolver, Shape};
 pub(crate) use scratch::AxisRot;
