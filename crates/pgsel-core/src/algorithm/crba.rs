@@ -1,13 +1,16 @@
 use crate::error::Result;
+use crate::math::Mat3;
 use crate::math::{DMat, Real, Vec3};
-use crate::model::{AxisRot, Data, Model, Step};
+use crate::model::{AxisRot, Data, Model, Step, StepRot};
 use crate::spatial::{Force, OriginInertia};
 
 use super::kinematics::axis_rots;
 #[cfg(test)]
 use super::kinematics::fk_axes_unchecked;
 use super::payload::Payload;
-use super::perm::{force_to_parent, force_to_parent_prismatic, with_rot, ConstRot};
+use super::perm::{
+    force_to_parent, force_to_parent_const, force_to_parent_prismatic, with_rot, ConstRot, General,
+};
 use super::shared::check_len;
 use super::shared::check_payload;
 #[cfg(test)]
@@ -168,7 +171,14 @@ impl SymInertia {
                 rot_z(r, &self.h),
             )
         };
-        let q = p.congruence(&rotated);
+        self.placed(&rotated, &h, p, st)
+    }
+
+    /// The tail of [`SymInertia::in_parent`]: the body, already turned (`rotated`,
+    /// `h`), rotated by `p` and moved by the step's origin.
+    #[inline(always)]
+    fn placed<P: ConstRot>(&self, rotated: &[[Real; 3]; 3], h: &Vec3, p: P, st: &Step) -> Self {
+        let q = p.congruence(rotated);
         let h = p.rot([h.x, h.y, h.z]);
         let mut out = Self {
             mass: self.mass,
@@ -248,22 +258,42 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
         let dd = F64x2::splat(d);
         let sign = steps[k - 1].sign;
         let prev_prismatic = steps[k - 1].prismatic;
+        // M_{k-1, i} = S_{k-1} · F_i for the chains of pair `pi` (the second lane of
+        // the last pair is not a chain yet when k is its first). Constant indices
+        // only, so the forces stay in registers.
+        let mut entries = |pi: usize, v: &[F64x2; 6]| {
+            let i = n - 1 - 2 * pi;
+            let e = if prev_prismatic { v[2] } else { v[5] };
+            let mki = e.lo() * sign;
+            m[i * n + k - 1] = mki;
+            m[(k - 1) * n + i] = mki;
+            if i > k {
+                let mki = e.hi() * sign;
+                m[(i - 1) * n + k - 1] = mki;
+                m[(k - 1) * n + i - 1] = mki;
+            }
+        };
+        if !sk.prismatic && sk.rot.class == StepRot::General {
+            // A general rotation: `P Rz` formed once (two columns of `P` mixed), so the
+            // forces and the composite inertia are turned by one matrix.
+            let pm = &sk.rot.m;
+            let (c0, c1) = (pm.column(0), pm.column(1));
+            let prz = Mat3::from_columns(&[
+                c0 * r.c + c1 * r.s,
+                c1 * r.c - c0 * r.s,
+                pm.column(2).into(),
+            ]);
+            let p = General(&prz);
+            for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
+                *v = force_to_parent_const(p, sk, v);
+                entries(pi, v);
+            }
+            let [xx, yy, zz, xy, xz, yz] = ic.i;
+            let s = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
+            ic = body(k - 1).add(&ic.placed(&s, &ic.h, p, sk));
+            continue;
+        }
         with_rot!(sk.rot, p => {
-            // M_{k-1, i} = S_{k-1} · F_i for the chains of pair `pi` (the second lane of
-            // the last pair is not a chain yet when k is its first). Constant indices
-            // only, so the forces stay in registers.
-            let mut entries = |pi: usize, v: &[F64x2; 6]| {
-                let i = n - 1 - 2 * pi;
-                let e = if prev_prismatic { v[2] } else { v[5] };
-                let mki = e.lo() * sign;
-                m[i * n + k - 1] = mki;
-                m[(k - 1) * n + i] = mki;
-                if i > k {
-                    let mki = e.hi() * sign;
-                    m[(i - 1) * n + k - 1] = mki;
-                    m[(k - 1) * n + i - 1] = mki;
-                }
-            };
             if sk.prismatic {
                 for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
                     *v = force_to_parent_prismatic(p, dd, sk, v);

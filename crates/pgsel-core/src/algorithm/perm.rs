@@ -221,8 +221,20 @@ pub(crate) fn force_to_parent_prismatic<T: Lanes, P: ConstRot>(
     st: &Step,
     v: &[T; 6],
 ) -> [T; 6] {
+    force_to_parent_const(
+        p,
+        st,
+        &[v[0], v[1], v[2], v[3] - d * v[1], v[4] + d * v[0], v[5]],
+    )
+}
+
+/// A force through the constant part of step `st` only, with `p` standing for the
+/// whole rotation (the caller may have folded the joint's rotation into it):
+/// `f ← P f`, `n ← P n + t × P f`.
+#[inline(always)]
+pub(crate) fn force_to_parent_const<T: Lanes, P: ConstRot>(p: P, st: &Step, v: &[T; 6]) -> [T; 6] {
     let f = p.rot([v[0], v[1], v[2]]);
-    let n = p.rot([v[3] - d * v[1], v[4] + d * v[0], v[5]]);
+    let n = p.rot([v[3], v[4], v[5]]);
     let n = add_origin_cross(st, &f, n);
     [f[0], f[1], f[2], n[0], n[1], n[2]]
 }
