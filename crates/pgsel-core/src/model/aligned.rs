@@ -16,74 +16,7 @@
 use crate::math::{Mat3, Real, Vec3};
 use crate::spatial::{Inertia, OriginInertia, Se3};
 
-use super::chain::{AxisKind, Joint, RotKind};
-
-/// How the constant rotation `P'` of a [`Step`] is applied in the hot loops.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StepRot {
-    /// The identity.
-    Identity,
-    /// `Rx(+90°)`.
-    RxPos,
-    /// `Rx(-90°)`.
-    RxNeg,
-    /// Another signed permutation.
-    Permutation,
-    /// Any other rotation (a 3×3 product).
-    General,
-}
-
-/// A constant rotation and how the hot loops apply it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rot {
-    /// The matrix, snapped like joint placements ([`RotKind::classify`]).
-    pub m: Mat3,
-    /// Its classification as a signed permutation, when it is one.
-    pub kind: RotKind,
-    /// Which kernel applies it.
-    pub class: StepRot,
-}
-
-impl Rot {
-    /// Classify (and snap) `m`.
-    pub fn of(m: &Mat3) -> Self {
-        let (m, kind) = RotKind::classify(m);
-        let class = match kind {
-            RotKind::Identity => StepRot::Identity,
-            RotKind::Permutation { idx, sign } if idx == [0, 2, 1] && sign == [1.0, 1.0, -1.0] => {
-                StepRot::RxPos
-            }
-            RotKind::Permutation { idx, sign } if idx == [0, 2, 1] && sign == [1.0, -1.0, 1.0] => {
-                StepRot::RxNeg
-            }
-            RotKind::Permutation { .. } => StepRot::Permutation,
-            RotKind::General => StepRot::General,
-        };
-        Self { m, kind, class }
-    }
-}
-
-/// One joint's step between aligned body frames (see the module docs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Step {
-    /// `P' = A_pᵀ P A`.
-    pub rot: Rot,
-    /// `t' = A_pᵀ t`.
-    pub trans: Vec3,
-    /// Which entries of `trans` are non-zero.
-    pub trans_nonzero: [bool; 3],
-    /// `±1`: the joint moves by `sign · q` about or along the aligned `z`.
-    pub sign: Real,
-    /// Prismatic (else revolute or continuous).
-    pub prismatic: bool,
-    /// `A`, the aligned frame in the joint frame; `None` for the identity.
-    pub align: Option<Mat3>,
-    /// `P A`: the aligned frame at `q = 0` in the parent's URDF joint frame, what
-    /// forward kinematics composes (`oMi = oMp · (P A) · Rz(q) · Aᵀ`).
-    pub urdf_rot: Rot,
-    /// `Aᵀ`, when `A` is not the identity.
-    pub unalign: Option<Rot>,
-}
+use super::chain::{AxisKind, Joint, Rot, Step};
 
 /// `A` and the sign `σ` with `A e_z = σ axis`: for the coordinate axes `±e_k` a
 /// permutation taking `e_z` to `e_k` and `σ = ±1` (so the hot loops keep

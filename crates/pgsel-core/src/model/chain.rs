@@ -1,6 +1,6 @@
 //! The active chain: joints, frames, links and the immutable [`Model`] built from them.
 
-use crate::math::{Real, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 use crate::spatial::{Inertia, OriginInertia, Se3};
 
 /// Kind of an active joint.
@@ -118,6 +118,75 @@ impl RotKind {
             (snapped, RotKind::Permutation { idx, sign })
         }
     }
+}
+
+/// How the constant rotation `P'` of a [`Step`] is applied in the hot loops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepRot {
+    /// The identity.
+    Identity,
+    /// `Rx(+90°)`.
+    RxPos,
+    /// `Rx(-90°)`.
+    RxNeg,
+    /// Another signed permutation.
+    Permutation,
+    /// Any other rotation (a 3×3 product).
+    General,
+}
+
+/// A constant rotation and how the hot loops apply it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rot {
+    /// The matrix, snapped like joint placements ([`RotKind::classify`]).
+    pub m: Mat3,
+    /// Its classification as a signed permutation, when it is one.
+    pub kind: RotKind,
+    /// Which kernel applies it.
+    pub class: StepRot,
+}
+
+impl Rot {
+    /// Classify (and snap) `m`.
+    pub fn of(m: &Mat3) -> Self {
+        let (m, kind) = RotKind::classify(m);
+        let class = match kind {
+            RotKind::Identity => StepRot::Identity,
+            RotKind::Permutation { idx, sign } if idx == [0, 2, 1] && sign == [1.0, 1.0, -1.0] => {
+                StepRot::RxPos
+            }
+            RotKind::Permutation { idx, sign } if idx == [0, 2, 1] && sign == [1.0, -1.0, 1.0] => {
+                StepRot::RxNeg
+            }
+            RotKind::Permutation { .. } => StepRot::Permutation,
+            RotKind::General => StepRot::General,
+        };
+        Self { m, kind, class }
+    }
+}
+
+/// One joint's step between aligned body frames: the constant rotation and translation
+/// from the parent's aligned frame (axis along `z`), then the joint's motion about or along
+/// `z` (`docs/performance.md`, "Rigid-body algorithms on any arm").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    /// `P' = A_pᵀ P A`.
+    pub rot: Rot,
+    /// `t' = A_pᵀ t`.
+    pub trans: Vec3,
+    /// Which entries of `trans` are non-zero.
+    pub trans_nonzero: [bool; 3],
+    /// `±1`: the joint moves by `sign · q` about or along the aligned `z`.
+    pub sign: Real,
+    /// Prismatic (else revolute or continuous).
+    pub prismatic: bool,
+    /// `A`, the aligned frame in the joint frame; `None` for the identity.
+    pub align: Option<Mat3>,
+    /// `P A`: the aligned frame at `q = 0` in the parent's URDF joint frame, what
+    /// forward kinematics composes (`oMi = oMp · (P A) · Rz(q) · Aᵀ`).
+    pub urdf_rot: Rot,
+    /// `Aᵀ`, when `A` is not the identity.
+    pub unalign: Option<Rot>,
 }
 
 /// How the hot loops treat a joint, fixed when loading: revolute joints about their
@@ -261,8 +330,8 @@ pub struct Model {
     /// The same in the `(m, m c, I_origin)` form the algorithms apply.
     pub inertias_origin: Vec<OriginInertia>,
     /// Each joint's step between aligned body frames (joint axis along `z`), derived
-    /// from `joints` when loading ([`steps_of`](super::steps_of)).
-    pub steps: Vec<super::Step>,
+    /// from `joints` when loading (`model::steps_of`).
+    pub steps: Vec<Step>,
     /// Each body's inertia in its aligned frame, origin form (RNEA and CRBA apply these).
     pub inertias_aligned: Vec<OriginInertia>,
     /// Inertia of everything fixed to the base (irrelevant for a fixed base; kept for

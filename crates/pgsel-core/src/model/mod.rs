@@ -14,10 +14,10 @@ mod locked;
 mod scratch;
 
 pub(crate) use aligned::aligned_inertia;
-pub use aligned::{aligned_inertias, steps_of, Rot, Step, StepRot};
+pub use aligned::{aligned_inertias, steps_of};
 pub use chain::{
-    AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, RotKind, PANDA_TCP,
-    PANDA_URDF,
+    AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, Rot, RotKind, Step,
+    StepRot, PANDA_TCP, PANDA_URDF,
 };
 pub use data::Data;
 pub use geometry::{Geometry, GeometryModel, PackageResolver, Shape};
