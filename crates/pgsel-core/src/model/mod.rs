@@ -6,15 +6,18 @@
 //! plus the root body fixed to the base. Every URDF link survives as a [`Frame`] attached
 //! to one of these bodies.
 
+mod aligned;
 mod chain;
 mod data;
 mod geometry;
 mod locked;
 mod scratch;
 
+pub(crate) use aligned::aligned_inertia;
+pub use aligned::{aligned_inertias, steps_of};
 pub use chain::{
-    AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, RotKind, PANDA_TCP,
-    PANDA_URDF,
+    AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, Rot, RotKind, Step,
+    StepRot, PANDA_TCP, PANDA_URDF,
 };
 pub use data::Data;
 pub use geometry::{Geometry, GeometryModel, PackageResolver, Shape};
