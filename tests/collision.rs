@@ -1427,3 +1427,67 @@ fn moved_frames_match_a_rebuilt_world() {
     }
     assert!(differs > 0, "opening the fingers never changed the field");
 }
+
+/// The example-robot-data Panda (mesh hulls, finger boxes): the warm-started pruned
+/// field (climbing hull supports, GJK from the last simplex, the hulls' carried and
+/// bounding-box bounds) against the plain every-pair reference along random smooth
+/// paths, against plain and turned boxes and mixed obstacles; cold, the same bits.
+#[test]
+fn erd_panda_warm_field_equals_the_plain_reference() {
+    let Some(root) = erd_dir() else { return };
+    let mut mo = ModelOptions {
+        tcp: Some("panda_hand_tcp".into()),
+        ..Default::default()
+    };
+    mo.package_dirs
+        .insert("example-robot-data".into(), root.clone());
+    let (model, geometry) = urdf::from_file_with_geometry(
+        &root.join("robots/panda_description/urdf/panda.urdf"),
+        &mo,
+    )
+    .unwrap();
+    let delta = 0.01;
+    let mut checked = 0;
+    for obstacles in [three_boxes(), turned_boxes(), mixed_obstacles()] {
+        let world =
+            CollisionWorld::new(&model, &geometry, &obstacles, &CollisionOptions::default())
+                .unwrap();
+        assert!(
+            (0..world.num_bodies())
+                .filter(|&j| world.body_shape(j).hull_points().is_some())
+                .count()
+                >= 8
+        );
+        let mut data = Data::new(&model);
+        let mut scratch = world.scratch();
+        for seed in 0..4 {
+            for q in path(&model, 80, 100 + seed) {
+                forward_kinematics(&model, &mut data, &q).unwrap();
+                let fast = world.sample(&model, &data, &mut scratch, delta);
+                let plain = world.sample_reference(&model, &data, delta);
+                let cold = world.sample(&model, &data, &mut world.scratch(), delta);
+                assert_eq!(cold.cost, plain.cost, "pruning changes nothing when cold");
+                let mut slope = 0.0;
+                for j in 0..world.num_bodies() {
+                    let best = (0..world.num_obstacles())
+                        .map(|h| world.pair_distance(&model, &data, j, h).unwrap().distance)
+                        .fold(Real::INFINITY, Real::min);
+                    slope += 1.0 / (best + delta).powi(2);
+                }
+                // Each C_j within SMOOTH_GJK_PRECISION (a post is a cylinder).
+                let tol = SMOOTH_GJK_PRECISION;
+                assert!((fast.min_clearance - plain.min_clearance).abs() < tol);
+                assert!(
+                    (fast.cost - plain.cost).abs() <= tol * slope + 1e-12 * plain.cost,
+                    "warm {} plain {}",
+                    fast.cost,
+                    plain.cost
+                );
+                assert_eq!(fast.closest, plain.closest);
+                assert_eq!(fast.contact, plain.contact);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 3 * 4 * 80);
+}

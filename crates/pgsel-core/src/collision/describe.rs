@@ -63,7 +63,10 @@ impl ConvexShape {
                 length: 2.0 * half,
                 rounding,
             },
-            Core::Hull { points } => ShapeDescription::Hull { points, rounding },
+            Core::Hull(hull) => ShapeDescription::Hull {
+                points: &hull.points,
+                rounding,
+            },
         }
     }
 }

@@ -41,8 +41,8 @@ use crate::spatial::Se3;
 
 /// A lower bound on the distance between a body (shape `shape` placed by `pose()`,
 /// inside the sphere `(c, r)`) and `o`. Against a box, also the body's separation along
-/// each of the box's axes (the separating-axis bound), which is tight for elongated
-/// bodies facing a box face; for spheres the point–box bound is already exact (and
+/// each of the box's axes (the separating-axis bound; a hull's by its bounding box),
+/// which is tight for elongated bodies facing a box face; for spheres the point–box bound is already exact (and
 /// needs no placement).
 #[inline]
 fn lower_bound(
@@ -55,7 +55,17 @@ fn lower_bound(
     match &o.shape.core {
         Core::Cuboid { half } => {
             let mut lb = distance_ball_cuboid_dist(c, &o.pose, half) - r;
-            if !matches!(shape.core, Core::Point | Core::Hull { .. }) {
+            if let Core::Hull(hull) = &shape.core {
+                // The hull's bounding box (hull frame) along each box axis.
+                let pose = pose();
+                let offset = pose.act_point(&hull.box_center) - o.pose.trans;
+                for k in 0..3 {
+                    let u = o.pose.rot.column(k).into_owned();
+                    let local = pose.rot.tr_mul(&u);
+                    let extent = local.abs().dot(&hull.box_half) + shape.radius;
+                    lb = lb.max(u.dot(&offset).abs() - half[k] - extent);
+                }
+            } else if !matches!(shape.core, Core::Point) {
                 // Centrally symmetric about the shape origin `pose.trans`.
                 let pose = pose();
                 let offset = pose.trans - o.pose.trans;

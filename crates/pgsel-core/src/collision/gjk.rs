@@ -1,17 +1,26 @@
-//! GJK on the support maps of two cores, warm-started from the last query's separating
-//! direction: the route of every pair without a closed form
+//! GJK on the support maps of two cores, warm-started from the last query of the same
+//! pair: the route of every pair without a closed form
 //! (`distance_support_map_support_map.rs`), and the fallback of the box–box and
 //! cylinder–box routes.
 //!
 //! The loop is parry's `query::gjk::closest_points` (same Voronoi simplex, same
 //! bookkeeping), with the supports taken in world coordinates and a tighter stopping
 //! rule ([`GJK_TOLERANCE`]), so that a warm and a cold query agree to that tolerance.
+//!
+//! The warm start: the simplex the last query ended on, kept as points of each shape in
+//! the shape's own frame ([`WarmSimplex`]) and re-placed at the new poses, is the first
+//! simplex (its points are still points of the two shapes, so their differences are
+//! points of the Minkowski difference and every bound GJK takes stays a bound); a pair
+//! that moved little then ends on the first support query, when the closest features
+//! are the same. Without a simplex, the last separating direction (else the centres')
+//! gives the first support point, as in parry. Hull supports climb from the vertices the
+//! last query's supports ended on (`hull_support.rs`).
 
 use parry3d_f64::math::Point;
 use parry3d_f64::query::gjk::{CSOPoint, VoronoiSimplex};
 
 use super::shape::{Core, CoreDistance, GJK_TOLERANCE};
-use super::warm::WarmStart;
+use super::warm::{WarmSimplex, WarmStart};
 use crate::math::{Real, Vec3};
 use crate::spatial::Se3;
 
@@ -26,31 +35,36 @@ const MAX_ITERATIONS: usize = 128;
 const ON_SIMPLEX: Real = 10.0 * Real::EPSILON;
 
 #[inline]
-fn cso(a: &Core, pa: &Se3, b: &Core, pb: &Se3, d: &Vec3) -> CSOPoint {
-    let sa = pa.act_point(&a.support(&pa.rot.tr_mul(d)));
-    let sb = pb.act_point(&b.support(&-(pb.rot.tr_mul(d))));
+fn cso(a: &Core, pa: &Se3, b: &Core, pb: &Se3, d: &Vec3, hints: &mut [u32; 2]) -> CSOPoint {
+    let sa = pa.act_point(&a.support_hinted(&pa.rot.tr_mul(d), &mut hints[0]));
+    let sb = pb.act_point(&b.support_hinted(&-(pb.rot.tr_mul(d)), &mut hints[1]));
     CSOPoint::new(Point::from(sa * SCALE), Point::from(sb * SCALE))
 }
 
-fn result(simplex: &VoronoiSimplex, prev: bool) -> (Vec3, Vec3) {
+/// The closest points of the simplex's (or the previous simplex's) projection, and the
+/// simplex's points kept for the next query (in the shapes' frames).
+fn result(simplex: &VoronoiSimplex, prev: bool, pa: &Se3, pb: &Se3, keep: &mut WarmSimplex) -> (Vec3, Vec3) {
     let mut p1 = Vec3::zeros();
     let mut p2 = Vec3::zeros();
-    if prev {
-        for i in 0..=simplex.prev_dimension() {
-            let c = simplex.prev_proj_coord(i);
-            let p = simplex.prev_point(i);
-            p1 += p.orig1.coords * c;
-            p2 += p.orig2.coords * c;
-        }
+    let n = if prev {
+        simplex.prev_dimension()
     } else {
-        for i in 0..=simplex.dimension() {
-            let c = simplex.proj_coord(i);
-            let p = simplex.point(i);
-            p1 += p.orig1.coords * c;
-            p2 += p.orig2.coords * c;
-        }
+        simplex.dimension()
+    } + 1;
+    for i in 0..n {
+        let (c, p) = if prev {
+            (simplex.prev_proj_coord(i), simplex.prev_point(i))
+        } else {
+            (simplex.proj_coord(i), simplex.point(i))
+        };
+        let (o1, o2) = (p.orig1.coords / SCALE, p.orig2.coords / SCALE);
+        p1 += o1 * c;
+        p2 += o2 * c;
+        keep.a[i] = pa.rot.tr_mul(&(o1 - pa.trans));
+        keep.b[i] = pb.rot.tr_mul(&(o2 - pb.trans));
     }
-    (p1 / SCALE, p2 / SCALE)
+    keep.len = n as u8;
+    (p1, p2)
 }
 
 #[inline]
@@ -85,35 +99,72 @@ pub(crate) fn gjk_distance(
     warm: &mut WarmStart,
     stop_above: Real,
 ) -> CoreDistance {
+    let mut hints = warm.support;
+    let mut keep = WarmSimplex::default();
+    let out = run(a, pa, b, pb, warm, stop_above, &mut hints, &mut keep);
+    warm.support = hints;
+    warm.simplex = keep;
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn run(
+    a: &Core,
+    pa: &Se3,
+    b: &Core,
+    pb: &Se3,
+    warm: &mut WarmStart,
+    stop_above: Real,
+    hints: &mut [u32; 2],
+    keep: &mut WarmSimplex,
+) -> CoreDistance {
     let mut simplex = VoronoiSimplex::new();
-    // The CSO point supporting `-c` (c = the last closest CSO point) is the closest one
-    // again when the pair has moved little; cold, start from the centres like parry.
-    let mut init = if warm.dir.norm_squared() > 0.0 {
-        warm.dir
+    let last = warm.simplex;
+    if last.len > 0 {
+        // The last simplex's points, re-placed: near the closest features already.
+        let at = |k: usize| {
+            CSOPoint::new(
+                Point::from(pa.act_point(&last.a[k]) * SCALE),
+                Point::from(pb.act_point(&last.b[k]) * SCALE),
+            )
+        };
+        simplex.reset(at(0));
+        for k in 1..usize::from(last.len).min(4) {
+            // (a point the re-placed simplex makes degenerate is left out)
+            simplex.add_point(at(k));
+        }
     } else {
-        pa.trans - pb.trans
-    };
-    if init.norm_squared() <= ON_SIMPLEX * ON_SIMPLEX {
-        init = Vec3::x();
+        // The CSO point supporting `-c` (c = the last closest CSO point) is the closest
+        // one again when the pair has moved little; cold, start from the centres like
+        // parry.
+        let mut init = if warm.dir.norm_squared() > 0.0 {
+            warm.dir
+        } else {
+            pa.trans - pb.trans
+        };
+        if init.norm_squared() <= ON_SIMPLEX * ON_SIMPLEX {
+            init = Vec3::x();
+        }
+        simplex.reset(cso(a, pa, b, pb, &init, hints));
     }
-    simplex.reset(cso(a, pa, b, pb, &init));
     let mut proj = simplex.project_origin_and_reduce();
     let mut max_bound = Real::MAX;
     for _ in 0..MAX_ITERATIONS {
         let old_max_bound = max_bound;
         let n = proj.coords.norm();
         if n.is_nan() || n <= ON_SIMPLEX {
-            return intersecting(result(&simplex, false));
+            return intersecting(result(&simplex, false, pa, pb, keep));
         }
         let dir = -proj.coords / n;
         max_bound = n;
         if max_bound >= old_max_bound {
-            return separated(result(&simplex, true), warm);
+            return separated(result(&simplex, true, pa, pb, keep), warm);
         }
-        let c = cso(a, pa, b, pb, &dir);
+        let c = cso(a, pa, b, pb, &dir, hints);
         let min_bound = -dir.dot(&c.point.coords);
         if min_bound > stop_above * SCALE {
-            let (pa, pb) = result(&simplex, false);
+            let (pa, pb) = result(&simplex, false, pa, pb, keep);
             warm.dir = pb - pa;
             return CoreDistance {
                 dist: min_bound / SCALE,
@@ -122,18 +173,18 @@ pub(crate) fn gjk_distance(
             };
         }
         if max_bound - min_bound <= SCALE * GJK_TOLERANCE + 1e-12 * max_bound {
-            return separated(result(&simplex, false), warm);
+            return separated(result(&simplex, false, pa, pb, keep), warm);
         }
         if !simplex.add_point(c) {
-            return separated(result(&simplex, false), warm);
+            return separated(result(&simplex, false, pa, pb, keep), warm);
         }
         proj = simplex.project_origin_and_reduce();
         if simplex.dimension() == 3 {
             if min_bound >= ON_SIMPLEX {
-                return separated(result(&simplex, true), warm);
+                return separated(result(&simplex, true, pa, pb, keep), warm);
             }
-            return intersecting(result(&simplex, true));
+            return intersecting(result(&simplex, true, pa, pb, keep));
         }
     }
-    separated(result(&simplex, false), warm)
+    separated(result(&simplex, false, pa, pb, keep), warm)
 }

@@ -61,6 +61,14 @@ impl HullError {
 /// [`HullError::TooMany`] above the limit; [`HullError::Degenerate`] when a point is not
 /// finite or the points do not span a volume (fewer than 4 non-coplanar points).
 pub(crate) fn hull_vertices(points: &[Vec3]) -> Result<Vec<Vec3>, HullError> {
+    hull_mesh(points).map(|(v, _)| v)
+}
+
+/// [`hull_vertices`], with the hull's triangles (indices into the vertices).
+///
+/// # Errors
+/// As [`hull_vertices`].
+pub(crate) fn hull_mesh(points: &[Vec3]) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), HullError> {
     let degenerate = |m: String| HullError::Degenerate(m);
     if let Some(i) = points.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(degenerate(format!("vertex {i} is not finite")));
@@ -117,7 +125,7 @@ pub(crate) fn hull_vertices(points: &[Vec3]) -> Result<Vec<Vec3>, HullError> {
     if vertices.len() < 4 || volume.is_nan() || volume.abs() <= 1e-9 * size * size * size {
         return Err(degenerate("the points are coplanar or collinear: their hull has no volume (fewer than 4 non-coplanar points)".into()));
     }
-    Ok(vertices.into_iter().map(|p| p.coords).collect())
+    Ok((vertices.into_iter().map(|p| p.coords).collect(), triangles))
 }
 
 /// How many distinct points `points` holds (`seen` already has a prefix's).

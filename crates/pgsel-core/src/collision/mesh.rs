@@ -6,7 +6,8 @@
 
 use std::path::Path;
 
-use super::hull::hull_vertices;
+use super::hull::hull_mesh;
+use super::hull_support::Hull;
 use super::shape::ConvexShape;
 use crate::io::{read_bounded, FileKind};
 use crate::math::{Real, Vec3};
@@ -89,7 +90,7 @@ pub fn load_mesh_vertices(path: &Path, scale: &Vec3) -> crate::Result<Vec<Vec3>>
 /// [`crate::Error::Limit`] when it has more distinct vertices than `hull_vertices`.
 pub fn load_mesh_hull(path: &Path, scale: &Vec3) -> crate::Result<ConvexShape> {
     let vertices = load_mesh_vertices(path, scale)?;
-    let hull = hull_vertices(&vertices).map_err(|e| {
+    let (hull, triangles) = hull_mesh(&vertices).map_err(|e| {
         e.into_error(
             format!("{}: distinct vertices of the mesh", path.display()),
             |message| crate::Error::Io {
@@ -98,5 +99,5 @@ pub fn load_mesh_hull(path: &Path, scale: &Vec3) -> crate::Result<ConvexShape> {
             },
         )
     })?;
-    Ok(ConvexShape::from_hull_vertices(hull))
+    Ok(ConvexShape::from_hull(Hull::new(hull, &triangles)))
 }

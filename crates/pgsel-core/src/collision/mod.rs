@@ -6,7 +6,8 @@
 //!   moves (meshes as convex hulls, loaded in [`CollisionWorld::new`] only), or one sphere
 //!   per body point where [`CollisionOptions::body_points`] names the link.
 //! - `obstacles.rs`: scene shapes ([`ShapeSpec`]); halfspace polytopes become vertices.
-//! - `mesh.rs`: STL/OBJ/DAE files through `mesh-loader`, hulled by parry (`hull.rs`).
+//! - `mesh.rs`: STL/OBJ/DAE files through `mesh-loader`, hulled by parry (`hull.rs`);
+//!   `hull_support.rs`: a hull's vertex adjacency and its hill-climbing support.
 //! - `shape.rs`, `warm.rs`, `closest.rs`, `gjk.rs`: what the distance routes share (the
 //!   shape cores, [`ConvexShape`], the tolerances; the warm starts and route hints; the
 //!   closest-point helpers; GJK).
@@ -48,6 +49,9 @@ mod field;
 mod field_state;
 mod gjk;
 mod hull;
+#[cfg(test)]
+mod hull_route_tests;
+mod hull_support;
 mod mesh;
 mod object_check;
 mod obstacles;

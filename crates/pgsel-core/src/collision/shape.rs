@@ -5,7 +5,10 @@
 //! GJK stop on. Distances are computed between the cores and the radii subtracted, so
 //! GJK only ever sees polytopes (exact in finitely many steps) or cylinders.
 
-use super::hull::hull_vertices;
+use std::sync::Arc;
+
+use super::hull::hull_mesh;
+use super::hull_support::{Hull, NO_HINT};
 use crate::math::{Real, Vec3};
 
 /// Two shapes closer than this (m) are in contact: their distance is reported as 0.
@@ -37,15 +40,23 @@ pub(crate) enum Core {
     Cuboid { half: Vec3 },
     /// The cylinder of radius `radius` along z, `|z| <= half`.
     Cylinder { radius: Real, half: Real },
-    /// The convex hull of these points (its vertices only).
-    Hull { points: Vec<Vec3> },
+    /// The convex hull of these points (its vertices, their adjacency: `hull_support.rs`).
+    Hull(Arc<Hull>),
 }
 
 impl Core {
     /// The support point in the local direction `d` (a point of the core maximising
-    /// `p · d`).
+    /// `p · d`); a hull's climb starts cold.
     #[inline]
     pub(crate) fn support(&self, d: &Vec3) -> Vec3 {
+        let mut hint = NO_HINT;
+        self.support_hinted(d, &mut hint)
+    }
+
+    /// [`Core::support`], a hull's climb starting from vertex `*hint` (any value: out of
+    /// range starts cold), and `*hint` set to the support vertex (other cores leave it).
+    #[inline]
+    pub(crate) fn support_hinted(&self, d: &Vec3, hint: &mut u32) -> Vec3 {
         match self {
             Core::Point => Vec3::zeros(),
             Core::Segment { half } => Vec3::new(0.0, 0.0, half.copysign(d.z)),
@@ -64,18 +75,7 @@ impl Core {
                     Vec3::new(0.0, 0.0, z)
                 }
             }
-            Core::Hull { points } => {
-                let mut best = points[0];
-                let mut best_dot = best.dot(d);
-                for p in &points[1..] {
-                    let v = p.dot(d);
-                    if v > best_dot {
-                        best_dot = v;
-                        best = *p;
-                    }
-                }
-                best
-            }
+            Core::Hull(hull) => hull.points[hull.support_index(d, hint)],
         }
     }
 }
@@ -174,25 +174,36 @@ impl ConvexShape {
     /// When a point is not finite, or the points do not span a volume (fewer than 4
     /// non-coplanar points).
     pub fn hull(points: &[Vec3]) -> crate::Result<Self> {
-        let vertices = hull_vertices(points).map_err(|e| {
+        let (vertices, triangles) = hull_mesh(points).map_err(|e| {
             e.into_error("convex points", |message| crate::Error::InvalidArgument {
                 what: "convex points".into(),
                 message,
             })
         })?;
-        Ok(Self::from_hull_vertices(vertices))
+        Ok(Self::from_hull(Hull::new(vertices, &triangles)))
     }
 
-    /// A hull from points that are already its vertices (not checked).
-    pub(crate) fn from_hull_vertices(points: Vec<Vec3>) -> Self {
+    /// The hull shape of [`Hull::new`]'s result.
+    pub(crate) fn from_hull(hull: Hull) -> Self {
+        let points = &hull.points;
         let n = points.len() as Real;
-        let center = points.iter().fold(Vec3::zeros(), |a, p| a + p) / n;
-        let r = points
-            .iter()
-            .map(|p| (p - center).norm())
-            .fold(0.0, Real::max);
+        // The smaller of the spheres about the vertices' centroid and about their
+        // bounding box's centre.
+        let radius = |center: &Vec3| {
+            points
+                .iter()
+                .map(|p| (p - center).norm())
+                .fold(0.0, Real::max)
+        };
+        let centroid = points.iter().fold(Vec3::zeros(), |a, p| a + p) / n;
+        let (rc, rb) = (radius(&centroid), radius(&hull.box_center));
+        let (center, r) = if rb < rc {
+            (hull.box_center, rb)
+        } else {
+            (centroid, rc)
+        };
         Self {
-            core: Core::Hull { points },
+            core: Core::Hull(Arc::new(hull)),
             radius: 0.0,
             bound_center: center,
             bound_radius: r,
@@ -226,7 +237,7 @@ impl ConvexShape {
     /// The vertices of a hull shape, `None` for the other kinds.
     pub fn hull_points(&self) -> Option<&[Vec3]> {
         match &self.core {
-            Core::Hull { points } => Some(points),
+            Core::Hull(hull) => Some(&hull.points),
             _ => None,
         }
     }

@@ -1,16 +1,36 @@
 //! What a query carries to the next one of the same pair: the warm start (GJK's last
-//! direction, the route that decided a cylinder–box or box–box pair, the box edges it
-//! named), and the margin and rotation bound the carried lower bounds are taken with.
+//! direction and simplex, the hull vertices its supports ended on, the route that
+//! decided a cylinder–box or box–box pair, the box edges it named), and the margin and
+//! rotation bound the carried lower bounds are taken with.
 
+use super::hull_support::NO_HINT;
 use crate::math::{Mat3, Real, Vec3};
 
-/// Cached state for a pair of shapes queried again and again (the GJK direction of the
-/// last query, and for a cylinder and a box the route that decided it). A fresh one makes
-/// the query a plain, cold one.
-#[derive(Clone, Copy, Debug, Default)]
+/// Cached state for a pair of shapes queried again and again (the GJK direction and
+/// simplex of the last query, the hull vertices its supports ended on, and for a
+/// cylinder and a box the route that decided it). A fresh one makes the query a plain,
+/// cold one.
+#[derive(Clone, Copy, Debug)]
 pub struct WarmStart {
     pub(crate) dir: Vec3,
     pub(crate) hint: Hint,
+    /// The last support vertex of each side (hull vertex indices, where the climbs of
+    /// the next query start; [`NO_HINT`]: none).
+    pub(crate) support: [u32; 2],
+    /// The simplex GJK ended on, as points of each shape in the shape's own frame: the
+    /// next query starts from them, re-placed (`gjk.rs`).
+    pub(crate) simplex: WarmSimplex,
+}
+
+impl Default for WarmStart {
+    fn default() -> Self {
+        Self {
+            dir: Vec3::zeros(),
+            hint: Hint::None,
+            support: [NO_HINT; 2],
+            simplex: WarmSimplex::default(),
+        }
+    }
 }
 
 impl WarmStart {
@@ -18,6 +38,15 @@ impl WarmStart {
     pub fn cold() -> Self {
         Self::default()
     }
+}
+
+/// Up to four pairs of points, one on each shape (own frames): the last GJK simplex's
+/// supports, `len` of them (0: none).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct WarmSimplex {
+    pub(crate) len: u8,
+    pub(crate) a: [Vec3; 4],
+    pub(crate) b: [Vec3; 4],
 }
 
 /// Which route certified a cylinder–box or box–box pair last time: tried first at the
