@@ -1441,11 +1441,9 @@ fn erd_panda_warm_field_equals_the_plain_reference() {
     };
     mo.package_dirs
         .insert("example-robot-data".into(), root.clone());
-    let (model, geometry) = urdf::from_file_with_geometry(
-        &root.join("robots/panda_description/urdf/panda.urdf"),
-        &mo,
-    )
-    .unwrap();
+    let (model, geometry) =
+        urdf::from_file_with_geometry(&root.join("robots/panda_description/urdf/panda.urdf"), &mo)
+            .unwrap();
     let delta = 0.01;
     let mut checked = 0;
     for obstacles in [three_boxes(), turned_boxes(), mixed_obstacles()] {

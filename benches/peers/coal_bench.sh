@@ -8,9 +8,11 @@
 # usage: benches/peers/coal_bench.sh MESH_FILE [GJK_TOLERANCE]
 #   e.g. the example-robot-data Panda's link3.stl (what benches/collision.rs hulls).
 #
-# With --compare (first argument), runs pgsel's criterion `pair` benchmarks too, in the
-# same sitting, and prints both and the ratio coal / pgsel per query:
-#   benches/peers/coal_bench.sh --compare ERD_DIR [GJK_TOLERANCE]
+# With --compare (first argument), runs pgsel's criterion `pair/hull_*` benchmarks too,
+# in the same sitting, then coal at each GJK tolerance given (default: coal's own 1e-6,
+# and 1e-10 as in tests/fixtures/generate_coal.py; pgsel's GJK stops within 1e-12), and
+# prints both medians and the ratio coal / pgsel per query:
+#   benches/peers/coal_bench.sh --compare ERD_DIR [GJK_TOLERANCE...]
 # ERD_DIR: example-robot-data's directory (the one holding robots/), as PGSEL_ERD_DIR.
 # CARGO_TARGET_DIR is honoured (criterion's estimates are read from it).
 #
@@ -48,25 +50,34 @@ fi
 if [ "$1" != "--compare" ]; then
   exec "$bin" "$@"
 fi
-erd=${2:?"usage: $0 --compare ERD_DIR [GJK_TOLERANCE]"}
-tol=${3:-1e-6}
+erd=${2:?"usage: $0 --compare ERD_DIR [GJK_TOLERANCE...]"}
+shift 2
+tols=("$@")
+[ ${#tols[@]} -gt 0 ] || tols=(1e-6 1e-10)
 mesh=$(find "$erd" -path '*robots/panda_description/meshes/collision/link3.stl' | head -1)
 [ -n "$mesh" ] || { echo "no panda_description/meshes/collision/link3.stl under $erd" >&2; exit 1; }
 root=$(cd "$here/../.." && pwd)
 target=${CARGO_TARGET_DIR:-$root/target}
+# coal before and after pgsel's benchmarks (each figure the better of the two), so
+# that a change of machine load during the sitting does not favour pgsel.
+declare -A before
+for tol in "${tols[@]}"; do before[$tol]=$("$bin" "$mesh" "$tol"); done
 (cd "$root" && PGSEL_ERD_DIR="$erd" CARGO_TARGET_DIR="$target" \
-  cargo bench -q -p pgsel-core --bench collision -- 'pair/hull_' >/dev/null)
-coal_out=$("$bin" "$mesh" "$tol")
-echo "$coal_out"
-python3 - "$target/criterion" "$coal_out" <<'EOF'
+  cargo bench -q -p pgsel-core --bench collision -- 'pair/hull_' >/dev/null 2>&1)
+for tol in "${tols[@]}"; do
+  after=$("$bin" "$mesh" "$tol")
+  echo "coal gjk_tolerance $tol ($(echo "$after" | grep hull_vertices))"
+  python3 - "$target/criterion" "${before[$tol]}" "$after" <<'EOF'
 import json, pathlib, sys
 crit = pathlib.Path(sys.argv[1])
-coal = dict(l.split() for l in sys.argv[2].splitlines())
+runs = [dict(l.split() for l in out.splitlines()) for out in sys.argv[2:4]]
 print(f"{'pair':<16}{'pgsel ns':>10}{'coal ns':>10}{'coal/pgsel':>12}")
 for pair in ["hull_box", "hull_hull"]:
     for mode in ["warm", "cold"]:
-        est = json.loads((crit / "pair" / pair / mode / "new" / "estimates.json").read_text())
+        # criterion's directory for `pair/hull_box/warm` is `pair/hull_box_warm`
+        est = json.loads((crit / "pair" / f"{pair}_{mode}" / "new" / "estimates.json").read_text())
         ours = est["median"]["point_estimate"]
-        theirs = float(coal[f"{pair}_{mode}_ns"])
+        theirs = min(float(r[f"{pair}_{mode}_ns"]) for r in runs)
         print(f"{pair + '/' + mode:<16}{ours:>10.1f}{theirs:>10.1f}{theirs / ours:>11.2f}x")
 EOF
+done

@@ -43,7 +43,13 @@ fn cso(a: &Core, pa: &Se3, b: &Core, pb: &Se3, d: &Vec3, hints: &mut [u32; 2]) -
 
 /// The closest points of the simplex's (or the previous simplex's) projection, and the
 /// simplex's points kept for the next query (in the shapes' frames).
-fn result(simplex: &VoronoiSimplex, prev: bool, pa: &Se3, pb: &Se3, keep: &mut WarmSimplex) -> (Vec3, Vec3) {
+fn result(
+    simplex: &VoronoiSimplex,
+    prev: bool,
+    pa: &Se3,
+    pb: &Se3,
+    keep: &mut WarmSimplex,
+) -> (Vec3, Vec3) {
     let mut p1 = Vec3::zeros();
     let mut p2 = Vec3::zeros();
     let n = if prev {
@@ -99,28 +105,9 @@ pub(crate) fn gjk_distance(
     warm: &mut WarmStart,
     stop_above: Real,
 ) -> CoreDistance {
-    let mut hints = warm.support;
-    let mut keep = WarmSimplex::default();
-    let out = run(a, pa, b, pb, warm, stop_above, &mut hints, &mut keep);
-    warm.support = hints;
-    warm.simplex = keep;
-    out
-}
-
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn run(
-    a: &Core,
-    pa: &Se3,
-    b: &Core,
-    pb: &Se3,
-    warm: &mut WarmStart,
-    stop_above: Real,
-    hints: &mut [u32; 2],
-    keep: &mut WarmSimplex,
-) -> CoreDistance {
     let mut simplex = VoronoiSimplex::new();
-    let last = warm.simplex;
+    let mut hints = warm.support;
+    let last = &warm.simplex;
     if last.len > 0 {
         // The last simplex's points, re-placed: near the closest features already.
         let at = |k: usize| {
@@ -146,25 +133,42 @@ fn run(
         if init.norm_squared() <= ON_SIMPLEX * ON_SIMPLEX {
             init = Vec3::x();
         }
-        simplex.reset(cso(a, pa, b, pb, &init, hints));
+        simplex.reset(cso(a, pa, b, pb, &init, &mut hints));
     }
+    let out = run(a, pa, b, pb, &mut simplex, warm, stop_above, &mut hints);
+    warm.support = hints;
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn run(
+    a: &Core,
+    pa: &Se3,
+    b: &Core,
+    pb: &Se3,
+    simplex: &mut VoronoiSimplex,
+    warm: &mut WarmStart,
+    stop_above: Real,
+    hints: &mut [u32; 2],
+) -> CoreDistance {
     let mut proj = simplex.project_origin_and_reduce();
     let mut max_bound = Real::MAX;
     for _ in 0..MAX_ITERATIONS {
         let old_max_bound = max_bound;
         let n = proj.coords.norm();
         if n.is_nan() || n <= ON_SIMPLEX {
-            return intersecting(result(&simplex, false, pa, pb, keep));
+            return intersecting(result(simplex, false, pa, pb, &mut warm.simplex));
         }
         let dir = -proj.coords / n;
         max_bound = n;
         if max_bound >= old_max_bound {
-            return separated(result(&simplex, true, pa, pb, keep), warm);
+            return separated(result(simplex, true, pa, pb, &mut warm.simplex), warm);
         }
         let c = cso(a, pa, b, pb, &dir, hints);
         let min_bound = -dir.dot(&c.point.coords);
         if min_bound > stop_above * SCALE {
-            let (pa, pb) = result(&simplex, false, pa, pb, keep);
+            let (pa, pb) = result(simplex, false, pa, pb, &mut warm.simplex);
             warm.dir = pb - pa;
             return CoreDistance {
                 dist: min_bound / SCALE,
@@ -173,18 +177,18 @@ fn run(
             };
         }
         if max_bound - min_bound <= SCALE * GJK_TOLERANCE + 1e-12 * max_bound {
-            return separated(result(&simplex, false, pa, pb, keep), warm);
+            return separated(result(simplex, false, pa, pb, &mut warm.simplex), warm);
         }
         if !simplex.add_point(c) {
-            return separated(result(&simplex, false, pa, pb, keep), warm);
+            return separated(result(simplex, false, pa, pb, &mut warm.simplex), warm);
         }
         proj = simplex.project_origin_and_reduce();
         if simplex.dimension() == 3 {
             if min_bound >= ON_SIMPLEX {
-                return separated(result(&simplex, true, pa, pb, keep), warm);
+                return separated(result(simplex, true, pa, pb, &mut warm.simplex), warm);
             }
-            return intersecting(result(&simplex, true, pa, pb, keep));
+            return intersecting(result(simplex, true, pa, pb, &mut warm.simplex));
         }
     }
-    separated(result(&simplex, false, pa, pb, keep), warm)
+    separated(result(simplex, false, pa, pb, &mut warm.simplex), warm)
 }

@@ -123,7 +123,10 @@ fn hull_route_matches_linear_scan_gjk() {
         let partners: Vec<(&ConvexShape, &ConvexShape)> = others
             .iter()
             .map(|o| (o, o))
-            .chain(std::iter::once((&hulls[(i + 1) % hulls.len()].0, &hulls[(i + 1) % hulls.len()].1)))
+            .chain(std::iter::once((
+                &hulls[(i + 1) % hulls.len()].0,
+                &hulls[(i + 1) % hulls.len()].1,
+            )))
             .collect();
         for (b_climb, b_linear) in partners {
             for _ in 0..20 {
@@ -131,17 +134,21 @@ fn hull_route_matches_linear_scan_gjk() {
                 // warm all along, against cold linear-scan GJK at every step.
                 let mut pa = random_pose(&mut rng, 0.25);
                 let pb = random_pose(&mut rng, 0.25);
-                let dv = Vec3::new(sym(&mut rng, 0.003), sym(&mut rng, 0.003), sym(&mut rng, 0.003));
+                let dv = Vec3::new(
+                    sym(&mut rng, 0.003),
+                    sym(&mut rng, 0.003),
+                    sym(&mut rng, 0.003),
+                );
                 let axis = Vec3::new(sym(&mut rng, 1.0), sym(&mut rng, 1.0), 1.0);
                 let dw = rotation(axis, sym(&mut rng, 0.02));
                 let mut warm = WarmStart::cold();
                 for _ in 0..30 {
                     pa = Se3::new(dw * pa.rot, pa.trans + dv);
                     let w = distance_warm(climb, &pa, b_climb, &pb, &mut warm).unwrap();
-                    let cold = distance_warm(climb, &pa, b_climb, &pb, &mut WarmStart::cold())
-                        .unwrap();
-                    let plain = distance_warm(linear, &pa, b_linear, &pb, &mut WarmStart::cold())
-                        .unwrap();
+                    let cold =
+                        distance_warm(climb, &pa, b_climb, &pb, &mut WarmStart::cold()).unwrap();
+                    let plain =
+                        distance_warm(linear, &pa, b_linear, &pb, &mut WarmStart::cold()).unwrap();
                     let tol = tolerance(climb, b_climb, plain.distance);
                     assert_eq!(w.penetrating, plain.penetrating, "mesh {i}");
                     for d in [w.distance, cold.distance] {
@@ -159,6 +166,9 @@ fn hull_route_matches_linear_scan_gjk() {
             }
         }
     }
-    assert!(compared > 1000 && overlapping > 50, "{compared} {overlapping}");
+    assert!(
+        compared > 1000 && overlapping > 50,
+        "{compared} {overlapping}"
+    );
     eprintln!("hull route vs linear scan: {compared} queries, {overlapping} overlapping, largest difference {worst:e} m");
 }

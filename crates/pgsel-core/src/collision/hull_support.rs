@@ -272,7 +272,9 @@ mod tests {
             let hull = Hull::new(points, &triangles);
             assert!(hull.climbs(), "{} vertices", hull.points.len());
             let mut dirs: Vec<Vec3> = (0..2000)
-                .map(|_| Vec3::new(lcg(&mut rng), lcg(&mut rng), lcg(&mut rng)) * 2.0 - Vec3::repeat(1.0))
+                .map(|_| {
+                    Vec3::new(lcg(&mut rng), lcg(&mut rng), lcg(&mut rng)) * 2.0 - Vec3::repeat(1.0)
+                })
                 .collect();
             for k in 0..3 {
                 let mut e = Vec3::zeros();
