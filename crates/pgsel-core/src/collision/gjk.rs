@@ -7,18 +7,21 @@
 //! bookkeeping), with the supports taken in world coordinates and a tighter stopping
 //! rule ([`GJK_TOLERANCE`]), so that a warm and a cold query agree to that tolerance.
 //!
-//! The warm start: the simplex the last query ended on, kept as points of each shape in
-//! the shape's own frame ([`WarmSimplex`]) and re-placed at the new poses, is the first
-//! simplex (its points are still points of the two shapes, so their differences are
-//! points of the Minkowski difference and every bound GJK takes stays a bound); a pair
-//! that moved little then ends on the first support query, when the closest features
-//! are the same. Without a simplex, the last separating direction (else the centres')
+//! The warm start: the simplex the last query ended on, kept per shape as hull vertex
+//! indices or, for the other cores, points in the shape's own frame ([`WarmSimplex`]),
+//! re-placed at the new poses, is the first simplex; a pair that moved little then ends
+//! on the first support query, when the closest features are the same. Re-placed points
+//! are always points of the two shapes (a vertex index must name a vertex of the hull,
+//! else the simplex is dropped; a point is clamped into its core), so their differences
+//! are points of the Minkowski difference and every bound GJK takes stays a bound, even
+//! for a warm start carried over from another pair. Without a simplex, the last separating direction (else the centres')
 //! gives the first support point, as in parry. Hull supports climb from the vertices the
 //! last query's supports ended on (`hull_support.rs`).
 
 use parry3d_f64::math::Point;
 use parry3d_f64::query::gjk::{CSOPoint, VoronoiSimplex};
 
+use super::hull_support::NO_HINT;
 use super::shape::{Core, CoreDistance, GJK_TOLERANCE};
 use super::warm::{WarmSimplex, WarmStart};
 use crate::math::{Real, Vec3};
@@ -41,13 +44,97 @@ fn cso(a: &Core, pa: &Se3, b: &Core, pb: &Se3, d: &Vec3, hints: &mut [u32; 2]) -
     CSOPoint::new(Point::from(sa * SCALE), Point::from(sb * SCALE))
 }
 
+/// The CSO points made in one query and the hull vertices (support hints) behind them,
+/// the last [`RECORDS`] of them: the simplex's points are found among them by their
+/// bits when the query ends (parry's simplex keeps the points, not where they came from).
+struct Records {
+    n: usize,
+    orig: [[Point<Real>; 2]; RECORDS],
+    ids: [[u32; 2]; RECORDS],
+}
+
+/// How many CSO points a query remembers (polytope queries end within a few).
+const RECORDS: usize = 8;
+
+impl Records {
+    fn new() -> Self {
+        Self {
+            n: 0,
+            orig: [[Point::origin(); 2]; RECORDS],
+            ids: [[NO_HINT; 2]; RECORDS],
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, c: &CSOPoint, ids: [u32; 2]) {
+        let k = self.n % RECORDS;
+        self.orig[k] = [c.orig1, c.orig2];
+        self.ids[k] = ids;
+        self.n += 1;
+    }
+
+    #[inline]
+    fn find(&self, c: &CSOPoint) -> [u32; 2] {
+        (0..self.n.min(RECORDS))
+            .find(|&k| self.orig[k] == [c.orig1, c.orig2])
+            .map_or([NO_HINT; 2], |k| self.ids[k])
+    }
+}
+
+/// A point of the core `core`: vertex `id` of a hull (`None` when it has none), the
+/// local point `p` clamped into any other core.
+#[inline]
+fn replaced(core: &Core, id: u32, p: &Vec3) -> Option<Vec3> {
+    Some(match core {
+        Core::Hull(hull) => *hull.points.get(id as usize)?,
+        Core::Point => Vec3::zeros(),
+        Core::Segment { half } => Vec3::new(0.0, 0.0, p.z.clamp(-half, *half)),
+        Core::Cuboid { half } => Vec3::new(
+            p.x.clamp(-half.x, half.x),
+            p.y.clamp(-half.y, half.y),
+            p.z.clamp(-half.z, half.z),
+        ),
+        Core::Cylinder { radius, half } => {
+            let rho = (p.x * p.x + p.y * p.y).sqrt();
+            let s = if rho > *radius { radius / rho } else { 1.0 };
+            Vec3::new(p.x * s, p.y * s, p.z.clamp(-half, *half))
+        }
+    })
+}
+
+/// The last simplex re-placed at the new poses (its first `len` points), `None` when a
+/// hull vertex it names is not there.
+#[inline]
+fn replaced_simplex(
+    a: &Core,
+    pa: &Se3,
+    b: &Core,
+    pb: &Se3,
+    last: &WarmSimplex,
+    recs: &mut Records,
+) -> Option<([CSOPoint; 4], usize)> {
+    let len = usize::from(last.len).min(4);
+    let mut out = [CSOPoint::origin(); 4];
+    for k in 0..len {
+        let (ia, ib) = (last.ids[k][0], last.ids[k][1]);
+        let sa = pa.act_point(&replaced(a, ia, &last.a[k])?);
+        let sb = pb.act_point(&replaced(b, ib, &last.b[k])?);
+        out[k] = CSOPoint::new(Point::from(sa * SCALE), Point::from(sb * SCALE));
+        recs.push(&out[k], [ia, ib]);
+    }
+    Some((out, len))
+}
+
 /// The closest points of the simplex's (or the previous simplex's) projection, and the
-/// simplex's points kept for the next query (in the shapes' frames).
+/// simplex's points kept for the next query (hull vertex indices; for the other cores,
+/// points in the shapes' frames).
+#[allow(clippy::too_many_arguments)]
 fn result(
     simplex: &VoronoiSimplex,
     prev: bool,
-    pa: &Se3,
-    pb: &Se3,
+    (a, pa): (&Core, &Se3),
+    (b, pb): (&Core, &Se3),
+    recs: &Records,
     keep: &mut WarmSimplex,
 ) -> (Vec3, Vec3) {
     let mut p1 = Vec3::zeros();
@@ -57,6 +144,7 @@ fn result(
     } else {
         simplex.dimension()
     } + 1;
+    let (hull_a, hull_b) = (matches!(a, Core::Hull(_)), matches!(b, Core::Hull(_)));
     for i in 0..n {
         let (c, p) = if prev {
             (simplex.prev_proj_coord(i), simplex.prev_point(i))
@@ -66,8 +154,13 @@ fn result(
         let (o1, o2) = (p.orig1.coords / SCALE, p.orig2.coords / SCALE);
         p1 += o1 * c;
         p2 += o2 * c;
-        keep.a[i] = pa.rot.tr_mul(&(o1 - pa.trans));
-        keep.b[i] = pb.rot.tr_mul(&(o2 - pb.trans));
+        keep.ids[i] = recs.find(p);
+        if !hull_a {
+            keep.a[i] = pa.rot.tr_mul(&(o1 - pa.trans));
+        }
+        if !hull_b {
+            keep.b[i] = pb.rot.tr_mul(&(o2 - pb.trans));
+        }
     }
     keep.len = n as u8;
     (p1, p2)
@@ -107,19 +200,18 @@ pub(crate) fn gjk_distance(
 ) -> CoreDistance {
     let mut simplex = VoronoiSimplex::new();
     let mut hints = warm.support;
-    let last = &warm.simplex;
-    if last.len > 0 {
+    let mut recs = Records::new();
+    let last = if warm.simplex.len > 0 {
+        replaced_simplex(a, pa, b, pb, &warm.simplex, &mut recs)
+    } else {
+        None
+    };
+    if let Some((points, len)) = last {
         // The last simplex's points, re-placed: near the closest features already.
-        let at = |k: usize| {
-            CSOPoint::new(
-                Point::from(pa.act_point(&last.a[k]) * SCALE),
-                Point::from(pb.act_point(&last.b[k]) * SCALE),
-            )
-        };
-        simplex.reset(at(0));
-        for k in 1..usize::from(last.len).min(4) {
+        simplex.reset(points[0]);
+        for p in &points[1..len] {
             // (a point the re-placed simplex makes degenerate is left out)
-            simplex.add_point(at(k));
+            simplex.add_point(*p);
         }
     } else {
         // The CSO point supporting `-c` (c = the last closest CSO point) is the closest
@@ -133,42 +225,52 @@ pub(crate) fn gjk_distance(
         if init.norm_squared() <= ON_SIMPLEX * ON_SIMPLEX {
             init = Vec3::x();
         }
-        simplex.reset(cso(a, pa, b, pb, &init, &mut hints));
+        let c = cso(a, pa, b, pb, &init, &mut hints);
+        recs.push(&c, hints);
+        simplex.reset(c);
     }
-    let out = run(a, pa, b, pb, &mut simplex, warm, stop_above, &mut hints);
+    let out = run(
+        (a, pa),
+        (b, pb),
+        &mut simplex,
+        warm,
+        stop_above,
+        &mut hints,
+        &mut recs,
+    );
     warm.support = hints;
     out
 }
 
-#[allow(clippy::too_many_arguments)]
 #[inline]
 fn run(
-    a: &Core,
-    pa: &Se3,
-    b: &Core,
-    pb: &Se3,
+    (a, pa): (&Core, &Se3),
+    (b, pb): (&Core, &Se3),
     simplex: &mut VoronoiSimplex,
     warm: &mut WarmStart,
     stop_above: Real,
     hints: &mut [u32; 2],
+    recs: &mut Records,
 ) -> CoreDistance {
+    let (sa, sb) = ((a, pa), (b, pb));
     let mut proj = simplex.project_origin_and_reduce();
     let mut max_bound = Real::MAX;
     for _ in 0..MAX_ITERATIONS {
         let old_max_bound = max_bound;
         let n = proj.coords.norm();
         if n.is_nan() || n <= ON_SIMPLEX {
-            return intersecting(result(simplex, false, pa, pb, &mut warm.simplex));
+            return intersecting(result(simplex, false, sa, sb, recs, &mut warm.simplex));
         }
         let dir = -proj.coords / n;
         max_bound = n;
         if max_bound >= old_max_bound {
-            return separated(result(simplex, true, pa, pb, &mut warm.simplex), warm);
+            return separated(result(simplex, true, sa, sb, recs, &mut warm.simplex), warm);
         }
         let c = cso(a, pa, b, pb, &dir, hints);
+        recs.push(&c, *hints);
         let min_bound = -dir.dot(&c.point.coords);
         if min_bound > stop_above * SCALE {
-            let (pa, pb) = result(simplex, false, pa, pb, &mut warm.simplex);
+            let (pa, pb) = result(simplex, false, sa, sb, recs, &mut warm.simplex);
             warm.dir = pb - pa;
             return CoreDistance {
                 dist: min_bound / SCALE,
@@ -177,18 +279,27 @@ fn run(
             };
         }
         if max_bound - min_bound <= SCALE * GJK_TOLERANCE + 1e-12 * max_bound {
-            return separated(result(simplex, false, pa, pb, &mut warm.simplex), warm);
+            return separated(
+                result(simplex, false, sa, sb, recs, &mut warm.simplex),
+                warm,
+            );
         }
         if !simplex.add_point(c) {
-            return separated(result(simplex, false, pa, pb, &mut warm.simplex), warm);
+            return separated(
+                result(simplex, false, sa, sb, recs, &mut warm.simplex),
+                warm,
+            );
         }
         proj = simplex.project_origin_and_reduce();
         if simplex.dimension() == 3 {
             if min_bound >= ON_SIMPLEX {
-                return separated(result(simplex, true, pa, pb, &mut warm.simplex), warm);
+                return separated(result(simplex, true, sa, sb, recs, &mut warm.simplex), warm);
             }
-            return intersecting(result(simplex, true, pa, pb, &mut warm.simplex));
+            return intersecting(result(simplex, true, sa, sb, recs, &mut warm.simplex));
         }
     }
-    separated(result(simplex, false, pa, pb, &mut warm.simplex), warm)
+    separated(
+        result(simplex, false, sa, sb, recs, &mut warm.simplex),
+        warm,
+    )
 }

@@ -172,3 +172,36 @@ fn hull_route_matches_linear_scan_gjk() {
     );
     eprintln!("hull route vs linear scan: {compared} queries, {overlapping} overlapping, largest difference {worst:e} m");
 }
+
+/// One warm start carried across different pairs, in both orders (what a warm start is
+/// not meant for): every re-placed simplex point is still a point of the shapes, so the
+/// distances stay the cold ones.
+#[test]
+fn a_warm_start_from_another_pair_changes_nothing() {
+    let mut shapes: Vec<ConvexShape> = synthetic().iter().map(|c| both(c).0).collect();
+    shapes.extend(erd_meshes().iter().take(3).map(|c| both(c).0));
+    shapes.push(ConvexShape::cuboid([0.3, 0.2, 0.1]).unwrap());
+    shapes.push(ConvexShape::capsule(0.03, 0.12).unwrap());
+    shapes.push(ConvexShape::cylinder(0.04, 0.1).unwrap());
+    shapes.push(ConvexShape::sphere(0.02).unwrap());
+    let mut rng = 5u64;
+    let mut warm = WarmStart::cold();
+    let mut compared = 0;
+    for _ in 0..3000 {
+        let i = (lcg(&mut rng) * shapes.len() as Real) as usize % shapes.len();
+        let j = (lcg(&mut rng) * shapes.len() as Real) as usize % shapes.len();
+        let (a, b) = (&shapes[i], &shapes[j]);
+        let pa = random_pose(&mut rng, 0.15);
+        let pb = random_pose(&mut rng, 0.15);
+        let w = distance_warm(a, &pa, b, &pb, &mut warm).unwrap();
+        let cold = distance_warm(a, &pa, b, &pb, &mut WarmStart::cold()).unwrap();
+        assert!(
+            (w.distance - cold.distance).abs() <= tolerance(a, b, cold.distance),
+            "{i} {j}: {} vs cold {}",
+            w.distance,
+            cold.distance
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, 3000);
+}

@@ -22,9 +22,11 @@
 
 use crate::math::{Real, Vec3};
 
-/// Hulls with at most this many vertices are scanned linearly (measured with
-/// `benches/collision.rs`: below it, the climb's indirections cost more than the scan).
-pub(crate) const LINEAR_MAX: usize = 32;
+/// Hulls with at most this many vertices are scanned linearly: timed on hulls of 8 to
+/// 256 vertices of an ellipsoid (directions turning 0.01 rad a query, the climb warm),
+/// the scan wins below about 20 vertices, they tie at 24 and the climb wins from 32 on
+/// (3× at 48, 20× at 256).
+pub(crate) const LINEAR_MAX: usize = 24;
 
 /// A support hint that names no vertex: start from the hull's start table.
 pub(crate) const NO_HINT: u32 = u32::MAX;

@@ -40,11 +40,14 @@ impl WarmStart {
     }
 }
 
-/// Up to four pairs of points, one on each shape (own frames): the last GJK simplex's
-/// supports, `len` of them (0: none).
+/// The last GJK simplex, `len` points (0: none), each a point of either shape: a hull
+/// vertex's index in `ids` (else [`NO_HINT`]), and for the other cores the point in
+/// `a` / `b` (the shape's own frame; `gjk.rs` clamps it into the core when it
+/// re-places it).
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct WarmSimplex {
     pub(crate) len: u8,
+    pub(crate) ids: [[u32; 2]; 4],
     pub(crate) a: [Vec3; 4],
     pub(crate) b: [Vec3; 4],
 }
