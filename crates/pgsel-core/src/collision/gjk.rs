@@ -102,27 +102,33 @@ fn replaced(core: &Core, id: u32, p: &Vec3) -> Option<Vec3> {
     })
 }
 
-/// The last simplex re-placed at the new poses (its first `len` points), `None` when a
-/// hull vertex it names is not there.
+/// Starts `simplex` from the last simplex re-placed at the new poses; false (the
+/// simplex and the records to be restarted) when a hull vertex it names is not there.
 #[inline]
-fn replaced_simplex(
-    a: &Core,
-    pa: &Se3,
-    b: &Core,
-    pb: &Se3,
+fn replace_simplex(
+    (a, pa): (&Core, &Se3),
+    (b, pb): (&Core, &Se3),
     last: &WarmSimplex,
+    simplex: &mut VoronoiSimplex,
     recs: &mut Records,
-) -> Option<([CSOPoint; 4], usize)> {
-    let len = usize::from(last.len).min(4);
-    let mut out = [CSOPoint::origin(); 4];
-    for k in 0..len {
+) -> bool {
+    for k in 0..usize::from(last.len).min(4) {
         let (ia, ib) = (last.ids[k][0], last.ids[k][1]);
-        let sa = pa.act_point(&replaced(a, ia, &last.a[k])?);
-        let sb = pb.act_point(&replaced(b, ib, &last.b[k])?);
-        out[k] = CSOPoint::new(Point::from(sa * SCALE), Point::from(sb * SCALE));
-        recs.push(&out[k], [ia, ib]);
+        let (Some(la), Some(lb)) = (replaced(a, ia, &last.a[k]), replaced(b, ib, &last.b[k]))
+        else {
+            return false;
+        };
+        let (sa, sb) = (pa.act_point(&la), pb.act_point(&lb));
+        let c = CSOPoint::new(Point::from(sa * SCALE), Point::from(sb * SCALE));
+        recs.push(&c, [ia, ib]);
+        if k == 0 {
+            simplex.reset(c);
+        } else {
+            // (a point the re-placed simplex makes degenerate is left out)
+            simplex.add_point(c);
+        }
     }
-    Some((out, len))
+    true
 }
 
 /// The closest points of the simplex's (or the previous simplex's) projection, and the
@@ -201,19 +207,11 @@ pub(crate) fn gjk_distance(
     let mut simplex = VoronoiSimplex::new();
     let mut hints = warm.support;
     let mut recs = Records::new();
-    let last = if warm.simplex.len > 0 {
-        replaced_simplex(a, pa, b, pb, &warm.simplex, &mut recs)
-    } else {
-        None
-    };
-    if let Some((points, len)) = last {
-        // The last simplex's points, re-placed: near the closest features already.
-        simplex.reset(points[0]);
-        for p in &points[1..len] {
-            // (a point the re-placed simplex makes degenerate is left out)
-            simplex.add_point(*p);
-        }
-    } else {
+    // The last simplex's points, re-placed: near the closest features already.
+    let warm_started = warm.simplex.len > 0
+        && replace_simplex((a, pa), (b, pb), &warm.simplex, &mut simplex, &mut recs);
+    if !warm_started {
+        recs.n = 0;
         // The CSO point supporting `-c` (c = the last closest CSO point) is the closest
         // one again when the pair has moved little; cold, start from the centres like
         // parry.
