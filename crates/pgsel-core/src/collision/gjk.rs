@@ -14,9 +14,10 @@
 //! are always points of the two shapes (a vertex index must name a vertex of the hull,
 //! else the simplex is dropped; a point is clamped into its core), so their differences
 //! are points of the Minkowski difference and every bound GJK takes stays a bound, even
-//! for a warm start carried over from another pair. Without a simplex, the last separating direction (else the centres')
-//! gives the first support point, as in parry. Hull supports climb from the vertices the
-//! last query's supports ended on (`hull_support.rs`).
+//! for a warm start carried over from another pair. Without a simplex, the last
+//! separating direction (else the centres') gives the first support point, as in parry.
+//! Hull supports climb from the vertices the last query's supports ended on
+//! (`hull_support.rs`).
 
 use parry3d_f64::math::Point;
 use parry3d_f64::query::gjk::{CSOPoint, VoronoiSimplex};
