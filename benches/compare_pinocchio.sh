@@ -21,15 +21,15 @@
 # Environment: PIN_BENCH=path overrides the peer script (same arguments and output);
 # RUNS (default 3); PIN_BENCH_PASSES (default 40 for table 2: 80,000 calls per round,
 # best of 5 rounds; table 1 keeps pin_bench's 200); PGSEL_ERD_DIR = the directory that
-# holds example-robot-data's `robots/` (default: found through /work/venv or
-# python3's installed example-robot-data); ROBOTS = a space-separated subset of the
+# holds example-robot-data's `robots/` (default: found through the test virtualenv
+# PGSEL_VENV, default .venv as scripts/test makes it, or python3's installed
+# example-robot-data); ROBOTS = a space-separated subset of the
 # row names below.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 peer=${PIN_BENCH:-$root/benches/peers/pin_bench.sh}
 mode=${1:-all}
-target=${CARGO_TARGET_DIR:-$root/target}
 out=$(mktemp -d "${TMPDIR:-/tmp}/pgsel-compare.XXXXXX")
 trap 'rm -rf "$out"' EXIT
 
@@ -64,7 +64,7 @@ fi
 
 erd=${PGSEL_ERD_DIR:-}
 if [ -z "$erd" ]; then
-  for py in /work/venv/bin/python python3; do
+  for py in "${PGSEL_VENV:-$root/.venv}/bin/python" python3; do
     erd=$("$py" -c 'import importlib.metadata as m, pathlib; print(pathlib.Path(m.distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data")))' 2>/dev/null) && [ -d "$erd/robots" ] && break
     erd=
   done

@@ -100,11 +100,13 @@ fn bench_rank(c: &mut Criterion) {
     // collide at sample 0 are screened out before tracking.
     let ur5 =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/erd/ur5_table.yaml");
-    let Ok(ur5) = load_scene(&ur5) else {
-        eprintln!(
-            "UR5 scene skipped: set ROS_PACKAGE_PATH to example-robot-data's share directory"
-        );
-        return;
+    let ur5 = match load_scene(&ur5) {
+        Ok(s) => s,
+        Err(e) => {
+            // The error says which file was not found (or what else is wrong).
+            eprintln!("UR5 scene skipped ({e}); it needs ROS_PACKAGE_PATH set to example-robot-data's share directory");
+            return;
+        }
     };
     let mut g = c.benchmark_group("rank_ur5_table_branches");
     for k in [1, 8] {
@@ -157,11 +159,12 @@ fn bench_mesh_panda(c: &mut Criterion) {
         ("sliding_door", "panda_door"),
     ] {
         let b = load_scene(&dir.join(format!("{bundled}.yaml"))).unwrap();
-        let Ok(m) = load_scene(&dir.join(format!("erd/{mesh}.yaml"))) else {
-            eprintln!(
-                "erd/{mesh}.yaml skipped: set ROS_PACKAGE_PATH to example-robot-data's share directory"
-            );
-            continue;
+        let m = match load_scene(&dir.join(format!("erd/{mesh}.yaml"))) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("erd/{mesh}.yaml skipped ({e}); it needs ROS_PACKAGE_PATH set to example-robot-data's share directory");
+                continue;
+            }
         };
         let work =
             |s: &pgsel_core::grasp::Scene| (s.grasps.len() * s.trajectory.sample_count()) as f64;

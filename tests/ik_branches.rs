@@ -418,7 +418,11 @@ fn ik_failures_in_a_ranking_carry_their_cause() {
 /// With one branch, every bundled scene ranks as before the branches: the golden outputs
 /// recorded before issue 16 (`golden_<scene>_k1.json`), on every field they have but the
 /// IK settings (which gained fields) and the reasons' messages (which now say which IK
-/// failure it is).
+/// failure it is). Bit for bit but for what the collision distances feed: since issue
+/// 17, GJK starts from the pair's last simplex, so a distance that GJK decides may end
+/// in other last bits (within `GJK_TOLERANCE`, 1e-12 m): the minimum clearance, the
+/// collision cost, its z-score and the score are compared to that tolerance
+/// ([`distance_fed_match`]); every other field, every rank and the winners exactly.
 #[test]
 fn one_branch_gives_the_ranking_of_before_the_branches() {
     for stem in ["cylinder_pick_place", "mug_line_obstacle", "sliding_door"] {
@@ -452,11 +456,51 @@ fn one_branch_gives_the_ranking_of_before_the_branches() {
                             b["id"]
                         );
                     }
+                } else if DISTANCE_FED.contains(&k.as_str()) {
+                    assert!(
+                        distance_fed_match(k, &a[k], v),
+                        "{stem} {}: {k}: {} against {v}",
+                        b["id"],
+                        a[k]
+                    );
                 } else {
                     assert_eq!(&a[k], v, "{stem} {}: {k}", b["id"]);
                 }
             }
             assert!(a["branches"]["tried"].as_u64().unwrap() <= 1);
+        }
+    }
+}
+
+/// The grasp fields a GJK distance feeds (see
+/// [`one_branch_gives_the_ranking_of_before_the_branches`]).
+const DISTANCE_FED: [&str; 4] = ["min_clearance", "costs", "zscores", "score"];
+
+/// `got` and `want` equal up to what a GJK distance within `GJK_TOLERANCE` (1e-12 m)
+/// can move: the clearance by that much, the collision cost (a sum of smooth functions of
+/// clearances, up to 1e4 here) by 1e-12 of itself, its z-score and the score by 1e-11;
+/// the other objectives' costs and z-scores exactly.
+fn distance_fed_match(key: &str, got: &serde_json::Value, want: &serde_json::Value) -> bool {
+    let near = |a: &serde_json::Value, b: &serde_json::Value, abs: f64, rel: f64| match (
+        a.as_f64(),
+        b.as_f64(),
+    ) {
+        (Some(x), Some(y)) => (x - y).abs() <= abs + rel * y.abs(),
+        _ => a == b,
+    };
+    match key {
+        "min_clearance" => near(got, want, pgsel_core::collision::GJK_TOLERANCE, 0.0),
+        "score" => near(got, want, 1e-11, 0.0),
+        _ => {
+            let (Some(g), Some(w)) = (got.as_object(), want.as_object()) else {
+                return got == want;
+            };
+            g.len() == w.len()
+                && w.iter().all(|(objective, y)| match objective.as_str() {
+                    "collision" if key == "costs" => near(&g[objective], y, 0.0, 1e-12),
+                    "collision" => near(&g[objective], y, 1e-11, 0.0),
+                    _ => g.get(objective) == Some(y),
+                })
         }
     }
 }

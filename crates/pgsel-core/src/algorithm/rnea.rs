@@ -11,7 +11,8 @@ use super::perm::{
 };
 use super::shared::{check_len, check_payload, world_inertias};
 
-/// Recursive Newton-Euler (Featherstone), in the world frame: the joint torques
+/// Recursive Newton-Euler (Featherstone), in the aligned body frames of
+/// [`crate::model::Step`] (`docs/performance.md`): the joint torques
 /// `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` of the robot, plus `payload` when given, under
 /// `model.gravity`. The result is `data.tau`.
 ///

@@ -205,3 +205,42 @@ fn a_warm_start_from_another_pair_changes_nothing() {
     }
     assert_eq!(compared, 3000);
 }
+
+/// The climb against the linear scan on every example-robot-data Panda mesh (parry's
+/// hulls of real meshes have nearly coplanar faces, where a climb could stop early):
+/// from every start, in random and axis-aligned directions, the support value is the
+/// scan's to the rounding of a dot product.
+#[test]
+fn climb_matches_the_linear_scan_on_every_erd_mesh() {
+    use super::hull_support::NO_HINT;
+    let meshes = erd_meshes();
+    let mut rng = 17u64;
+    for cloud in &meshes {
+        let (points, triangles) = hull_mesh(cloud).unwrap();
+        let hull = Hull::new(points.clone(), &triangles);
+        if !hull.climbs() {
+            assert!(points.len() <= super::hull_support::LINEAR_MAX);
+            continue;
+        }
+        let reach = points.iter().map(|p| p.norm()).fold(0.0, Real::max);
+        let mut dirs: Vec<Vec3> = (0..3000)
+            .map(|_| Vec3::new(sym(&mut rng, 1.0), sym(&mut rng, 1.0), sym(&mut rng, 1.0)))
+            .collect();
+        for k in 0..3 {
+            let mut e = Vec3::zeros();
+            e[k] = 1.0;
+            dirs.extend([e, -e]);
+        }
+        let mut hint = NO_HINT;
+        for d in &dirs {
+            let want = points[hull.support_linear(d)].dot(d);
+            let slack = 8.0 * Real::EPSILON * reach * d.norm();
+            for start in [hint, NO_HINT, 0, (points.len() - 1) as u32] {
+                let mut h = start;
+                let got = points[hull.support_index(d, &mut h)].dot(d);
+                assert!(want - got <= slack, "{d:?} from {start}: {got} < {want}");
+            }
+            hull.support_index(d, &mut hint);
+        }
+    }
+}

@@ -10,7 +10,8 @@
 //! normal to `d`) stop it at a maximiser. The triangles' extra diagonals only add edges.
 //! In floating point a climb can stop only where the edges that still climb do so by
 //! less than the rounding of the dot products, so the support value is the linear scan's
-//! to rounding (the tests compare them on every example-robot-data mesh).
+//! to rounding (the tests compare them on synthetic clouds with plateaus and on every
+//! example-robot-data Panda mesh, `hull_route_tests.rs`).
 //!
 //! The climb starts from a hint: the last support vertex of the same pair and side
 //! (carried in the pair's [`WarmStart`](super::WarmStart)), so that a query close to the

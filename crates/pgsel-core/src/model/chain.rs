@@ -189,44 +189,6 @@ pub struct Step {
     pub unalign: Option<Rot>,
 }
 
-/// How the hot loops treat a joint, fixed when loading: revolute joints about their
-/// local `±z` whose placement rotation is a signed permutation get code specialised for
-/// it, at compile time for the identity and ±90° about x (modified-DH chains).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FastJoint {
-    /// About `±z`, placement rotation the identity.
-    RzIdentity,
-    /// About `±z`, placement rotation `Rx(+90°)`.
-    RzRxPos,
-    /// About `±z`, placement rotation `Rx(-90°)`.
-    RzRxNeg,
-    /// About `±z`, placement rotation another signed permutation.
-    RzPermutation,
-    /// Anything else (prismatic, other axes, general placement rotations).
-    General,
-}
-
-impl FastJoint {
-    /// The class of a joint: revolute about local `±z` with a signed-permutation
-    /// placement rotation, which one, or anything else.
-    pub fn of(j: &Joint) -> FastJoint {
-        if !j.is_revolute() || j.axis_kind != AxisKind::Z {
-            return FastJoint::General;
-        }
-        match j.placement_rot {
-            RotKind::Identity => FastJoint::RzIdentity,
-            RotKind::Permutation { idx, sign } if idx == [0, 2, 1] && sign == [1.0, 1.0, -1.0] => {
-                FastJoint::RzRxPos
-            }
-            RotKind::Permutation { idx, sign } if idx == [0, 2, 1] && sign == [1.0, -1.0, 1.0] => {
-                FastJoint::RzRxNeg
-            }
-            RotKind::Permutation { .. } => FastJoint::RzPermutation,
-            RotKind::General => FastJoint::General,
-        }
-    }
-}
-
 /// One active joint of the chain.
 #[derive(Clone, Debug)]
 pub struct Joint {
@@ -247,9 +209,6 @@ pub struct Joint {
     pub placement_rot: RotKind,
     /// Which entries of `placement.trans` are non-zero.
     pub placement_trans_nonzero: [bool; 3],
-    /// The hot-loop class, from `kind`, `axis_kind` and `placement_rot`
-    /// ([`FastJoint::of`]).
-    pub fast: FastJoint,
     /// Lower position limit (`-inf` for continuous).
     pub lower: Real,
     /// Upper position limit (`+inf` for continuous).

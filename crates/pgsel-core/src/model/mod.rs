@@ -16,8 +16,8 @@ mod scratch;
 pub(crate) use aligned::aligned_inertia;
 pub use aligned::{aligned_inertias, steps_of};
 pub use chain::{
-    AxisKind, FastJoint, Frame, Joint, JointKind, Link, LockedJoint, Model, Rot, RotKind, Step,
-    StepRot, PANDA_TCP, PANDA_URDF,
+    AxisKind, Frame, Joint, JointKind, Link, LockedJoint, Model, Rot, RotKind, Step, StepRot,
+    PANDA_TCP, PANDA_URDF,
 };
 pub use data::Data;
 pub use geometry::{Geometry, GeometryModel, PackageResolver, Shape};

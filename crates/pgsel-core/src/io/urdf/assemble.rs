@@ -12,8 +12,7 @@ use super::options::ModelOptions;
 use crate::error::{Error, Result};
 use crate::math::{Real, Vec3};
 use crate::model::{
-    FastJoint, Frame, GeometryModel, Joint, JointKind, Link, LockedJoint, Model, PackageResolver,
-    RotKind,
+    Frame, GeometryModel, Joint, JointKind, Link, LockedJoint, Model, PackageResolver, RotKind,
 };
 use crate::spatial::{Inertia, Se3};
 
@@ -321,7 +320,7 @@ pub(super) fn build(
             let (axis_kind, axis_sign) = classify_axis(&axes[ji]);
             let (rot, placement_rot) = RotKind::classify(&before.rot);
             let before = Se3::new(rot, before.trans);
-            let mut joint = Joint {
+            let joint = Joint {
                 name: j.name.clone(),
                 kind,
                 axis: axes[ji],
@@ -339,9 +338,7 @@ pub(super) fn build(
                 velocity_limit: lim.velocity,
                 effort_limit: lim.effort,
                 child_link: l,
-                fast: FastJoint::General,
             };
-            joint.fast = FastJoint::of(&joint);
             joints.push(joint);
             body_of[l] = Some(joints.len() - 1);
             place_in_body[l] = Se3::identity();
