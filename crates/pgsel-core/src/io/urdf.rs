@@ -1,8 +1,9 @@
 //! URDF → [`Model`] and its [`GeometryModel`], and nothing else.
 //!
 //! The text is scanned first (`urdf/scan.rs`: nesting depth, link and joint counts,
-//! entity declarations, numeric attributes), then urdf-rs parses the XML; everything it accepts silently (NaN numbers, missing limits,
-//! cycles, duplicate names, non-physical inertias) is checked here, with an error that
+//! entity declarations, numeric attributes), then `urdf/xml.rs` reads the XML with
+//! roxmltree into urdf-rs's data model; what a URDF parser accepts (NaN numbers, missing
+//! limits, cycles, duplicate names, non-physical inertias) is checked here, with an error that
 //! names the element (`urdf/elements.rs`), and the checked tree assembled into the
 //! model (`urdf/assemble.rs`). Mesh URIs are kept as written: they are resolved when the
 //! collision geometry is built, so a model whose meshes are missing still loads.
@@ -11,6 +12,7 @@ mod assemble;
 mod elements;
 mod options;
 mod scan;
+mod xml;
 
 use std::path::Path;
 

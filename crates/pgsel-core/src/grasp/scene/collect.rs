@@ -4,15 +4,35 @@ use super::parse::PathIndex;
 use crate::math::{Real, UnitQuat, Vec3};
 use crate::spatial::Se3;
 
-/// The issues found so far, and the text's path index to place them.
-pub(super) struct Collector {
+/// The issues found so far, and the text's path index to place them: built on the
+/// first issue (a second parse of the text, a fifth of loading a valid scene, which
+/// never needs it).
+pub(super) struct Collector<'t> {
     pub(super) issues: Vec<SceneIssue>,
-    pub(super) index: Option<PathIndex>,
+    text: &'t str,
+    index: std::cell::OnceCell<Option<PathIndex>>,
 }
 
-impl Collector {
+impl<'t> Collector<'t> {
+    /// A collector for the scene text `text` (empty for a scene that has none).
+    pub(super) fn new(text: &'t str) -> Self {
+        Self {
+            issues: Vec::new(),
+            text,
+            index: std::cell::OnceCell::new(),
+        }
+    }
+
     pub(super) fn push(&mut self, path: &str, message: impl Into<String>) {
-        let pos = self.index.as_ref().and_then(|ix| {
+        let text = self.text;
+        let index = self.index.get_or_init(|| {
+            if text.is_empty() {
+                None
+            } else {
+                PathIndex::build(text)
+            }
+        });
+        let pos = index.as_ref().and_then(|ix| {
             // The nearest enclosing path that the text has (defaults are not written).
             let mut p = path.to_string();
             loop {

@@ -10,7 +10,6 @@ use super::collect::{
 };
 use super::error::SceneError;
 use super::file::{ObjectSpec, ParamsSpec, RobotSpec, SceneFile, TrajectorySpec};
-use super::parse::PathIndex;
 use super::ready::{self, WorldInputs};
 use super::valid::{InputFile, Object, Scene, SceneSource};
 use crate::collision::{CollisionOptions, ObstacleSpec, ShapeSpec};
@@ -39,14 +38,7 @@ pub(super) fn build_scene(
     source: SceneSource,
     sha256: String,
 ) -> crate::Result<Scene> {
-    let mut c = Collector {
-        issues: Vec::new(),
-        index: if source.text.is_empty() {
-            None
-        } else {
-            PathIndex::build(&source.text)
-        },
-    };
+    let mut c = Collector::new(&source.text);
     let robot = robot(
         &mut c,
         &spec.robot,

@@ -38,21 +38,26 @@ impl Ctx<'_> {
     }
 }
 
-/// Stack for urdf-rs per level of XML nesting (its parsers recurse once per level; a
-/// debug build takes a few KiB a level), above a base.
+/// Stack for the XML parser per level of nesting (roxmltree's tokenizer recurses once
+/// per level; a debug build takes a few KiB a level), above a base.
 const STACK_PER_LEVEL: usize = 16 << 10;
 const STACK_BASE: usize = 8 << 20;
+/// Nesting that any thread's stack holds (the default `xml_depth` limit): parsed on the
+/// caller's thread.
+const INLINE_DEPTH: u64 = 64;
 
 pub(super) fn parse(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
-    // Before urdf-rs sees it: its parsers recurse per nesting level and expand entities.
+    // Before the XML is parsed: nesting depth, element counts, entity declarations and
+    // the words of numeric attributes.
     let depth = super::scan::scan(text, origin)?;
+    if depth <= INLINE_DEPTH {
+        return super::xml::read(text, origin);
+    }
     let failed = |message: String| Error::UrdfParse {
         origin: origin.to_string(),
         message,
     };
-    // On a thread whose stack fits the nesting (the xml_depth limit can be raised far
-    // above what the caller's stack holds); urdf-rs is not promised panic-free on
-    // arbitrary input: a panic is contained by the thread.
+    // Deeper (the xml_depth limit raised): on a thread whose stack fits the nesting.
     let stack = usize::try_from(depth)
         .ok()
         .and_then(|d| d.checked_mul(STACK_PER_LEVEL))
@@ -66,12 +71,11 @@ pub(super) fn parse(text: &str, origin: &str) -> Result<urdf_rs::Robot> {
         std::thread::Builder::new()
             .name("urdf-parse".into())
             .stack_size(stack)
-            .spawn_scoped(scope, || urdf_rs::read_from_string(text))
+            .spawn_scoped(scope, || super::xml::read(text, origin))
             .map(|handle| handle.join())
     });
     match parsed {
-        Ok(Ok(Ok(r))) => Ok(r),
-        Ok(Ok(Err(e))) => Err(failed(e.to_string())),
+        Ok(Ok(r)) => r,
         Ok(Err(_)) => Err(failed("the XML parser failed on this input".to_string())),
         Err(e) => Err(failed(format!(
             "no thread with a stack of {} MiB for {depth} levels of XML nesting: {e}",

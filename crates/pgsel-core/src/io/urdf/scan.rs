@@ -1,14 +1,13 @@
-//! A linear scan of a URDF's XML before urdf-rs sees it. urdf-rs's XML parsers recurse
-//! once per nesting level (20k nested elements overflow the stack) and expand whatever
-//! they are given, so the text is checked first, in one pass over its bytes:
+//! A linear scan of a URDF's XML before it is parsed (`urdf/xml.rs`), in one pass over
+//! its bytes, so that limits and bad numbers are reported by line and element before
+//! any tree is built:
 //!
 //! - nesting deeper than the `xml_depth` limit, more `<link>` or `<joint>` elements
 //!   than the `links` / `joints` limits: [`Error::Limit`] naming the file and the line;
 //! - an entity declaration (`<!ENTITY`, the "billion laughs"): refused;
 //! - a numeric attribute (`xyz`, `rpy`, `value`, `lower`, ...) of a link, joint or
 //!   material element that does not hold its count of numbers: [`Error::Urdf`] naming
-//!   the element, the attribute and the word that is not a number (urdf-rs would only
-//!   say how many numbers it found).
+//!   the element, the attribute and the word that is not a number.
 //!
 //! Comments, CDATA sections, processing instructions and the document type declaration
 //! are skipped; quoted attribute values may hold `>` and `/`. A malformed tag is an
