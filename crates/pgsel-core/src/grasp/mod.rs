@@ -20,6 +20,7 @@ pub mod report;
 pub mod sample;
 pub mod scene;
 pub mod seed;
+pub mod sensitivity;
 pub mod series;
 pub mod trajectory;
 
