@@ -21,6 +21,8 @@ pub struct Cli {
 pub enum Command {
     /// Rank the grasps of a scene.
     Rank(RankArgs),
+    /// Rank many scenes into one JSON-lines file, one line per scene (`docs/batch.md`).
+    RankMany(RankManyArgs),
     /// Check a scene file and report every problem.
     Validate {
         /// Scene file (YAML or JSON).
@@ -89,6 +91,35 @@ pub struct RankArgs {
     /// Write a self-contained HTML report (table, charts, reasons).
     #[arg(long, value_name = "FILE.html")]
     pub report: Option<PathBuf>,
+    /// Threads for the ranking (default: one per core); the result does not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+/// `pgsel rank-many` (`docs/batch.md`).
+#[derive(Debug, clap::Args)]
+pub struct RankManyArgs {
+    /// Scenes: files, directories (every `.yaml`, `.yml` and `.json` under them, sorted),
+    /// glob patterns (quoted, e.g. `'data/**/*.yaml'`) or `@LIST` (a file naming one
+    /// scene a line).
+    #[arg(required = true, value_name = "SCENES")]
+    pub scenes: Vec<String>,
+    /// The JSON-lines file: one line per scene, appended as each finishes.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub out: PathBuf,
+    /// Continue an existing --out: keep the lines of scenes whose input files still have
+    /// the hashes recorded there, rank the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Threads for scenes and grasps together (default: one per core).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+    /// Weights `C,T,S,M` overriding every scene's.
+    #[arg(long, value_name = "C,T,S,M")]
+    pub weights: Option<String>,
+    /// Include each grasp's joint trajectory and per-sample series in the lines.
+    #[arg(long)]
+    pub trajectories: bool,
 }
 
 /// `pgsel sample` (`docs/sampler.md`).

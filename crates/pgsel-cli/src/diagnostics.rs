@@ -12,6 +12,9 @@ pub enum Failure {
     Internal(String),
     /// Interrupted (Ctrl-C): exit 130, nothing written.
     Cancelled,
+    /// Done, with this exit status and a message for standard error (`rank-many`: 1
+    /// when some scenes failed, 130 when interrupted after some lines were written).
+    Status(u8, String),
 }
 
 /// A scene error with its source text.

@@ -65,6 +65,10 @@ fn main() -> ExitCode {
             eprintln!("pgsel: interrupted; no output written");
             ExitStatus::Interrupted
         }
+        Ok(Err(Failure::Status(code, msg))) => {
+            eprintln!("{msg}");
+            return ExitCode::from(code);
+        }
         Ok(Err(Failure::Internal(msg))) => {
             eprintln!("pgsel: internal error: {msg}");
             ExitStatus::Internal

@@ -5,6 +5,7 @@
 //! hand-written stubs are `python/pgsel/_pgsel.pyi`.
 use pyo3::prelude::*;
 
+mod batch;
 mod convert;
 mod errors;
 mod grasps;
@@ -51,5 +52,6 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(result::_panic_in_rank_for_test, m)?)?;
     m.add_function(wrap_pyfunction!(scene::_scene_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(result::_rank_result_from_json, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_rank_lines, m)?)?;
     Ok(())
 }

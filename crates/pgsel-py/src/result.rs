@@ -6,6 +6,7 @@ use std::sync::Arc;
 use numpy::{PyArray1, PyArray2};
 use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Scene, Weights};
 use pgsel_core::math::Real;
+use pgsel_core::io::overlay::Files;
 use pgsel_core::Cancel;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -44,24 +45,47 @@ fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
 /// Rank every grasp of ``scene`` (``docs/method.md``). ``weights`` (a dict by objective
 /// name, or 4 numbers in the order collision, torque, safety, manipulability) override
 /// the scene's. The GIL is released while it computes (grasps run in parallel); Ctrl-C
-/// stops it within a second and raises ``KeyboardInterrupt``.
+/// stops it within a second and raises ``KeyboardInterrupt``. ``threads`` sizes the
+/// rayon pool it runs on (default: one thread per core; ``docs/batch.md#threads``); the
+/// result does not depend on it.
 ///
 /// Raises:
-///     ArgumentError: invalid weights (negative, non-finite, all zero).
+///     ArgumentError: invalid weights (negative, non-finite, all zero), threads < 1.
 ///     LimitError: IK budgets over the limits (``docs/limits.md``).
 ///     KeyboardInterrupt: Ctrl-C (or another signal handler raised) while it ran.
 #[pyfunction]
-#[pyo3(signature = (scene, weights=None))]
+#[pyo3(signature = (scene, weights=None, *, threads=None))]
 pub fn rank(
     py: Python<'_>,
     scene: &Bound<'_, PyScene>,
     weights: Option<&Bound<'_, PyAny>>,
+    threads: Option<i64>,
 ) -> PyResult<PyRankResult> {
-    let weights = match weights {
+    let weights = weights_arg(weights)?;
+    let threads = threads_arg(threads)?;
+    let s = scene.get();
+    let files = s.shipped_files().cloned();
+    rank_interruptibly(py, s.scene().clone(), files, weights, threads, &|_| {})
+}
+
+/// ``weights=`` of :func:`rank`.
+pub fn weights_arg(weights: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Weights>> {
+    Ok(match weights {
         Some(w) if !w.is_none() => Some(read_weights(w)?),
         _ => None,
-    };
-    rank_interruptibly(py, scene.get().scene().clone(), weights, &|_| {})
+    })
+}
+
+/// ``threads=``: `None` (every core) or at least 1.
+pub fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
+    match threads {
+        None => Ok(None),
+        Some(n) if n >= 1 => Ok(usize::try_from(n).ok()),
+        Some(n) => Err(new_err(
+            Kind::Argument,
+            format!("threads: expected a number >= 1 (or None for every core), got {n}"),
+        )),
+    }
 }
 
 /// [`rank`] with `progress` called after each grasp (from the ranking's threads), off
@@ -69,7 +93,9 @@ pub fn rank(
 fn rank_interruptibly(
     py: Python<'_>,
     s: Arc<Scene>,
+    files: Option<Arc<Files>>,
     weights: Option<Weights>,
+    threads: Option<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> PyResult<PyRankResult> {
     let options = RankOptions {
@@ -78,12 +104,27 @@ fn rank_interruptibly(
         cancel: Cancel::new(),
     };
     let report = run_interruptible(py, "rank", &options.cancel, || {
-        guard_core("rank", || grasp::rank_with_progress(&s, &options, progress))
+        guard_core("rank", || rank_in_pool(&s, files.as_ref(), &options, threads, progress))
     })?;
     let mut result = PyRankResult::new(report)
         .map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))?;
     result.scene = Some(s);
     Ok(result)
+}
+
+/// Rank on a pool of `threads` (the global one for `None`), with a shipped scene's files
+/// installed (`pgsel_core::io::overlay`) while it runs.
+pub fn rank_in_pool(
+    s: &Scene,
+    files: Option<&Arc<Files>>,
+    options: &RankOptions,
+    threads: Option<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> pgsel_core::Result<RankReport> {
+    let _installed = files
+        .map(|f| pgsel_core::io::overlay::install(Arc::clone(f)))
+        .transpose()?;
+    grasp::with_threads(threads, || grasp::rank_with_progress(s, options, progress))?
 }
 
 /// `(t, q)` of one grasp.
@@ -449,7 +490,7 @@ impl PyRankResult {
 #[pyfunction]
 pub fn _panic_in_rank_for_test(py: Python<'_>, scene: &Bound<'_, PyScene>) -> PyResult<()> {
     let panic = |done: usize| panic!("test panic in a ranking thread after {done} grasp(s)");
-    rank_interruptibly(py, scene.get().scene().clone(), None, &panic).map(|_| ())
+    rank_interruptibly(py, scene.get().scene().clone(), None, None, None, &panic).map(|_| ())
 }
 
 /// Rebuild a pickled `RankResult` (private).

@@ -2,11 +2,14 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use std::collections::BTreeMap;
+
 use pgsel_core::grasp::{self, scene::Format, Scene};
+use pgsel_core::io::overlay::{self, Files};
 use pgsel_core::math::Real;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
 use serde_json::Value;
 
 use crate::convert::{absolute, py_str};
@@ -37,24 +40,33 @@ pub fn to_python<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>>
 
 /// Parse and validate a scene text; relative paths resolve against `dir`.
 fn build(text: &str, format: Format, file: &Path, dir: &Path) -> Result<PyScene, Failure> {
-    let scene = guard_core("Scene", || grasp::scene_from_text(text, format, file, dir))?;
-    Ok(PyScene::new(scene))
+    let (scene, files) =
+        overlay::record(|| guard_core("Scene", || grasp::scene_from_text(text, format, file, dir)));
+    Ok(PyScene::new(scene?, files, false))
 }
 
 impl PyScene {
-    fn new(scene: Scene) -> Self {
+    fn new(scene: Scene, files: Files, shipped: bool) -> Self {
         // The directory as an absolute path now, so that a pickled scene finds its files
         // from another working directory.
         let dir = absolute(&scene.source.dir);
         PyScene {
             scene: Arc::new(scene),
             dir,
+            files: Arc::new(files),
+            shipped,
         }
     }
 
     /// The core scene.
     pub fn scene(&self) -> &Arc<Scene> {
         &self.scene
+    }
+
+    /// The files this scene was loaded from when it was unpickled with them (on a
+    /// machine that may not have them): install them while ranking it.
+    pub fn shipped_files(&self) -> Option<&Arc<Files>> {
+        self.shipped.then_some(&self.files)
     }
 }
 
@@ -66,6 +78,11 @@ pub struct PyScene {
     scene: Arc<Scene>,
     /// `scene.source.dir`, absolute.
     dir: PathBuf,
+    /// Every file the load read, with the canonical paths it saw (the in-memory
+    /// overlay, `docs/batch.md#ray`): what a pickled scene carries.
+    files: Arc<Files>,
+    /// Rebuilt from carried files (rank installs them).
+    shipped: bool,
 }
 
 #[pymethods]
@@ -81,8 +98,9 @@ impl PyScene {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         py.detach(|| {
-            let scene = guard_core("Scene", || grasp::load_scene(&path))?;
-            Ok::<_, Failure>(PyScene::new(scene))
+            let (scene, files) =
+                overlay::record(|| guard_core("Scene", || grasp::load_scene(&path)));
+            Ok::<_, Failure>(PyScene::new(scene?, files, false))
         })
         .map_err(PyErr::from)
     }
@@ -205,30 +223,87 @@ impl PyScene {
         )
     }
 
+    /// The files the scene read (scene, URDF, grasp files, meshes) and their sizes in
+    /// bytes: what a pickled scene carries.
+    #[getter]
+    fn carried_files(&self) -> BTreeMap<String, usize> {
+        self.files
+            .files
+            .iter()
+            .map(|(p, b)| (p.display().to_string(), b.len()))
+            .collect()
+    }
+
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let f = py.import("pgsel._pgsel")?.getattr("_scene_from_state")?;
         let s = &self.scene.source;
+        let files = PyList::empty(py);
+        for (p, b) in &self.files.files {
+            files.append((p.display().to_string(), PyBytes::new(py, b)))?;
+        }
+        let canonical: Vec<(String, String)> = self
+            .files
+            .canonical
+            .iter()
+            .map(|(a, b)| (a.display().to_string(), b.display().to_string()))
+            .collect();
+        let ros = self
+            .files
+            .ros_package_path
+            .as_ref()
+            .map(|v| v.to_string_lossy().into_owned());
         let args = (
             s.text.clone(),
             matches!(s.format, Format::Json),
             s.file.display().to_string(),
             self.dir.display().to_string(),
+            files,
+            canonical,
+            ros,
+            s.dir.display().to_string(),
         )
             .into_pyobject(py)?;
         PyTuple::new(py, [f, args.into_any()])
     }
 }
 
-/// Rebuild a pickled `Scene` (private).
+/// Rebuild a pickled `Scene` (private). With `files` (what the scene read where it was
+/// loaded), it is rebuilt from them, at the paths it was loaded at (`origin_dir`, the
+/// directory as it was given), whatever this machine has: the in-memory overlay.
 #[pyfunction]
+#[pyo3(signature = (text, json, file, dir, files=None, canonical=None, ros_package_path=None, origin_dir=None))]
 pub fn _scene_from_state(
     py: Python<'_>,
     text: String,
     json: bool,
     file: PathBuf,
     dir: PathBuf,
+    files: Option<Vec<(PathBuf, Bound<'_, PyBytes>)>>,
+    canonical: Option<Vec<(PathBuf, PathBuf)>>,
+    ros_package_path: Option<String>,
+    origin_dir: Option<PathBuf>,
 ) -> PyResult<PyScene> {
     let format = if json { Format::Json } else { Format::Yaml };
-    py.detach(|| build(&text, format, &file, &dir))
-        .map_err(PyErr::from)
+    let (Some(files), Some(origin)) = (files, origin_dir) else {
+        return py
+            .detach(|| build(&text, format, &file, &dir))
+            .map_err(PyErr::from);
+    };
+    let carried = Arc::new(Files {
+        files: files
+            .into_iter()
+            .map(|(p, b)| (p, Arc::from(b.as_bytes())))
+            .collect(),
+        canonical: canonical.unwrap_or_default().into_iter().collect(),
+        ros_package_path: ros_package_path.map(Into::into),
+    });
+    py.detach(|| {
+        let scene = guard_core("Scene", || {
+            let _installed = overlay::install(Arc::clone(&carried))?;
+            grasp::scene_from_text(&text, format, &file, &origin)
+        })?;
+        let files = Files::clone(&carried);
+        Ok::<_, Failure>(PyScene::new(scene, files, true))
+    })
+    .map_err(PyErr::from)
 }

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 mod inspect;
 mod rank;
+mod rank_many;
 mod sample;
 mod schema;
 mod validate;
@@ -12,6 +13,7 @@ use crate::diagnostics::Failure;
 pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Rank(a) => rank::run(&a),
+        Command::RankMany(a) => rank_many::run(&a),
         Command::Validate { scene } => validate::run(&scene),
         Command::Schema { output } => schema::run(output),
         Command::Sample(a) => sample::run(&a),

@@ -15,7 +15,7 @@ use crate::diagnostics::{bad_input, emit, from_core, Failure};
 /// `cancel`, which the ranking polls (it returns within one IK iteration or trajectory
 /// sample, and nothing is written: exit 130, `docs/output.md#exit-status`); a second
 /// signal ends the process at once, also with 130.
-fn stop_on_signals(cancel: &Cancel) {
+pub(super) fn stop_on_signals(cancel: &Cancel) {
     let c = cancel.clone();
     let installed = ctrlc::set_handler(move || {
         if c.is_cancelled() {
@@ -29,7 +29,7 @@ fn stop_on_signals(cancel: &Cancel) {
 }
 
 /// Parse `C,T,S,M`.
-fn parse_weights(s: &str) -> Result<Weights, Failure> {
+pub(super) fn parse_weights(s: &str) -> Result<Weights, Failure> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 4 {
         return Err(bad_input(format!(
@@ -92,7 +92,11 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
             b.set_position(done as u64);
         }
     };
-    let report = rank_with_progress(&scene, &options, &progress);
+    let threads = a.threads.map(usize::from);
+    let report = pgsel_core::grasp::with_threads(threads, || {
+        rank_with_progress(&scene, &options, &progress)
+    })
+    .map_err(from_core)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }

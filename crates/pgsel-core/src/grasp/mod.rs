@@ -25,7 +25,7 @@ pub mod trajectory;
 
 pub use feasibility::{IkCause, Reason, ReasonCode};
 pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights, MAX_WEIGHT};
-pub use pipeline::{rank, rank_with_progress, RankOptions};
+pub use pipeline::{rank, rank_with_progress, with_threads, RankOptions};
 pub use ranking::{rank_costs, Ranking};
 pub use report::{
     output_schema, BranchReport, Branches, Closest, GraspReport, JointTrajectory, RankReport,

@@ -125,6 +125,49 @@ pub fn rank_with_progress(
     })
 }
 
+/// Run `f` on a rayon pool of `threads` threads (`None` or 0: rayon's global pool, one
+/// thread per core unless `RAYON_NUM_THREADS` says otherwise). The pools are kept, one
+/// per size, for the life of the process, so each size is built once; rankings (and
+/// batches of scenes: `par_iter` inside `f` nests into the same pool) started inside `f`
+/// run there. Results never depend on the pool (`docs/batch.md#threads`).
+///
+/// # Errors
+/// [`crate::Error::InvalidArgument`] when the pool cannot be built (the system refuses
+/// the threads).
+pub fn with_threads<T: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> T + Send,
+) -> crate::Result<T> {
+    type Pools = std::collections::BTreeMap<usize, std::sync::Arc<rayon::ThreadPool>>;
+    static POOLS: std::sync::Mutex<Pools> = std::sync::Mutex::new(Pools::new());
+    let Some(n) = threads.filter(|&n| n > 0) else {
+        return Ok(f());
+    };
+    let bad = |message: String| crate::Error::InvalidArgument {
+        what: "threads".into(),
+        message,
+    };
+    let pool = {
+        let mut pools = POOLS
+            .lock()
+            .map_err(|_| bad("the pool registry's lock is poisoned".into()))?;
+        match pools.get(&n) {
+            Some(p) => std::sync::Arc::clone(p),
+            None => {
+                let p = rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .thread_name(|i| format!("pgsel-{i}"))
+                    .build()
+                    .map_err(|e| bad(format!("cannot start {n} threads: {e}")))?;
+                let p = std::sync::Arc::new(p);
+                pools.insert(n, std::sync::Arc::clone(&p));
+                p
+            }
+        }
+    };
+    Ok(pool.install(f))
+}
+
 /// The files a ranking read: the scene's (scene, URDF, grasp files) and the collision
 /// meshes the world loaded, each once, in that order.
 fn inputs(scene: &Scene) -> Vec<InputFile> {

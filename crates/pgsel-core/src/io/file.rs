@@ -52,19 +52,38 @@ impl FileKind {
 /// reads a file. A directory is refused; a regular file larger than the limit is refused
 /// before it is read (its length); anything else (a device such as `/dev/zero`, a FIFO,
 /// a file that grows) is read to at most one byte past the limit, so memory stays within
-/// the limit whatever the file holds.
+/// the limit whatever the file holds. A path an installed [`super::overlay`] holds is
+/// read from memory (the same limit applies).
 ///
 /// # Errors
 /// [`crate::Error::Io`] naming the file when it cannot be opened or read, or is a
 /// directory; [`crate::Error::Limit`] naming the file and the limit when it holds more.
 pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
+    let name = kind.limit();
+    let max = crate::limits::current().get(name).unwrap_or(u64::MAX);
+    if let Some(bytes) = super::overlay::read(path) {
+        if bytes.len() as u64 > max {
+            return Err(crate::limits::exceeded(
+                name,
+                format!("{}: {}", path.display(), kind.noun()),
+                bytes.len() as u64,
+                max,
+            ));
+        }
+        return Ok(bytes.to_vec());
+    }
+    let bytes = read_from_disk(path, kind, name, max)?;
+    super::overlay::note_read(path, &bytes);
+    Ok(bytes)
+}
+
+/// [`read_bounded`] from the file system.
+fn read_from_disk(path: &Path, kind: FileKind, name: &'static str, max: u64) -> crate::Result<Vec<u8>> {
     use std::io::Read;
     let io = |message: String| crate::Error::Io {
         path: path.to_path_buf(),
         message,
     };
-    let name = kind.limit();
-    let max = crate::limits::current().get(name).unwrap_or(u64::MAX);
     let file = open_for_reading(path).map_err(|e| io(e.to_string()))?;
     let meta = file.metadata().map_err(|e| io(e.to_string()))?;
     if meta.is_dir() {

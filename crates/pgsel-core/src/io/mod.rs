@@ -4,6 +4,7 @@ pub mod file;
 /// NumPy `.npy` / `.npz` files (grasp-detector output), object arrays included.
 pub mod npy;
 pub mod outputs;
+pub mod overlay;
 /// A restricted unpickler for numpy's pickles: it never executes code.
 pub mod pickle;
 pub mod source;

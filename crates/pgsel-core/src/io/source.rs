@@ -1,6 +1,8 @@
 //! Where a robot comes from (`builtin:NAME` or a URDF file) and the default IK seed of
 //! each. The scene loader, the CLI and the Python bindings all go through here.
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 use super::urdf::{self, ModelOptions};
 use crate::math::Real;
@@ -100,6 +102,44 @@ impl RobotSource {
         }
     }
 
+    /// [`RobotSource::load_with_geometry`] through a per-process cache: one model and
+    /// geometry per distinct robot, shared by every scene of it (`docs/batch.md`). The
+    /// key is the URDF's path and the SHA-256 of its bytes (a changed file is loaded
+    /// again), the options, and `ROS_PACKAGE_PATH` when the options search it; a scene's
+    /// base placement and gravity are not in the model (they are applied beside it).
+    ///
+    /// # Errors
+    /// As [`RobotSource::load_with_geometry`] (errors are not cached).
+    pub fn load_shared(
+        &self,
+        options: &ModelOptions,
+    ) -> crate::Result<(Arc<Model>, Arc<GeometryModel>)> {
+        let content = match self {
+            RobotSource::Builtin(_) => String::new(),
+            RobotSource::Urdf(path) => {
+                super::file::sha256_hex(&super::file::read_bounded(path, super::file::FileKind::Urdf)?)
+            }
+        };
+        let ros = if options.use_ros_package_path {
+            super::overlay::ros_package_path()
+        } else {
+            None
+        };
+        let key = format!("{self:?}\u{0}{content}\u{0}{options:?}\u{0}{ros:?}");
+        if let Some(hit) = ROBOTS.lock().ok().and_then(|c| c.get(&key).cloned()) {
+            return Ok(hit);
+        }
+        let (model, geometry) = self.load_with_geometry(options)?;
+        let shared = (Arc::new(model), Arc::new(geometry));
+        if let Ok(mut c) = ROBOTS.lock() {
+            if c.len() >= ROBOT_CACHE_SIZE {
+                c.clear();
+            }
+            c.insert(key, shared.clone());
+        }
+        Ok(shared)
+    }
+
     /// The IK seed used when none is given: the bundled robot's own, else
     /// [`mid_range_seed`].
     pub fn default_seed(&self, model: &Model) -> Vec<Real> {
@@ -118,6 +158,13 @@ impl std::fmt::Display for RobotSource {
         }
     }
 }
+
+/// Robots [`RobotSource::load_shared`] keeps (emptied when full).
+const ROBOT_CACHE_SIZE: usize = 64;
+
+type SharedRobot = (Arc<Model>, Arc<GeometryModel>);
+
+static ROBOTS: Mutex<BTreeMap<String, SharedRobot>> = Mutex::new(BTreeMap::new());
 
 /// The middle of each joint's range where both limits are finite, else 0 (clamped into
 /// the limits); 0 for a continuous joint.

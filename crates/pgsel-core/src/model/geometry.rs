@@ -144,11 +144,10 @@ impl PackageResolver {
         roots.extend(self.urdf_dir.iter().cloned());
         roots.extend(self.package_dirs.values().cloned());
         if path.is_absolute() {
-            let canon = path
-                .canonicalize()
+            let canon = crate::io::overlay::canonicalize(path)
                 .map_err(|e| fail(format!("no such file {}: {e}", path.display())))?;
             for root in &roots {
-                if let Ok(r) = root.canonicalize() {
+                if let Ok(r) = crate::io::overlay::canonicalize(root) {
                     if canon.starts_with(&r) {
                         return Ok(canon);
                     }
@@ -224,15 +223,15 @@ enum Found {
 }
 
 fn look(root: &Path, rel: &Path) -> Found {
-    let Ok(croot) = root.canonicalize() else {
+    let Ok(croot) = crate::io::overlay::canonicalize(root) else {
         return Found::Missing;
     };
-    let Ok(full) = croot.join(rel).canonicalize() else {
+    let Ok(full) = crate::io::overlay::canonicalize(&croot.join(rel)) else {
         return Found::Missing;
     };
     if !full.starts_with(&croot) {
         Found::Outside(full)
-    } else if full.is_file() {
+    } else if crate::io::overlay::is_file(&full) {
         Found::Inside(full)
     } else {
         Found::NotAFile(full)

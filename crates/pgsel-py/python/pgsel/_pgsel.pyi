@@ -195,6 +195,9 @@ class Scene:
     def weights(self) -> dict[str, float]: ...
     @property
     def joint_names(self) -> list[str]: ...
+    @property
+    def carried_files(self) -> dict[str, int]:
+        """The files the scene read and their sizes: what a pickled scene carries."""
     def __len__(self) -> int: ...
     def __reduce__(self) -> Tuple[Any, ...]: ...
 
@@ -265,8 +268,17 @@ class RankResult:
 def rank(
     scene: Scene,
     weights: Optional[Union[Mapping[str, float], Sequence[float], ArrayLike]] = None,
+    *,
+    threads: Optional[int] = None,
 ) -> RankResult:
     """Rank every grasp of the scene; the GIL is released while it computes."""
+
+def _rank_lines(
+    items: Sequence[Union[Scene, str, os.PathLike[str]]],
+    weights: Optional[Union[Mapping[str, float], Sequence[float], ArrayLike]] = None,
+    threads: Optional[int] = None,
+    trajectories: bool = False,
+) -> list[str]: ...
 
 def _load_grasps(
     path: str | os.PathLike[str],

@@ -138,7 +138,7 @@ pub(super) fn build_scene(
         sha256: sha256.clone(),
     }];
     if let RobotSource::Urdf(path) = &robot.source {
-        if let Ok(bytes) = std::fs::read(path) {
+        if let Ok(bytes) = crate::io::read_bounded(path, crate::io::FileKind::Urdf) {
             inputs.push(InputFile {
                 role: "urdf".into(),
                 path: path.display().to_string(),
@@ -231,7 +231,7 @@ fn robot(
         use_ros_package_path: true,
         ..ModelOptions::default()
     };
-    let (model, geometry) = match source.load_with_geometry(&options) {
+    let (model, geometry) = match source.load_shared(&options) {
         Ok(m) => m,
         Err(e) => {
             let path = match &e {
@@ -345,8 +345,8 @@ fn robot(
         offset: tcp_offset,
     };
     Some(Robot {
-        model: Arc::new(model),
-        geometry: Arc::new(geometry),
+        model,
+        geometry,
         base,
         gravity,
         tcp,

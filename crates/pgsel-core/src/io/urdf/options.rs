@@ -56,7 +56,7 @@ impl PackageResolver {
     /// The resolver for a URDF in `urdf_dir` with these options.
     pub fn new(options: &ModelOptions, urdf_dir: Option<PathBuf>) -> Self {
         let ros_package_path = if options.use_ros_package_path {
-            std::env::var_os("ROS_PACKAGE_PATH")
+            crate::io::overlay::ros_package_path()
                 .map(|v| {
                     std::env::split_paths(&v)
                         .filter(|p| !p.as_os_str().is_empty())
