@@ -99,7 +99,11 @@ fn lines_are_rank_documents_and_bad_scenes_are_error_lines() {
     ]);
     // Some scenes failed: exit 1, and the summary says so.
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("2 of 4 scenes failed"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("2 of 4 scenes failed"),
+        "{}",
+        stderr(&o)
+    );
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.ends_with('\n'));
     // Every line starts with its scene and status.
@@ -126,12 +130,22 @@ fn lines_are_rank_documents_and_bad_scenes_are_error_lines() {
     assert_eq!(e["status"], "error");
     assert_eq!(e["kind"], "scene");
     let msg = e["error"].as_str().unwrap();
-    assert!(msg.contains("object.mass") && msg.contains("bad.yaml"), "{msg}");
+    assert!(
+        msg.contains("object.mass") && msg.contains("bad.yaml"),
+        "{msg}"
+    );
     let r = pgsel(&["rank", &bad]);
     assert_eq!(r.status.code(), Some(2));
-    assert!(stderr(&r).contains(msg.lines().next().unwrap()), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains(msg.lines().next().unwrap()),
+        "{}",
+        stderr(&r)
+    );
     let m = &got[missing.as_str()];
-    assert_eq!((m["status"].as_str(), m["kind"].as_str()), (Some("error"), Some("io")));
+    assert_eq!(
+        (m["status"].as_str(), m["kind"].as_str()),
+        (Some("error"), Some("io"))
+    );
     assert!(m["error"].as_str().unwrap().contains("missing.yaml"));
     std::fs::remove_dir_all(&d).unwrap();
 }
@@ -175,7 +189,12 @@ fn resume_keeps_standing_lines_and_redoes_the_rest() {
     let c = write(&d, "c.yaml", &scene(0.1, 2));
     let bad = write(&d, "bad.yaml", "robot: {urdf: builtin:panda}\n");
     let out = d.join("out.jsonl");
-    let o = pgsel(&["rank-many", d.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = pgsel(&[
+        "rank-many",
+        d.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let first = std::fs::read_to_string(&out).unwrap();
     let by: BTreeMap<String, String> = first
@@ -190,7 +209,12 @@ fn resume_keeps_standing_lines_and_redoes_the_rest() {
     std::fs::write(&c, scene(0.12, 2)).unwrap();
     std::fs::write(&bad, scene(0.05, 1)).unwrap();
     // Without --resume an existing output is refused (exit 2), untouched.
-    let o = pgsel(&["rank-many", d.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = pgsel(&[
+        "rank-many",
+        d.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--resume"), "{}", stderr(&o));
     let o = pgsel(&[
@@ -237,11 +261,19 @@ fn bad_command_lines_exit_2() {
     let out = d.join("out.jsonl");
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
-            vec![a.clone(), "--out".into(), d.join("no/such/dir/o.jsonl").display().to_string()],
+            vec![
+                a.clone(),
+                "--out".into(),
+                d.join("no/such/dir/o.jsonl").display().to_string(),
+            ],
             "does not exist",
         ),
         (
-            vec![empty.display().to_string(), "--out".into(), out.display().to_string()],
+            vec![
+                empty.display().to_string(),
+                "--out".into(),
+                out.display().to_string(),
+            ],
             "no scenes",
         ),
         (
@@ -253,11 +285,23 @@ fn bad_command_lines_exit_2() {
             "no scenes",
         ),
         (
-            vec![a.clone(), "--weights".into(), "1,2".into(), "--out".into(), out.display().to_string()],
+            vec![
+                a.clone(),
+                "--weights".into(),
+                "1,2".into(),
+                "--out".into(),
+                out.display().to_string(),
+            ],
             "--weights",
         ),
         (
-            vec![a.clone(), "--threads".into(), "0".into(), "--out".into(), out.display().to_string()],
+            vec![
+                a.clone(),
+                "--threads".into(),
+                "0".into(),
+                "--out".into(),
+                out.display().to_string(),
+            ],
             "threads",
         ),
     ];

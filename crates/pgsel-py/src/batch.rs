@@ -57,7 +57,12 @@ fn one(job: &Job, options: &RankOptions, trajectories: bool) -> pgsel_core::Resu
         if e.kind() == ErrorKind::Cancelled {
             return Err(e);
         }
-        Ok(error_line(path, kind_name(e.kind()), &e.to_string(), seconds))
+        Ok(error_line(
+            path,
+            kind_name(e.kind()),
+            &e.to_string(),
+            seconds,
+        ))
     };
     let (scene, files, load) = match job {
         Job::Loaded(s, f) => (Arc::clone(s), f.clone(), 0.0),
@@ -69,9 +74,7 @@ fn one(job: &Job, options: &RankOptions, trajectories: bool) -> pgsel_core::Resu
     let path = scene.file().to_path_buf();
     let t1 = Instant::now();
     let ranked = (|| {
-        let _installed = files
-            .map(pgsel_core::io::overlay::install)
-            .transpose()?;
+        let _installed = files.map(pgsel_core::io::overlay::install).transpose()?;
         grasp::rank(&scene, options)
     })();
     let rank = t1.elapsed().as_secs_f64();
@@ -111,7 +114,10 @@ pub fn _rank_lines(
     for it in &items {
         if let Ok(s) = it.cast::<PyScene>() {
             let s = s.get();
-            jobs.push(Job::Loaded(Arc::clone(s.scene()), s.shipped_files().cloned()));
+            jobs.push(Job::Loaded(
+                Arc::clone(s.scene()),
+                s.shipped_files().cloned(),
+            ));
         } else {
             jobs.push(Job::Path(it.extract::<PathBuf>()?));
         }

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use numpy::{PyArray1, PyArray2};
 use pgsel_core::grasp::{self, Objective, PerObjective, RankOptions, RankReport, Scene, Weights};
-use pgsel_core::math::Real;
 use pgsel_core::io::overlay::Files;
+use pgsel_core::math::Real;
 use pgsel_core::Cancel;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -104,7 +104,9 @@ fn rank_interruptibly(
         cancel: Cancel::new(),
     };
     let report = run_interruptible(py, "rank", &options.cancel, || {
-        guard_core("rank", || rank_in_pool(&s, files.as_ref(), &options, threads, progress))
+        guard_core("rank", || {
+            rank_in_pool(&s, files.as_ref(), &options, threads, progress)
+        })
     })?;
     let mut result = PyRankResult::new(report)
         .map_err(|m| new_err(Kind::Internal, format!("internal error: {m}")))?;

@@ -78,7 +78,12 @@ pub fn read_bounded(path: &Path, kind: FileKind) -> crate::Result<Vec<u8>> {
 }
 
 /// [`read_bounded`] from the file system.
-fn read_from_disk(path: &Path, kind: FileKind, name: &'static str, max: u64) -> crate::Result<Vec<u8>> {
+fn read_from_disk(
+    path: &Path,
+    kind: FileKind,
+    name: &'static str,
+    max: u64,
+) -> crate::Result<Vec<u8>> {
     use std::io::Read;
     let io = |message: String| crate::Error::Io {
         path: path.to_path_buf(),

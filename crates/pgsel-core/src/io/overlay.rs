@@ -64,7 +64,9 @@ pub fn record<T>(f: impl FnOnce() -> T) -> (T, Files) {
     }
     RECORDING.with(|r| *r.borrow_mut() = Some(Files::default()));
     let out = f();
-    let files = RECORDING.with(|r| r.borrow_mut().take()).unwrap_or_default();
+    let files = RECORDING
+        .with(|r| r.borrow_mut().take())
+        .unwrap_or_default();
     (out, files)
 }
 
@@ -219,7 +221,9 @@ mod tests {
         assert_eq!(canonicalize(&dir).unwrap(), files.canonical[&dir]);
         // Different bytes at the same path while it is installed: refused.
         let mut other = files.clone();
-        other.files.insert(file.clone(), Arc::from(&b"<robot name='x'/>"[..]));
+        other
+            .files
+            .insert(file.clone(), Arc::from(&b"<robot name='x'/>"[..]));
         assert!(install(Arc::new(other)).is_err());
         drop(guard);
         assert!(crate::io::file::read_bounded(&file, crate::io::file::FileKind::Urdf).is_err());

@@ -116,9 +116,10 @@ impl RobotSource {
     ) -> crate::Result<(Arc<Model>, Arc<GeometryModel>)> {
         let content = match self {
             RobotSource::Builtin(_) => String::new(),
-            RobotSource::Urdf(path) => {
-                super::file::sha256_hex(&super::file::read_bounded(path, super::file::FileKind::Urdf)?)
-            }
+            RobotSource::Urdf(path) => super::file::sha256_hex(&super::file::read_bounded(
+                path,
+                super::file::FileKind::Urdf,
+            )?),
         };
         let ros = if options.use_ros_package_path {
             super::overlay::ros_package_path()

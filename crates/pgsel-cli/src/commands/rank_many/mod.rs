@@ -55,8 +55,12 @@ fn error_line(scene: &Path, kind: &str, message: &str, seconds: Value) -> String
 fn one(path: &Path, options: &RankOptions, trajectories: bool) -> Option<(String, bool)> {
     let t0 = Instant::now();
     let fail = |e: pgsel_core::Error, seconds: Value| {
-        (e.kind() != ErrorKind::Cancelled)
-            .then(|| (error_line(path, kind_name(e.kind()), &e.to_string(), seconds), false))
+        (e.kind() != ErrorKind::Cancelled).then(|| {
+            (
+                error_line(path, kind_name(e.kind()), &e.to_string(), seconds),
+                false,
+            )
+        })
     };
     let scene = match load_scene(path) {
         Ok(s) => s,
@@ -205,7 +209,9 @@ pub fn run(a: &RankManyArgs) -> Result<(), Failure> {
     let write = |text: &str| {
         // One write of the whole line, then a flush: a killed run loses at most the
         // lines in flight, and never leaves half of one (but for a full disk).
-        let mut w = writer.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut w = writer
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Err(e) = w.write_all(text.as_bytes()).and_then(|()| w.flush()) {
             if let Ok(mut slot) = write_error.lock() {
                 slot.get_or_insert_with(|| e.to_string());
@@ -231,7 +237,12 @@ pub fn run(a: &RankManyArgs) -> Result<(), Failure> {
                     }
                 }
                 Item::Problem(path, message) => (
-                    error_line(&path, "io", &format!("{}: {message}", path.display()), json!({})),
+                    error_line(
+                        &path,
+                        "io",
+                        &format!("{}: {message}", path.display()),
+                        json!({}),
+                    ),
                     false,
                 ),
             };

@@ -67,10 +67,7 @@ impl Scenes {
             let path = PathBuf::from(list);
             return match std::fs::File::open(&path) {
                 Ok(f) => {
-                    self.current = Some(Source::List(
-                        path,
-                        std::io::BufReader::new(f).lines(),
-                    ));
+                    self.current = Some(Source::List(path, std::io::BufReader::new(f).lines()));
                     None
                 }
                 Err(e) => Some(Item::Problem(path, format!("cannot read the list: {e}"))),
