@@ -71,12 +71,13 @@ def test_a_pickled_scene_carries_its_files(tmp_path):
     os.chdir(tmp_path)
     try:
         s = pgsel.Scene.load("scene.yaml")  # relative paths, as a user gives them
+        want = as_row(s, pgsel.rank(s))
     finally:
         os.chdir(here)
     carried = s.carried_files
     assert any(p.endswith("link3.stl") for p in carried), carried
     assert any(p.endswith("panda.urdf") for p in carried), carried
-    want = as_row(s, pgsel.rank(s))
+    assert sum(i["role"] == "mesh" for i in want["inputs"]) >= 8, want["inputs"]
     blob = pickle.dumps(s)
     # The files are gone; a fresh process (no robot cache), another working directory,
     # no ROS_PACKAGE_PATH: the scene ranks from the bytes it carries.
@@ -88,7 +89,7 @@ def test_a_pickled_scene_carries_its_files(tmp_path):
         "r = pgsel.rank(s)\n"
         "row = {'scene': s.file, 'status': 'ok', 'warnings': s.warnings}\n"
         "row.update(r.to_dict(trajectories=False))\n"
-        "row.pop('timings')\n"
+        "row.pop('timings', None)\n"
         "print(json.dumps(row))\n"
     )
     env = {k: v for k, v in os.environ.items() if k != "ROS_PACKAGE_PATH"}
@@ -98,9 +99,10 @@ def test_a_pickled_scene_carries_its_files(tmp_path):
         capture_output=True,
         cwd="/",
         env=env,
-        check=True,
     )
+    assert out.returncode == 0, out.stderr.decode()
     got = json.loads(out.stdout)
+    assert got["inputs"] == want["inputs"]
     assert json.dumps(got, sort_keys=True) == json.dumps(want, sort_keys=True)
 
 
