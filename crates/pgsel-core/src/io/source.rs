@@ -105,7 +105,7 @@ impl RobotSource {
     /// [`RobotSource::load_with_geometry`] through a per-process cache: one model and
     /// geometry per distinct robot, shared by every scene of it (`docs/batch.md`). The
     /// key is the URDF's path and the SHA-256 of its bytes (a changed file is loaded
-    /// again), the options, and `ROS_PACKAGE_PATH` when the options search it; a scene's
+    /// again), the options, the limits, and `ROS_PACKAGE_PATH` when the options search it; a scene's
     /// base placement and gravity are not in the model (they are applied beside it).
     ///
     /// # Errors
@@ -126,7 +126,9 @@ impl RobotSource {
         } else {
             None
         };
-        let key = format!("{self:?}\u{0}{content}\u{0}{options:?}\u{0}{ros:?}");
+        // The limits too: a URDF over a limit lowered since is refused again.
+        let limits = crate::limits::current();
+        let key = format!("{self:?}\u{0}{content}\u{0}{options:?}\u{0}{ros:?}\u{0}{limits:?}");
         if let Some(hit) = ROBOTS.lock().ok().and_then(|c| c.get(&key).cloned()) {
             return Ok(hit);
         }
