@@ -20,7 +20,7 @@
 #        benches/compare_pinocchio.sh --panda    (only table 1, ~2 minutes)
 # Environment: PIN_BENCH=path overrides the peer script (same arguments and output);
 # RUNS (default 3); PIN_BENCH_PASSES (default 40 for table 2: 80,000 calls per round,
-# best of 5 rounds; table 1 keeps pin_bench's 200); PGSEL_ERD_DIR = the directory that
+# the median of 5 rounds, as criterion reports the median of its samples; table 1 keeps pin_bench's 200); PGSEL_ERD_DIR = the directory that
 # holds example-robot-data's `robots/` (default: found through the test virtualenv
 # PGSEL_VENV, default .venv as scripts/test makes it, or python3's installed
 # example-robot-data); ROBOTS = a space-separated subset of the

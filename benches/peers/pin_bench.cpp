@@ -14,8 +14,10 @@
 // fixed seed so every run times the same states. One round calls the algorithm on all
 // 2000 states in turn, 200 times over (400,000 calls; cycling through many states keeps
 // the branch predictor and the caches from specialising on one). Each algorithm runs 5
-// rounds and the fastest round's mean per call is printed: on a shared machine the
-// fastest round is the one least disturbed by other processes. PIN_BENCH_PASSES (an
+// rounds and the median round's mean per call is printed, the statistic criterion
+// reports for pgsel (the median of its samples), so that neither side gets the benefit
+// of its least disturbed stretch on a shared machine (PIN_BENCH_STAT=min prints the
+// fastest round, as this peer did before). PIN_BENCH_PASSES (an
 // environment variable) sets another number of passes per round, for quicker runs. The clock is
 // std::chrono::steady_clock, read once per round.
 //
@@ -56,7 +58,7 @@ namespace {
 
 constexpr int kStates = 2000;  // distinct states, cycled through
 int kPasses = 200;             // passes over them per round: 400,000 calls (PIN_BENCH_PASSES)
-constexpr int kRounds = 5;     // the fastest round is reported
+constexpr int kRounds = 5;     // the median round is reported (PIN_BENCH_STAT=min: the fastest)
 
 struct States {
   std::vector<Eigen::VectorXd> q, v, a;
@@ -80,10 +82,13 @@ States draw_states(const pin::Model& model) {
   return s;
 }
 
-// Best-of-kRounds mean nanoseconds per call of `call(i)`, i cycling over the states.
+// The median over kRounds rounds of the mean nanoseconds per call of `call(i)`, i
+// cycling over the states (criterion's estimate on pgsel's side is a median of samples
+// too, so both sides report the same statistic). PIN_BENCH_STAT=min reports the fastest
+// round instead.
 template <typename Call>
-double best_ns_per_call(Call call) {
-  double best = std::numeric_limits<double>::infinity();
+double ns_per_call(Call call) {
+  std::vector<double> rounds;
   for (int round = 0; round < kRounds; ++round) {
     const auto start = std::chrono::steady_clock::now();
     for (int pass = 0; pass < kPasses; ++pass) {
@@ -91,9 +96,12 @@ double best_ns_per_call(Call call) {
     }
     const auto stop = std::chrono::steady_clock::now();
     const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
-    best = std::min(best, ns / (double(kStates) * kPasses));
+    rounds.push_back(ns / (double(kStates) * kPasses));
   }
-  return best;
+  std::sort(rounds.begin(), rounds.end());
+  const char* stat = std::getenv("PIN_BENCH_STAT");
+  if (stat != nullptr && std::string(stat) == "min") return rounds.front();
+  return rounds[rounds.size() / 2];
 }
 
 }  // namespace
@@ -150,16 +158,16 @@ int main(int argc, char** argv) {
 
   std::cout << "nq " << model.nq << std::endl;
   std::cout << "fk_ns "
-            << best_ns_per_call([&](int i) { pin::forwardKinematics(model, data, s.q[i]); })
+            << ns_per_call([&](int i) { pin::forwardKinematics(model, data, s.q[i]); })
             << std::endl;
   std::cout << "jacobians_ns "
-            << best_ns_per_call([&](int i) { pin::computeJointJacobians(model, data, s.q[i]); })
+            << ns_per_call([&](int i) { pin::computeJointJacobians(model, data, s.q[i]); })
             << std::endl;
   std::cout << "rnea_ns "
-            << best_ns_per_call([&](int i) { pin::rnea(model, data, s.q[i], s.v[i], s.a[i]); })
+            << ns_per_call([&](int i) { pin::rnea(model, data, s.q[i], s.v[i], s.a[i]); })
             << std::endl;
   std::cout << "crba_ns "
-            << best_ns_per_call([&](int i) { pin::crba(model, data, s.q[i]); })
+            << ns_per_call([&](int i) { pin::crba(model, data, s.q[i]); })
             << std::endl;
   return 0;
 }

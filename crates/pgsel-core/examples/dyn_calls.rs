@@ -18,7 +18,37 @@ fn main() {
         eprintln!("usage: dyn_calls fk|jacobians|rnea|rnea_payload|crba|effective_mass COUNT");
         std::process::exit(2);
     };
-    let model = Model::panda();
+    // The bundled Panda, or the robot of `PGSEL_BENCH_URDF` / `PGSEL_BENCH_TIP` (as
+    // benches/dynamics.rs reads them), for per-robot profiles.
+    let model = match std::env::var_os("PGSEL_BENCH_URDF") {
+        None => Model::panda(),
+        Some(path) => {
+            let tip = std::env::var("PGSEL_BENCH_TIP").unwrap_or_default();
+            let opts = pgsel_core::io::urdf::ModelOptions::with_tcp(&tip);
+            match pgsel_core::io::urdf::from_file(std::path::Path::new(&path), &opts) {
+                Ok(m) => m,
+                Err(e) => {
+                    eprintln!("{}: {e}", path.to_string_lossy());
+                    std::process::exit(2);
+                }
+            }
+        }
+    };
+    let nq = model.nq();
+    if what == "steps" {
+        // The dynamics steps, as loaded (the constant rotation's class, the offset, the
+        // translation): what the profiles depend on.
+        for st in &model.steps {
+            println!(
+                "{:?} prismatic={} offset={:?} trans={:?}",
+                st.rot.class,
+                st.prismatic,
+                st.offset,
+                st.trans.as_slice()
+            );
+        }
+        return;
+    }
     let mut data = Data::new(&model);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let qs: Vec<Vec<f64>> = (0..2000)
@@ -26,11 +56,11 @@ fn main() {
             model
                 .joints
                 .iter()
-                .map(|j| rng.random_range(j.lower..=j.upper))
+                .map(|j| rng.random_range(j.lower.max(-3.0)..=j.upper.min(3.0)))
                 .collect()
         })
         .collect();
-    let v = vec![0.3; 7];
+    let v = vec![0.3; nq];
     let payload = Payload::new(
         &model,
         model.tcp_frame,
@@ -43,7 +73,7 @@ fn main() {
     for k in 0..count {
         let q = &qs[k % 2000];
         acc += match what.as_str() {
-            "fk" => forward_kinematics(&model, &mut data, q).map(|_| data.omi[6].trans.x),
+            "fk" => forward_kinematics(&model, &mut data, q).map(|_| data.omi[nq - 1].trans.x),
             "jacobians" => compute_joint_jacobians(&model, &mut data, q).map(|_| data.j[(0, 0)]),
             "rnea" => rnea(&model, &mut data, q, &v, &v, None).map(|t| t[0]),
             "rnea_payload" => rnea(&model, &mut data, q, &v, &v, Some(&payload)).map(|t| t[0]),

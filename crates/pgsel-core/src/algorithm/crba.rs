@@ -42,7 +42,11 @@ pub(crate) fn crba_unchecked(
     q: &[Real],
     payload: Option<&Payload>,
 ) {
-    crba_z_chain(model, data, q, payload);
+    if model.plain_chain {
+        crba_z_chain::<true>(model, data, q, payload);
+    } else {
+        crba_z_chain::<false>(model, data, q, payload);
+    }
 }
 
 /// The general CRBA, in the world frame: forward kinematics with the joint axes, every
@@ -149,9 +153,16 @@ impl SymInertia {
     /// by `d` along `z` for a prismatic one, rotated by `p`, then moved to the parent
     /// origin one non-zero entry of the step's origin at a time (translations compose).
     #[inline(always)]
-    fn in_parent<P: ConstRot>(&self, p: P, r: AxisRot, d: Real, st: &Step) -> Self {
+    fn in_parent<P: ConstRot>(
+        &self,
+        p: P,
+        r: AxisRot,
+        d: Real,
+        st: &Step,
+        prismatic: bool,
+    ) -> Self {
         let mut body = *self;
-        let (rotated, h) = if st.prismatic {
+        let (rotated, h) = if prismatic {
             body.shift(2, d);
             let [xx, yy, zz, xy, xz, yz] = body.i;
             ([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]], body.h)
@@ -207,8 +218,14 @@ fn rot_z(r: AxisRot, v: &Vec3) -> Vec3 {
 /// a constant rotation (free for permutations known at compile time) and a shift.
 /// Walking from the tip, each joint `k` moves the composite inertia and the forces of
 /// all the bodies beyond to its parent together, two chains per SSE2 register (chain
-/// `i` in pair `(n-1-i)/2`, lane `(n-1-i)%2`).
-fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Payload>) {
+/// `i` in pair `(n-1-i)/2`, lane `(n-1-i)%2`). `PLAIN` ([`Model::plain_chain`]): every
+/// joint revolute without offsets, so those cases are not looked at.
+fn crba_z_chain<const PLAIN: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[Real],
+    payload: Option<&Payload>,
+) {
     let n = model.nq();
     if n == 0 {
         return;
@@ -233,7 +250,8 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
     for k in (0..n).rev() {
         let sk = &steps[k];
         // Chain k starts: F_k = Ic_k S_k in body k, M_kk = S_k · F_k.
-        let (f, mkk) = if sk.prismatic {
+        let prismatic = !PLAIN && sk.prismatic;
+        let (f, mkk) = if prismatic {
             (ic.apply_z_lin() * sk.sign, ic.mass)
         } else {
             (ic.apply_z() * sk.sign, ic.i[2])
@@ -252,12 +270,16 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
         if k == 0 {
             break;
         }
-        let r = rot[k];
+        let r = if PLAIN {
+            rot[k]
+        } else {
+            rot[k].turned(sk.offset)
+        };
         let d = sk.sign * q[k];
         let cs = (F64x2::splat(r.c), F64x2::splat(r.s));
         let dd = F64x2::splat(d);
         let sign = steps[k - 1].sign;
-        let prev_prismatic = steps[k - 1].prismatic;
+        let prev_prismatic = !PLAIN && steps[k - 1].prismatic;
         // M_{k-1, i} = S_{k-1} · F_i for the chains of pair `pi` (the second lane of
         // the last pair is not a chain yet when k is its first). Constant indices
         // only, so the forces stay in registers.
@@ -273,7 +295,7 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
                 m[(k - 1) * n + i - 1] = mki;
             }
         };
-        if !sk.prismatic && sk.rot.class == StepRot::General {
+        if !PLAIN && !prismatic && sk.rot.class == StepRot::General {
             // A general rotation: `P Rz` formed once (two columns of `P` mixed), so the
             // forces and the composite inertia are turned by one matrix.
             let pm = &sk.rot.m;
@@ -294,7 +316,7 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
             continue;
         }
         with_rot!(sk.rot, p => {
-            if sk.prismatic {
+            if prismatic {
                 for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
                     *v = force_to_parent_prismatic(p, dd, sk, v);
                     entries(pi, v);
@@ -305,7 +327,7 @@ fn crba_z_chain(model: &Model, data: &mut Data, q: &[Real], payload: Option<&Pay
                     entries(pi, v);
                 }
             }
-            ic = body(k - 1).add(&ic.in_parent(p, r, d, sk));
+            ic = body(k - 1).add(&ic.in_parent(p, r, d, sk, prismatic));
         });
     }
 }

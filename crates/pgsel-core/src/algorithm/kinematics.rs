@@ -63,8 +63,9 @@ fn child_origin(parent: &Se3, j: &Joint) -> Vec3 {
 /// columns of `oMp (P A)` mixed by the rotation and one copied, and `Aᵀ` is skipped
 /// where it is the identity (axes along `±z`) and a permutation for the other
 /// coordinate axes.
+/// `PLAIN` ([`Model::plain_chain`]): revolute, `A = I`, so neither case is looked at.
 #[inline(always)]
-fn child_placement<P: ConstRot>(
+fn child_placement<P: ConstRot, const PLAIN: bool>(
     parent: &Se3,
     j: &Joint,
     st: &Step,
@@ -77,12 +78,15 @@ fn child_placement<P: ConstRot>(
     let b = p.right_col(m, 1);
     let z = p.right_col(m, 2);
     let mut trans = child_origin(parent, j);
-    let w = if st.prismatic {
+    let w = if !PLAIN && st.prismatic {
         trans += z * (st.sign * q);
         Mat3::from_columns(&[a, b, z])
     } else {
         Mat3::from_columns(&[a * r.c + b * r.s, b * r.c - a * r.s, z])
     };
+    if PLAIN {
+        return Se3 { rot: w, trans };
+    }
     let rot = match &st.unalign {
         None => w,
         Some(u) => with_rot!(u, pu => Mat3::from_columns(&[0, 1, 2].map(|k| pu.right_col(&w, k)))),
@@ -114,6 +118,16 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[Real]) -> Result<
 /// forming the joint transform, written in place (the parent read back from `omi`).
 #[inline]
 pub(crate) fn fk_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
+    if model.plain_chain {
+        fk_chain::<true>(model, data, q);
+    } else {
+        fk_chain::<false>(model, data, q);
+    }
+}
+
+/// [`fk_unchecked`]'s loop, `PLAIN` when [`Model::plain_chain`].
+#[inline(always)]
+fn fk_chain<const PLAIN: bool>(model: &Model, data: &mut Data, q: &[Real]) {
     axis_rots(&model.joints, q, &mut data.axis_rot);
     let omi = &mut data.omi[..model.nq()];
     let steps = &model.steps[..omi.len()];
@@ -126,7 +140,7 @@ pub(crate) fn fk_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     {
         let (done, rest) = omi.split_at_mut(i);
         let parent = done.last().unwrap_or(&model.base);
-        rest[0] = with_rot!(st.urdf_rot, p => child_placement(parent, j, st, p, r, qi));
+        rest[0] = with_rot!(st.urdf_rot, p => child_placement::<_, PLAIN>(parent, j, st, p, r, qi));
     }
 }
 
@@ -134,6 +148,13 @@ pub(crate) fn fk_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
 #[inline]
 pub(crate) fn fk_axes_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     fk_unchecked(model, data, q);
+    if model.plain_chain {
+        for ((j, o), s) in model.joints.iter().zip(&data.omi).zip(&mut data.s) {
+            let a = o.rot.column(2) * j.axis_sign;
+            *s = Motion::new(o.trans.cross(&a), a);
+        }
+        return;
+    }
     for ((j, o), s) in model.joints.iter().zip(&data.omi).zip(&mut data.s) {
         // The world axis is a column of the rotation for axis-aligned joints.
         let a = match j.axis_kind {

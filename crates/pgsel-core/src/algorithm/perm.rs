@@ -174,6 +174,60 @@ impl ConstRot for General<'_> {
     }
 }
 
+/// `Rx(α)`, from its cosine and sine: the constant rotation of the DH-style steps
+/// (`model::aligned`), four products a vector and a planar congruence.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PlanarX {
+    pub(crate) c: Real,
+    pub(crate) s: Real,
+}
+
+impl PlanarX {
+    /// From a [`crate::model::Rot`] of class `PlanarX`.
+    #[inline(always)]
+    pub(crate) fn of(m: &Mat3) -> Self {
+        Self {
+            c: m[(1, 1)],
+            s: m[(2, 1)],
+        }
+    }
+}
+
+impl ConstRot for PlanarX {
+    #[inline(always)]
+    fn rot<T: Lanes>(self, v: [T; 3]) -> [T; 3] {
+        let (c, s) = (self.c, self.s);
+        [v[0], v[1] * c - v[2] * s, v[1] * s + v[2] * c]
+    }
+    #[inline(always)]
+    fn rot_t<T: Lanes>(self, v: [T; 3]) -> [T; 3] {
+        let (c, s) = (self.c, self.s);
+        [v[0], v[1] * c + v[2] * s, v[2] * c - v[1] * s]
+    }
+    #[inline(always)]
+    fn right_col(self, m: &Mat3, k: usize) -> Vec3 {
+        let (c, s) = (self.c, self.s);
+        match k {
+            0 => m.column(0).into(),
+            1 => m.column(1) * c + m.column(2) * s,
+            _ => m.column(2) * c - m.column(1) * s,
+        }
+    }
+    #[inline(always)]
+    fn congruence(self, m: &[[Real; 3]; 3]) -> [[Real; 3]; 3] {
+        // Row and column 0 turned in the (y, z) plane, the (y, z) block by the double
+        // angle.
+        let (c, s) = (self.c, self.s);
+        let (c2, s2) = (c * c - s * s, 2.0 * c * s);
+        let (xy, xz) = (c * m[0][1] - s * m[0][2], s * m[0][1] + c * m[0][2]);
+        let avg = 0.5 * (m[1][1] + m[2][2]);
+        let dif = 0.5 * (m[1][1] - m[2][2]);
+        let e = c2 * dif - s2 * m[1][2];
+        let yz = s2 * dif + c2 * m[1][2];
+        [[m[0][0], xy, xz], [xy, avg + e, yz], [xz, yz, avg - e]]
+    }
+}
+
 /// `acc + t × l` for the origin `t` of step `st`, its zero entries skipped (DH-style
 /// origins have one or two).
 #[inline(always)]
@@ -307,6 +361,10 @@ macro_rules! with_rot {
                 let $p = $crate::algorithm::perm::Runtime::of(&$s.kind);
                 $body
             }
+            $crate::model::StepRot::PlanarX => {
+                let $p = $crate::algorithm::perm::PlanarX::of(&$s.m);
+                $body
+            }
             $crate::model::StepRot::General => {
                 let $p = $crate::algorithm::perm::General(&$s.m);
                 $body
@@ -334,5 +392,25 @@ mod tests {
         let v = Vec3::new(0.3, -1.2, 2.5);
         let p = RxPos {};
         assert_eq!(Vec3::from(p.permute([v.x, v.y, v.z])), matrix(p) * v);
+    }
+
+    /// `Rx(α)` applied as a planar rotation against the matrix products, `General`.
+    #[test]
+    fn planar_x_is_the_rotation_about_x() {
+        let a = 0.7312;
+        let r = crate::math::rpy_to_matrix(a, 0.0, 0.0);
+        let p = PlanarX::of(&r);
+        let g = General(&r);
+        let v = [0.3, -1.2, 2.5];
+        let m = Mat3::new(0.3, -1.0, 2.0, 0.5, 1.5, -0.7, 2.2, 0.1, -0.4);
+        let s = [[2.0, 0.3, -0.4], [0.3, 1.5, 0.25], [-0.4, 0.25, 1.1]];
+        let close3 = |a: [Real; 3], b: [Real; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-15);
+        assert!(close3(p.rot(v), g.rot(v)));
+        assert!(close3(p.rot_t(v), g.rot_t(v)));
+        for k in 0..3 {
+            assert!((p.right_col(&m, k) - g.right_col(&m, k)).abs().max() < 1e-15);
+        }
+        let (q, qg) = (p.congruence(&s), g.congruence(&s));
+        assert!((0..3).all(|r| close3(q[r], qg[r])), "{q:?} {qg:?}");
     }
 }

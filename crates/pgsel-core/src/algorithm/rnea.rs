@@ -55,7 +55,7 @@ pub fn rnea<'d>(
     let mut a_prev = [g.x, g.y, g.z, 0.0, 0.0, 0.0];
     for i in 0..n {
         let st = &model.steps[i];
-        let r = data.axis_rot[i];
+        let r = data.axis_rot[i].turned(st.offset);
         let d = st.sign * q[i];
         let (v_in, a_in) = with_rot!(st.rot, p => {
             if st.prismatic {
@@ -106,7 +106,7 @@ pub fn rnea<'d>(
         let st = &model.steps[i];
         data.tau[i] = st.sign * if st.prismatic { f.lin.z } else { f.ang.z };
         if i > 0 {
-            let r = data.axis_rot[i];
+            let r = data.axis_rot[i].turned(st.offset);
             let fv = six(&f.lin, &f.ang);
             let c = with_rot!(st.rot, p => {
                 if st.prismatic {

@@ -131,6 +131,9 @@ pub enum StepRot {
     RxNeg,
     /// Another signed permutation.
     Permutation,
+    /// `Rx(α)` for another angle `α` (the DH-style steps of `model::aligned`): one
+    /// planar rotation, its cosine and sine at `m[(1, 1)]` and `m[(2, 1)]`.
+    PlanarX,
     /// Any other rotation (a 3×3 product).
     General,
 }
@@ -159,6 +162,15 @@ impl Rot {
                 StepRot::RxNeg
             }
             RotKind::Permutation { .. } => StepRot::Permutation,
+            RotKind::General
+                if m[(0, 0)] == 1.0
+                    && m[(0, 1)] == 0.0
+                    && m[(0, 2)] == 0.0
+                    && m[(1, 0)] == 0.0
+                    && m[(2, 0)] == 0.0 =>
+            {
+                StepRot::PlanarX
+            }
             RotKind::General => StepRot::General,
         };
         Self { m, kind, class }
@@ -170,17 +182,26 @@ impl Rot {
 /// `z` (`docs/performance.md`, "Rigid-body algorithms on any arm").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Step {
-    /// `P' = A_pᵀ P A`.
+    /// `P' = A_pᵀ P A` (the DH-style frames: `Rx(α)`, the rest of it in `offset`).
     pub rot: Rot,
-    /// `t' = A_pᵀ t`.
+    /// `t' = A_pᵀ (P o + t - o_p)` for the origins `o` of the body frames (zero
+    /// unless the DH-style frames slid them along their axes).
     pub trans: Vec3,
+    /// `(cos θ₀, sin θ₀)` of a constant turn about the child's `z` folded into a revolute
+    /// joint's rotation (`P' Rz(θ₀ + sign · q)`), `None` for `θ₀ = 0`.
+    pub offset: Option<(Real, Real)>,
+    /// The body frame RNEA and CRBA use, in the URDF joint frame (`(A, o)`: rotation
+    /// and origin on the joint axis), `None` for the identity. `A` is `align`, or the
+    /// DH-style choice of `model::aligned` on chains with general placements.
+    pub body_frame: Option<Se3>,
     /// Which entries of `trans` are non-zero.
     pub trans_nonzero: [bool; 3],
     /// `±1`: the joint moves by `sign · q` about or along the aligned `z`.
     pub sign: Real,
     /// Prismatic (else revolute or continuous).
     pub prismatic: bool,
-    /// `A`, the aligned frame in the joint frame; `None` for the identity.
+    /// `A` of forward kinematics, the aligned frame in the joint frame; `None` for
+    /// the identity.
     pub align: Option<Mat3>,
     /// `P A`: the aligned frame at `q = 0` in the parent's URDF joint frame, what
     /// forward kinematics composes (`oMi = oMp · (P A) · Rz(q) · Aᵀ`).
@@ -293,6 +314,11 @@ pub struct Model {
     pub steps: Vec<Step>,
     /// Each body's inertia in its aligned frame, origin form (RNEA and CRBA apply these).
     pub inertias_aligned: Vec<OriginInertia>,
+    /// Every joint revolute about its URDF frame's `±z` with no DH-style frame
+    /// (`model::plain_chain`): forward kinematics, the Jacobians and the CRBA take
+    /// their loops without the prismatic, alignment and offset cases (the bundled
+    /// Panda and other DH-style URDFs).
+    pub plain_chain: bool,
     /// Inertia of everything fixed to the base (irrelevant for a fixed base; kept for
     /// totals).
     pub root_inertia: Inertia,

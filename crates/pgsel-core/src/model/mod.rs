@@ -14,7 +14,7 @@ mod locked;
 mod scratch;
 
 pub(crate) use aligned::aligned_inertia;
-pub use aligned::{aligned_inertias, steps_of};
+pub use aligned::{aligned_inertias, plain_chain, steps_of};
 pub use chain::{
     AxisKind, Frame, Joint, JointKind, Link, LockedJoint, Model, Rot, RotKind, Step, StepRot,
     PANDA_TCP, PANDA_URDF,

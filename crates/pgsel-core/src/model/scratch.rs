@@ -21,6 +21,19 @@ impl AxisRot {
         Self { s, c }
     }
 
+    /// `Rz(θ₀) Rz(θ)` for the offset `(cos θ₀, sin θ₀)` of a [`Step`](super::Step)
+    /// (`None`: unchanged).
+    #[inline(always)]
+    pub fn turned(self, offset: Option<(Real, Real)>) -> Self {
+        match offset {
+            None => self,
+            Some((c0, s0)) => Self {
+                c: c0 * self.c - s0 * self.s,
+                s: s0 * self.c + c0 * self.s,
+            },
+        }
+    }
+
     /// `M R_axis` for any matrix `M`.
     #[inline(always)]
     pub fn right_mul(&self, j: &Joint, m: &Mat3) -> Mat3 {

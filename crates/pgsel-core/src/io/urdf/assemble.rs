@@ -409,6 +409,7 @@ pub(super) fn build(
     let inertias_origin = inertias.iter().map(Inertia::to_origin_form).collect();
     let steps = crate::model::steps_of(&joints);
     let inertias_aligned = crate::model::aligned_inertias(&inertias, &steps);
+    let plain_chain = crate::model::plain_chain(&steps);
     let model = Model {
         name: robot.name.clone(),
         joints,
@@ -416,6 +417,7 @@ pub(super) fn build(
         inertias_origin,
         steps,
         inertias_aligned,
+        plain_chain,
         root_inertia,
         frames,
         links,
