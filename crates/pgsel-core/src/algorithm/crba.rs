@@ -283,18 +283,8 @@ fn crba_z_chain<const PLAIN: bool>(
         // M_{k-1, i} = S_{k-1} · F_i for the chains of pair `pi` (the second lane of
         // the last pair is not a chain yet when k is its first). Constant indices
         // only, so the forces stay in registers.
-        let mut entries = |pi: usize, v: &[F64x2; 6]| {
-            let i = n - 1 - 2 * pi;
-            let e = if prev_prismatic { v[2] } else { v[5] };
-            let mki = e.lo() * sign;
-            m[i * n + k - 1] = mki;
-            m[(k - 1) * n + i] = mki;
-            if i > k {
-                let mki = e.hi() * sign;
-                m[(i - 1) * n + k - 1] = mki;
-                m[(k - 1) * n + i - 1] = mki;
-            }
-        };
+        // M_{k-1, i} = S_{k-1} · F_i for the chains of pair `pi` (`put_entries`;
+        // constant indices only, so the forces stay in registers).
         if !PLAIN && !prismatic && sk.rot.class == StepRot::General {
             // A general rotation: `P Rz` formed once (two columns of `P` mixed), so the
             // forces and the composite inertia are turned by one matrix.
@@ -308,7 +298,7 @@ fn crba_z_chain<const PLAIN: bool>(
             let p = General(&prz);
             for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
                 *v = force_to_parent_const(p, sk, v);
-                entries(pi, v);
+                put_entries(m, n, k, pi, if prev_prismatic { v[2] } else { v[5] }, sign);
             }
             let [xx, yy, zz, xy, xz, yz] = ic.i;
             let s = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
@@ -319,16 +309,33 @@ fn crba_z_chain<const PLAIN: bool>(
             if prismatic {
                 for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
                     *v = force_to_parent_prismatic(p, dd, sk, v);
-                    entries(pi, v);
+                    put_entries(m, n, k, pi, if prev_prismatic { v[2] } else { v[5] }, sign);
                 }
             } else {
                 for (pi, v) in pairs[..=pk].iter_mut().enumerate() {
                     *v = force_to_parent(p, cs, sk, v);
-                    entries(pi, v);
+                    put_entries(m, n, k, pi, if prev_prismatic { v[2] } else { v[5] }, sign);
                 }
             }
             ic = body(k - 1).add(&ic.in_parent(p, r, d, sk, prismatic));
         });
+    }
+}
+
+/// `M_{k-1, i} = S_{k-1} · F_i` (both triangles) for the chains of pair `pi`, `e` their
+/// forces' entry along `S_{k-1}` (the second lane of the last pair is not a chain yet
+/// when `k` is its first). A function, not a closure: closures are not always inlined,
+/// and one called out of line spills the forces.
+#[inline(always)]
+fn put_entries(m: &mut [Real], n: usize, k: usize, pi: usize, e: F64x2, sign: Real) {
+    let i = n - 1 - 2 * pi;
+    let mki = e.lo() * sign;
+    m[i * n + k - 1] = mki;
+    m[(k - 1) * n + i] = mki;
+    if i > k {
+        let mki = e.hi() * sign;
+        m[(i - 1) * n + k - 1] = mki;
+        m[(k - 1) * n + i - 1] = mki;
     }
 }
 

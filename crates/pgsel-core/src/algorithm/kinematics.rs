@@ -129,18 +129,16 @@ pub(crate) fn fk_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
 #[inline(always)]
 fn fk_chain<const PLAIN: bool>(model: &Model, data: &mut Data, q: &[Real]) {
     axis_rots(&model.joints, q, &mut data.axis_rot);
-    let omi = &mut data.omi[..model.nq()];
-    let steps = &model.steps[..omi.len()];
-    for (i, ((j, st), (&qi, &r))) in model
-        .joints
-        .iter()
-        .zip(steps)
-        .zip(q.iter().zip(&data.axis_rot))
-        .enumerate()
-    {
-        let (done, rest) = omi.split_at_mut(i);
-        let parent = done.last().unwrap_or(&model.base);
-        rest[0] = with_rot!(st.urdf_rot, p => child_placement::<_, PLAIN>(parent, j, st, p, r, qi));
+    let n = model.nq();
+    let (joints, steps, rots) = (&model.joints[..n], &model.steps[..n], &data.axis_rot[..n]);
+    let (q, omi) = (&q[..n], &mut data.omi[..n]);
+    // The parent kept in a local, not read back from `omi` (plain indices: fewer
+    // bounds and iterator checks than zipped iterators).
+    let mut parent = model.base;
+    for i in 0..n {
+        let (j, st) = (&joints[i], &steps[i]);
+        parent = with_rot!(st.urdf_rot, p => child_placement::<_, PLAIN>(&parent, j, st, p, rots[i], q[i]));
+        omi[i] = parent;
     }
 }
 
