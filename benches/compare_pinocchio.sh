@@ -19,8 +19,8 @@
 #        benches/compare_pinocchio.sh --robots   (only table 2)
 #        benches/compare_pinocchio.sh --panda    (only table 1, ~2 minutes)
 # Environment: PIN_BENCH=path overrides the peer script (same arguments and output);
-# RUNS (default 3); PIN_BENCH_PASSES (default 40 for table 2: 80,000 calls per round,
-# the median of 5 rounds, as criterion reports the median of its samples; table 1 keeps pin_bench's 200); PGSEL_ERD_DIR = the directory that
+# RUNS (default 3); PIN_BENCH_PASSES (default 40 for table 2: 200 passes of 2,000 calls,
+# each timed, the median pass, as criterion reports the median of its samples; table 1 keeps pin_bench's 200); PGSEL_ERD_DIR = the directory that
 # holds example-robot-data's `robots/` (default: found through the test virtualenv
 # PGSEL_VENV, default .venv as scripts/test makes it, or python3's installed
 # example-robot-data); ROBOTS = a space-separated subset of the

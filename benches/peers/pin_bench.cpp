@@ -11,15 +11,16 @@
 //
 // How: 2000 states are drawn once before any timing: q by pinocchio::randomConfiguration
 // (uniform within the URDF's joint limits), v and a uniform in [-1, 1] per joint, from a
-// fixed seed so every run times the same states. One round calls the algorithm on all
-// 2000 states in turn, 200 times over (400,000 calls; cycling through many states keeps
-// the branch predictor and the caches from specialising on one). Each algorithm runs 5
-// rounds and the median round's mean per call is printed, the statistic criterion
-// reports for pgsel (the median of its samples), so that neither side gets the benefit
-// of its least disturbed stretch on a shared machine (PIN_BENCH_STAT=min prints the
-// fastest round, as this peer did before). PIN_BENCH_PASSES (an
-// environment variable) sets another number of passes per round, for quicker runs. The clock is
-// std::chrono::steady_clock, read once per round.
+// fixed seed so every run times the same states. Each algorithm is called on all 2000
+// states in turn, 5 x 200 times over (2,000,000 calls; cycling through many states keeps
+// the branch predictor and the caches from specialising on one), every pass over the
+// states timed on its own (a round, about a millisecond), and the median round's mean
+// per call is printed: the statistic criterion reports for pgsel (the median of its
+// samples, stretches of 0.2-20 ms), so that neither side is judged by its least or most
+// disturbed stretch on a shared machine. Until issue 17's second round this peer printed
+// the fastest of 5 rounds of 200 passes each (PIN_BENCH_STAT=min prints the fastest
+// round). PIN_BENCH_PASSES (an environment variable) sets another number of passes per
+// fifth, for quicker runs. The clock is std::chrono::steady_clock, read once per round.
 //
 // Output, one `name value` pair a line (benches/compare_pinocchio.sh parses it):
 //   nq 7
@@ -57,7 +58,7 @@ namespace pin = pinocchio;
 namespace {
 
 constexpr int kStates = 2000;  // distinct states, cycled through
-int kPasses = 200;             // passes over them per round: 400,000 calls (PIN_BENCH_PASSES)
+int kPasses = 200;             // 5 x kPasses rounds of one pass each (PIN_BENCH_PASSES)
 constexpr int kRounds = 5;     // the median round is reported (PIN_BENCH_STAT=min: the fastest)
 
 struct States {
@@ -82,21 +83,21 @@ States draw_states(const pin::Model& model) {
   return s;
 }
 
-// The median over kRounds rounds of the mean nanoseconds per call of `call(i)`, i
-// cycling over the states (criterion's estimate on pgsel's side is a median of samples
-// too, so both sides report the same statistic). PIN_BENCH_STAT=min reports the fastest
-// round instead.
+// The median over rounds of the mean nanoseconds per call of `call(i)`, i cycling over
+// the states. A round is one pass over the states (2000 calls, about a millisecond), and
+// there are kRounds * kPasses of them: criterion's estimate on pgsel's side is the median
+// of its samples, each a stretch of 0.2-20 ms, so both sides report the median of short
+// timed stretches, which a loaded machine's preemptions leave alone (a long round is
+// never spared them). PIN_BENCH_STAT=min reports the fastest round instead.
 template <typename Call>
 double ns_per_call(Call call) {
   std::vector<double> rounds;
-  for (int round = 0; round < kRounds; ++round) {
+  for (int round = 0; round < kRounds * kPasses; ++round) {
     const auto start = std::chrono::steady_clock::now();
-    for (int pass = 0; pass < kPasses; ++pass) {
-      for (int i = 0; i < kStates; ++i) call(i);
-    }
+    for (int i = 0; i < kStates; ++i) call(i);
     const auto stop = std::chrono::steady_clock::now();
     const double ns = std::chrono::duration<double, std::nano>(stop - start).count();
-    rounds.push_back(ns / (double(kStates) * kPasses));
+    rounds.push_back(ns / double(kStates));
   }
   std::sort(rounds.begin(), rounds.end());
   const char* stat = std::getenv("PIN_BENCH_STAT");

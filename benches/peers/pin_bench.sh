@@ -2,7 +2,9 @@
 # Pinocchio's C++ library timed on a URDF: builds benches/peers/pin_bench.cpp and runs it.
 # Prints `nq N` and the nanoseconds per call of forward kinematics (fk_ns), all joint
 # Jacobians (jacobians_ns), RNEA (rnea_ns) and CRBA (crba_ns): 2000 random states within
-# the joint limits, 200 passes over them per round (400,000 calls), the median of 5 rounds (criterion's statistic on pgsel's side; PIN_BENCH_STAT=min: the fastest round).
+# the joint limits, 1,000 passes over them, each timed on its own, the median pass
+# (criterion's statistic on pgsel's side, the median of short samples; PIN_BENCH_STAT=min:
+# the fastest pass).
 # See the comment at the top of pin_bench.cpp for the details of the protocol.
 #
 # usage: benches/peers/pin_bench.sh URDF [LAST_CHAIN_JOINT_INDEX | --tip LINK]

@@ -146,13 +146,6 @@ fn fk_chain<const PLAIN: bool>(model: &Model, data: &mut Data, q: &[Real]) {
 #[inline]
 pub(crate) fn fk_axes_unchecked(model: &Model, data: &mut Data, q: &[Real]) {
     fk_unchecked(model, data, q);
-    if model.plain_chain {
-        for ((j, o), s) in model.joints.iter().zip(&data.omi).zip(&mut data.s) {
-            let a = o.rot.column(2) * j.axis_sign;
-            *s = Motion::new(o.trans.cross(&a), a);
-        }
-        return;
-    }
     for ((j, o), s) in model.joints.iter().zip(&data.omi).zip(&mut data.s) {
         // The world axis is a column of the rotation for axis-aligned joints.
         let a = match j.axis_kind {

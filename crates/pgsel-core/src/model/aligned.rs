@@ -238,8 +238,11 @@ mod tests {
     use super::*;
     use crate::model::Model;
 
-    /// A chain as URDF text: each joint `(type, xyz, rpy, axis)`, unit-ish inertias.
-    fn chain(joints: &[(&str, [Real; 3], [Real; 3], [Real; 3])]) -> Model {
+    /// A joint of [`chain`]: `(type, xyz, rpy, axis)`.
+    type J<'a> = (&'a str, [Real; 3], [Real; 3], [Real; 3]);
+
+    /// A chain as URDF text, unit-ish inertias.
+    fn chain(joints: &[J]) -> Model {
         let link = |k: usize| {
             format!(
                 "<link name=\"l{k}\"><inertial><origin xyz=\"0.01 0.02 0.03\" rpy=\"0.1 0.2 0.3\"/>\
@@ -323,7 +326,8 @@ mod tests {
         }
     }
 
-    const RPY_UR: Real = 1.57079632679; // not π/2 to the last bit, as UR's URDFs write it
+    /// Not π/2 to the last bit, as UR's URDFs write it.
+    const RPY_UR: Real = std::f64::consts::FRAC_PI_2 - 4.9e-12;
 
     #[test]
     fn parallel_axes_take_x_along_their_offset() {
@@ -442,12 +446,10 @@ mod tests {
     fn chains_of_right_angles_keep_their_frames() {
         // The bundled Panda's steps are all permutations: no DH-style frames.
         let m = Model::panda();
-        assert!(
-            m.steps
-                .iter()
-                .all(|s| s.offset.is_none()
-                    && s.body_frame.map_or(true, |f| f.trans == Vec3::zeros()))
-        );
+        assert!(m
+            .steps
+            .iter()
+            .all(|s| s.offset.is_none() && s.body_frame.is_none_or(|f| f.trans == Vec3::zeros())));
         steps_are_exact(&m);
     }
 
