@@ -101,12 +101,12 @@ pub fn plain_chain(steps: &[Step]) -> bool {
 }
 
 /// How far from a right angle (radians) or from zero (metres) a DH-style step's angle
-/// or translation entry is snapped to it. Placements are snapped at 1e-14 when they are
-/// signed permutations ([`Rot::of`]); the DH-style steps are computed through the
-/// frames' products, and URDFs written with 8- or 9-digit right angles (Kinova's) leave
-/// residues of 1e-13 there. 1e-12 moves the model by less than a picometre or
-/// picoradian, four orders below the Pinocchio tests' tolerance.
-const DH_SNAP: Real = 1e-12;
+/// or translation entry is snapped to it: the tolerance [`Rot::of`] snaps placements
+/// at, so only roundoff is removed. A URDF written with 8- or 9-digit right angles
+/// (Kinova's) leaves residues of 1e-13 here, which stay: [`Rot::of`] then keeps the
+/// general `Rx(α)`, exact for any α. Snapping them (1e-12) moved a Tiago arm's RNEA by
+/// 4e-11 N·m against Pinocchio, past the 1e-9 relative tests.
+const DH_SNAP: Real = 1e-14;
 
 /// Snap `(c, s)` of an angle to exact right angles (within [`DH_SNAP`]).
 fn snap_turn(c: Real, s: Real) -> (Real, Real) {
