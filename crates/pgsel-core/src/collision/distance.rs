@@ -1,8 +1,9 @@
 //! The distance between two convex shapes (`shape.rs`): the general entry point, which
 //! dispatches on the two cores to the closed forms (`distance_ball_*.rs`,
 //! `distance_capsule_capsule.rs`, `distance_segment_cuboid.rs`) where both shapes allow
-//! one, to the certified box–box and cylinder–box routes (`distance_cuboid_cuboid.rs`,
-//! `distance_cylinder_cuboid.rs`), and to GJK (`distance_support_map_support_map.rs`)
+//! one, to the certified box–box, cylinder–box and hull–box routes
+//! (`distance_cuboid_cuboid.rs`, `distance_cylinder_cuboid.rs`, `distance_hull_cuboid.rs`),
+//! and to GJK (`distance_support_map_support_map.rs`)
 //! otherwise, then subtracts the radii.
 
 use crate::math::{Real, Vec3};
@@ -15,6 +16,7 @@ use super::distance_ball_cylinder::distance_ball_cylinder;
 use super::distance_capsule_capsule::distance_capsule_capsule;
 use super::distance_cuboid_cuboid::distance_cuboid_cuboid;
 use super::distance_cylinder_cuboid::distance_cylinder_cuboid;
+use super::distance_hull_cuboid::{distance_cuboid_hull, distance_hull_cuboid};
 use super::distance_segment_cuboid::distance_segment_cuboid;
 use super::distance_support_map_support_map::distance_support_map_support_map;
 use super::shape::{ConvexShape, Core, CoreDistance, CONTACT_TOLERANCE};
@@ -76,8 +78,12 @@ fn core_distance(
                 None => distance_support_map_support_map(a, pa, b, pb, warm, stop_above),
             }
         }
-        // Hulls are left to GJK: three support scans of a large hull cost more than they
-        // save.
+        (Core::Hull(hull), Core::Cuboid { half }) => {
+            distance_hull_cuboid((a, hull, pa), (b, half, pb), warm, stop_above)
+        }
+        (Core::Cuboid { half }, Core::Hull(hull)) => {
+            distance_cuboid_hull((a, half, pa), (b, hull, pb), warm, stop_above)
+        }
         (Core::Cuboid { half: ha }, Core::Cuboid { half: hb }) => {
             distance_cuboid_cuboid((a, ha, pa), (b, hb, pb), warm, stop_above)
         }

@@ -244,3 +244,88 @@ fn climb_matches_the_linear_scan_on_every_erd_mesh() {
         }
     }
 }
+
+/// The distance of plain GJK (cold, no route) between two shapes, as the pair query
+/// reports it (0 within the contact tolerance).
+fn plain_gjk(a: &ConvexShape, pa: &Se3, b: &ConvexShape, pb: &Se3) -> Real {
+    let c = super::gjk::gjk_distance(
+        &a.core,
+        pa,
+        &b.core,
+        pb,
+        &mut WarmStart::cold(),
+        Real::INFINITY,
+    );
+    let d = c.dist - a.radius - b.radius;
+    if d <= super::shape::CONTACT_TOLERANCE {
+        0.0
+    } else {
+        d
+    }
+}
+
+/// The hull–box route (a face of the box against the hull's support point, else GJK;
+/// `distance_hull_cuboid.rs`) against plain GJK with the linear-scan support, in both
+/// orders, warm along smooth motions that pass over the box's faces, edges and corners,
+/// and cold: the same distances to GJK's tolerance, the closest points at that distance,
+/// and the face route taken on most queries (else this would test GJK against itself).
+#[test]
+fn hull_box_route_matches_plain_gjk() {
+    use super::warm::Hint;
+    let mut clouds = erd_meshes();
+    clouds.extend(synthetic());
+    let boxes = [
+        ConvexShape::cuboid([0.3, 0.2, 0.1]).unwrap(),
+        ConvexShape::cuboid([1.2, 1.2, 0.04]).unwrap(),
+        ConvexShape::cuboid([0.04, 0.5, 0.3]).unwrap(),
+    ];
+    let mut rng = 23u64;
+    let (mut compared, mut by_face, mut worst) = (0usize, 0usize, 0.0 as Real);
+    for cloud in &clouds {
+        let (climb, linear) = both(cloud);
+        for bx in &boxes {
+            for _ in 0..12 {
+                let pb = random_pose(&mut rng, 0.1);
+                let mut pa = random_pose(&mut rng, 0.4);
+                let dv = Vec3::new(
+                    sym(&mut rng, 0.01),
+                    sym(&mut rng, 0.01),
+                    sym(&mut rng, 0.01),
+                );
+                let axis = Vec3::new(sym(&mut rng, 1.0), sym(&mut rng, 1.0), 1.0);
+                let dw = rotation(axis, sym(&mut rng, 0.03));
+                let (mut warm_ab, mut warm_ba) = (WarmStart::cold(), WarmStart::cold());
+                for _ in 0..40 {
+                    pa = Se3::new(dw * pa.rot, pa.trans + dv);
+                    let plain = plain_gjk(&linear, &pa, bx, &pb);
+                    let tol = GJK_TOLERANCE * (1.0 + plain);
+                    let ab = distance_warm(&climb, &pa, bx, &pb, &mut warm_ab).unwrap();
+                    by_face += usize::from(matches!(warm_ab.hint, Hint::Face(..)));
+                    let ba = distance_warm(bx, &pb, &climb, &pa, &mut warm_ba).unwrap();
+                    let cold_ab = distance_warm(&climb, &pa, bx, &pb, &mut WarmStart::cold());
+                    let cold_ba = distance_warm(bx, &pb, &climb, &pa, &mut WarmStart::cold());
+                    for d in [ab, ba, cold_ab.unwrap(), cold_ba.unwrap()] {
+                        assert!(
+                            (d.distance - plain).abs() <= tol,
+                            "{} vs plain GJK {plain}",
+                            d.distance
+                        );
+                        assert_eq!(d.penetrating, plain == 0.0);
+                        worst = worst.max((d.distance - plain).abs());
+                    }
+                    if plain > 0.0 {
+                        for (p, q) in [(ab.point_a, ab.point_b), (ba.point_b, ba.point_a)] {
+                            assert!(((q - p).norm() - plain).abs() <= tol);
+                        }
+                    }
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        compared >= 2000 && by_face * 4 >= compared && by_face * 10 < compared * 9,
+        "{compared} queries, {by_face} by a face"
+    );
+    eprintln!("hull–box route vs plain GJK: {compared} queries, {by_face} decided by a face, largest difference {worst:e} m");
+}

@@ -13,7 +13,8 @@
 //!   closest-point helpers; GJK).
 //! - `distance.rs`: the pair query, dispatching to one `distance_<a>_<b>.rs` per pair
 //!   of cores: closed forms (sphere–sphere, sphere–capsule, capsule–capsule, sphere–box,
-//!   sphere–cylinder, capsule–box), the certified box–box and cylinder–box routes, and
+//!   sphere–cylinder, capsule–box), the certified box–box, cylinder–box and hull–box
+//!   routes (a face of the box against the hull's support point), and
 //!   warm-started GJK for the rest. Each depends on the shared modules only. Distances
 //!   are 0 on contact or overlap, with a penetration flag.
 //! - `field.rs`: [`CollisionWorld::sample`], per body the nearest obstacle, with
@@ -43,6 +44,7 @@ mod distance_ball_cylinder;
 mod distance_capsule_capsule;
 mod distance_cuboid_cuboid;
 mod distance_cylinder_cuboid;
+mod distance_hull_cuboid;
 mod distance_segment_cuboid;
 mod distance_support_map_support_map;
 mod field;

@@ -71,6 +71,9 @@ pub(crate) enum Hint {
     Edges(Edge, Edge),
     /// Alternating projections from this box point (box frame): a vertex ends in one.
     Project(Vec3),
+    /// Hull–box: GJK decided the pair, its closest point of the box on no face's
+    /// interior (`distance_hull_cuboid.rs`).
+    Gjk,
     /// The search along the box edge through this point (box frame), free coordinate `k`,
     /// and how far the root moved along it at the last query (the next guess goes on as
     /// far again).
