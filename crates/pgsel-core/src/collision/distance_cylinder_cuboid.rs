@@ -313,7 +313,7 @@ pub(crate) fn distance_cylinder_cuboid_local(
     // The last route first; a route that fails is not tried again below.
     let mut axis_start = None;
     match *hint {
-        Hint::None | Hint::FaceOfA(..) | Hint::Edges(..) | Hint::Gjk => {}
+        Hint::None | Hint::FaceOfA(..) | Hint::Edges(..) | Hint::HullVertex | Hint::Gjk => {}
         Hint::Lateral => match lateral() {
             (Some(c), _) => return Some(c),
             (None, y) => axis_start = Some(y),

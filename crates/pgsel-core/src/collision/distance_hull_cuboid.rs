@@ -1,84 +1,96 @@
-//! Hull–box without GJK when a face of the box decides the pair, exact then.
+//! Hull–box without GJK when a vertex of the hull is the hull's closest point, exact
+//! then (to [`GJK_TOLERANCE`], the test GJK stops on).
 //!
-//! In the frame of the box `B` (half sizes `h`): the face `k` on side `sign` (outward
-//! normal `n = sign e_k`) and the hull's support point `p` in `-n` (the hull vertex
-//! nearest the face's plane, by the hull's climb, `hull_support.rs`). The plane
-//! separates when `s = n · p − h_k > 0`: every hull point is at least `s` beyond it and
-//! the box is behind it, so `s` is a lower bound on the distance (a separating plane).
-//! When `p` projects inside the face (`|p_j| <= h_j` for `j != k`), its projection is a
-//! point of the box at distance `s` from `p`, so `s` is the distance, with `p` and its
-//! projection the closest points: one support query, no simplex. This is the box–box
-//! route's face case (`distance_cuboid_cuboid.rs`) with the hull's support point.
+//! In the frame of the box `B` (half sizes `h`): a hull vertex `p`, its closest point of
+//! the box `q = clamp(p)` (on a face, an edge or a vertex of the box) and the unit
+//! normal `n = (p − q) / |p − q|`. The plane through `q` normal to `n` supports the box
+//! (`n · (y − q) <= 0` for every box point `y`, `q` being `p`'s projection onto the
+//! box), so with `s` the hull's support point in `−n` (the hull's climb,
+//! `hull_support.rs`), `n · (s − q)` is a lower bound on the distance and `|p − q|` an
+//! upper bound: their gap is `n · (p − s)`. When it is within GJK's stopping test,
+//! `|p − q|` is the distance as GJK would report it, with `p` and `q` the closest
+//! points; else the climb's `s` is the next `p` (a few rounds: alternating
+//! projections). One or two support queries, no simplex. A box face against a hull
+//! vertex, the box–box route's face case (`distance_cuboid_cuboid.rs`), is the case
+//! `q` inside a face; a box edge or vertex against a hull vertex is certified the same
+//! way.
 //!
-//! Otherwise (an edge or a vertex of the box is nearest, or the shapes overlap) GJK
-//! decides (`gjk.rs`). Warm start ([`Hint`]): the face that decided the pair last time
-//! is tried first; [`Hint::Gjk`] says GJK decided it and its closest point on the box
-//! was on no face's interior, so GJK is called straight away; without a hint, the face
-//! of largest separation of the hull's bounding box (its own frame) is tried. After a
-//! GJK query, a closest point of the box inside a face names that face for the next one.
+//! Otherwise (an edge or a face of the hull is nearest, or the shapes overlap) GJK
+//! decides (`gjk.rs`). Warm start: the route starts from the hull vertex the last query
+//! ended on (the pair's support hint); [`Hint::Gjk`] says GJK decided the pair last time
+//! with more than one hull vertex in its simplex (an edge or a face of the hull), so GJK
+//! is called straight away.
 
+use super::closest::clamp_box;
 use super::gjk::gjk_distance;
-use super::hull_support::Hull;
-use super::shape::{Core, CoreDistance};
+use super::hull_support::{Hull, NO_HINT};
+use super::shape::{Core, CoreDistance, GJK_TOLERANCE};
 use super::warm::{Hint, WarmStart};
 use crate::math::{Real, Vec3};
 use crate::spatial::Se3;
 
-/// Face `k` on side `sign` of the box (half sizes `h`, at `pb`) against the hull at
-/// `pa`: the distance and closest points (world frame) when the face decides the pair.
+/// Rounds of the alternating projections before GJK takes over.
+const ROUNDS: usize = 4;
+
+/// The route for the hull at `ph` and the box (half sizes `h`) at `pb`, from hull vertex
+/// `*start` ([`NO_HINT`]: the vertex nearest the box's centre direction): the distance
+/// and closest points (world frame, the hull's first) when a hull vertex certifies it;
+/// `*start` is left at the last vertex tried.
 #[inline]
-fn face(
+fn vertex_route(
     hull: &Hull,
-    pa: &Se3,
+    ph: &Se3,
     h: &Vec3,
     pb: &Se3,
-    (k, sign): (usize, Real),
-    support: &mut u32,
+    start: &mut u32,
 ) -> Option<CoreDistance> {
-    // `-n` in the hull's frame.
-    let n_world = pb.rot.column(k) * sign;
-    let d = -pa.rot.tr_mul(&n_world);
-    let p_world = pa.act_point(&hull.points[hull.support_index(&d, support)]);
-    let p = pb.inv_act_point(&p_world);
-    let s = sign * p[k] - h[k];
-    if !(s > 0.0) || (0..3).any(|j| j != k && p[j].abs() > h[j]) {
-        return None;
+    // The hull's frame in the box's: x_B = r x_H + t.
+    let r = pb.rot.tr_mul(&ph.rot);
+    let t = pb.inv_act_point(&ph.trans);
+    let mut i = *start as usize;
+    if i >= hull.points.len() {
+        // Toward the box's centre, in the hull's frame.
+        let mut hint = NO_HINT;
+        i = hull.support_index(&-(r.tr_mul(&t)), &mut hint);
     }
-    Some(CoreDistance {
-        dist: s,
-        pa: p_world,
-        pb: p_world - n_world * s,
-    })
-}
-
-/// The face of the box (half sizes `h`, at `pb`) of largest separation from the hull's
-/// bounding box (hull at `pa`), as `(k, sign)`.
-#[inline]
-fn widest_face(hull: &Hull, pa: &Se3, h: &Vec3, pb: &Se3) -> (usize, Real) {
-    let c = pb.inv_act_point(&pa.act_point(&hull.box_center));
-    // The hull's axes in the box's frame: row `k` of `Rbᵀ Ra`.
-    let r = pb.rot.tr_mul(&pa.rot);
-    let mut best = (Real::NEG_INFINITY, 0, 1.0);
-    for k in 0..3 {
-        let extent = r.row(k).abs().transpose().dot(&hull.box_half);
-        let gap = c[k].abs() - h[k] - extent;
-        if gap > best.0 {
-            best = (gap, k, if c[k] >= 0.0 { 1.0 } else { -1.0 });
+    for _ in 0..ROUNDS {
+        let p = r * hull.points[i] + t;
+        let q = clamp_box(&p, h);
+        let v = p - q;
+        let dist = v.norm();
+        if !(dist > 0.0) {
+            break; // overlap (or not finite): GJK's answer
         }
+        let n = v / dist;
+        let mut j = i as u32;
+        let s = hull.points[hull.support_index(&-(r.tr_mul(&n)), &mut j)];
+        let gap = n.dot(&(p - (r * s + t)));
+        if gap <= GJK_TOLERANCE + 1e-12 * dist {
+            *start = i as u32;
+            return Some(CoreDistance {
+                dist,
+                pa: pb.act_point(&p),
+                pb: pb.act_point(&q),
+            });
+        }
+        i = j as usize;
     }
-    (best.1, best.2)
+    *start = i as u32;
+    None
 }
 
-/// The face of the box (half sizes `h`, at `pb`) whose interior holds the world point
-/// `y` of the box, if any.
+/// What GJK's simplex says for the next query of the pair: [`Hint::Gjk`] when it holds
+/// more than one vertex of the hull (side `side` of the pair), else [`Hint::None`].
 #[inline]
-fn face_through(y: &Vec3, h: &Vec3, pb: &Se3) -> Option<(usize, Real)> {
-    let y = pb.inv_act_point(y);
-    let inside = |j: usize| y[j].abs() < h[j] * (1.0 - 1e-9);
-    let on = |j: usize| (y[j].abs() - h[j]).abs() <= 1e-9 * h[j].max(1e-3);
-    (0..3)
-        .find(|&k| on(k) && (0..3).all(|j| j == k || inside(j)))
-        .map(|k| (k, if y[k] >= 0.0 { 1.0 } else { -1.0 }))
+fn after_gjk(warm: &WarmStart, side: usize) -> Hint {
+    let s = &warm.simplex;
+    let n = usize::from(s.len).min(4);
+    let first = s.ids[0][side];
+    if n > 0 && first != NO_HINT && s.ids[..n].iter().all(|id| id[side] == first) {
+        Hint::None
+    } else {
+        Hint::Gjk
+    }
 }
 
 /// The distance between the hull core `a` at `pa` and the box `b` (half sizes `h`) at
@@ -91,29 +103,22 @@ pub(crate) fn distance_hull_cuboid(
     warm: &mut WarmStart,
     stop_above: Real,
 ) -> CoreDistance {
-    let tried = match warm.hint {
-        Hint::Face(k, sign) => Some((k, sign)),
-        Hint::Gjk => None,
-        _ => Some(widest_face(hull, pa, h, pb)),
-    };
-    if let Some(f) = tried {
-        if let Some(c) = face(hull, pa, h, pb, f, &mut warm.support[0]) {
-            warm.hint = Hint::Face(f.0, f.1);
-            // GJK's next start, should it be needed: the direction of this query.
+    if warm.hint != Hint::Gjk {
+        if let Some(c) = vertex_route(hull, pa, h, pb, &mut warm.support[0]) {
+            warm.hint = Hint::HullVertex;
+            // GJK's next start, should it be needed: this query's direction.
             warm.dir = c.pb - c.pa;
             warm.simplex.len = 0;
             return c;
         }
     }
     let g = gjk_distance(a, pa, b, pb, warm, stop_above);
-    warm.hint = match face_through(&g.pb, h, pb) {
-        Some((k, sign)) if g.dist > 0.0 => Hint::Face(k, sign),
-        _ => Hint::Gjk,
-    };
+    warm.hint = after_gjk(warm, 0);
     g
 }
 
-/// [`distance_hull_cuboid`] with the box first (its hint `warm.support[1]` the hull's).
+/// [`distance_hull_cuboid`] with the box first (the hull's support hint is
+/// `warm.support[1]`).
 #[inline]
 pub(crate) fn distance_cuboid_hull(
     (a, h, pa): (&Core, &Vec3, &Se3),
@@ -121,23 +126,15 @@ pub(crate) fn distance_cuboid_hull(
     warm: &mut WarmStart,
     stop_above: Real,
 ) -> CoreDistance {
-    let tried = match warm.hint {
-        Hint::Face(k, sign) => Some((k, sign)),
-        Hint::Gjk => None,
-        _ => Some(widest_face(hull, pb, h, pa)),
-    };
-    if let Some(f) = tried {
-        if let Some(c) = face(hull, pb, h, pa, f, &mut warm.support[1]) {
-            warm.hint = Hint::Face(f.0, f.1);
+    if warm.hint != Hint::Gjk {
+        if let Some(c) = vertex_route(hull, pb, h, pa, &mut warm.support[1]) {
+            warm.hint = Hint::HullVertex;
             warm.dir = c.pa - c.pb;
             warm.simplex.len = 0;
             return c.swapped();
         }
     }
     let g = gjk_distance(a, pa, b, pb, warm, stop_above);
-    warm.hint = match face_through(&g.pa, h, pa) {
-        Some((k, sign)) if g.dist > 0.0 => Hint::Face(k, sign),
-        _ => Hint::Gjk,
-    };
+    warm.hint = after_gjk(warm, 1);
     g
 }

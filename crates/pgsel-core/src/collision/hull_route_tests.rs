@@ -264,11 +264,11 @@ fn plain_gjk(a: &ConvexShape, pa: &Se3, b: &ConvexShape, pb: &Se3) -> Real {
     }
 }
 
-/// The hull–box route (a face of the box against the hull's support point, else GJK;
-/// `distance_hull_cuboid.rs`) against plain GJK with the linear-scan support, in both
+/// The hull–box route (a hull vertex against its closest point of the box, certified
+/// by the hull's support plane, else GJK; `distance_hull_cuboid.rs`) against plain GJK with the linear-scan support, in both
 /// orders, warm along smooth motions that pass over the box's faces, edges and corners,
 /// and cold: the same distances to GJK's tolerance, the closest points at that distance,
-/// and the face route taken on most queries (else this would test GJK against itself).
+/// and the route deciding most queries (else this would test GJK against itself).
 #[test]
 fn hull_box_route_matches_plain_gjk() {
     use super::warm::Hint;
@@ -280,7 +280,7 @@ fn hull_box_route_matches_plain_gjk() {
         ConvexShape::cuboid([0.04, 0.5, 0.3]).unwrap(),
     ];
     let mut rng = 23u64;
-    let (mut compared, mut by_face, mut worst) = (0usize, 0usize, 0.0 as Real);
+    let (mut compared, mut by_vertex, mut worst) = (0usize, 0usize, 0.0 as Real);
     for cloud in &clouds {
         let (climb, linear) = both(cloud);
         for bx in &boxes {
@@ -300,7 +300,7 @@ fn hull_box_route_matches_plain_gjk() {
                     let plain = plain_gjk(&linear, &pa, bx, &pb);
                     let tol = GJK_TOLERANCE * (1.0 + plain);
                     let ab = distance_warm(&climb, &pa, bx, &pb, &mut warm_ab).unwrap();
-                    by_face += usize::from(matches!(warm_ab.hint, Hint::Face(..)));
+                    by_vertex += usize::from(warm_ab.hint == Hint::HullVertex);
                     let ba = distance_warm(bx, &pb, &climb, &pa, &mut warm_ba).unwrap();
                     let cold_ab = distance_warm(&climb, &pa, bx, &pb, &mut WarmStart::cold());
                     let cold_ba = distance_warm(bx, &pb, &climb, &pa, &mut WarmStart::cold());
@@ -324,8 +324,8 @@ fn hull_box_route_matches_plain_gjk() {
         }
     }
     assert!(
-        compared >= 2000 && by_face * 4 >= compared && by_face * 10 < compared * 9,
-        "{compared} queries, {by_face} by a face"
+        compared >= 2000 && by_vertex * 2 >= compared && by_vertex * 20 < compared * 19,
+        "{compared} queries, {by_vertex} by a hull vertex"
     );
-    eprintln!("hull–box route vs plain GJK: {compared} queries, {by_face} decided by a face, largest difference {worst:e} m");
+    eprintln!("hull–box route vs plain GJK: {compared} queries, {by_vertex} decided by a hull vertex, largest difference {worst:e} m");
 }

@@ -71,8 +71,10 @@ pub(crate) enum Hint {
     Edges(Edge, Edge),
     /// Alternating projections from this box point (box frame): a vertex ends in one.
     Project(Vec3),
-    /// Hull–box: GJK decided the pair, its closest point of the box on no face's
-    /// interior (`distance_hull_cuboid.rs`).
+    /// Hull–box: a hull vertex decided the pair (`distance_hull_cuboid.rs`).
+    HullVertex,
+    /// Hull–box: GJK decided the pair, with an edge or a face of the hull (more than one
+    /// hull vertex in its simplex).
     Gjk,
     /// The search along the box edge through this point (box frame), free coordinate `k`,
     /// and how far the root moved along it at the last query (the next guess goes on as
