@@ -91,6 +91,16 @@ fn core_distance(
     }
 }
 
+/// [`Se3::is_finite`] without branches: `x * 0` is 0 for every finite `x` and NaN
+/// otherwise, so the sum is 0 exactly when every entry is finite (no sum of the entries
+/// themselves, which could overflow).
+#[inline]
+fn finite(p: &Se3) -> bool {
+    let zero = |x: &Real| x * 0.0;
+    let r: Real = p.rot.iter().map(zero).sum();
+    r + zero(&p.trans.x) + zero(&p.trans.y) + zero(&p.trans.z) == 0.0
+}
+
 /// The distance between shape `a` at world pose `pose_a` and `b` at `pose_b`, reusing
 /// and updating `warm` (the result does not depend on it beyond [`GJK_TOLERANCE`](super::GJK_TOLERANCE)).
 ///
@@ -103,7 +113,7 @@ pub fn distance_warm(
     pose_b: &Se3,
     warm: &mut WarmStart,
 ) -> crate::Result<PairDistance> {
-    if !pose_a.is_finite() || !pose_b.is_finite() {
+    if !finite(pose_a) || !finite(pose_b) {
         return Err(crate::Error::NonFinite {
             what: "collision query pose".into(),
         });

@@ -53,8 +53,8 @@ fn vertex_route(
         let mut hint = NO_HINT;
         i = hull.support_index(&-(r.tr_mul(&t)), &mut hint);
     }
+    let mut p = r * hull.points[i] + t;
     for _ in 0..ROUNDS {
-        let p = r * hull.points[i] + t;
         let q = clamp_box(&p, h);
         let v = p - q;
         let dist = v.norm();
@@ -64,8 +64,9 @@ fn vertex_route(
         let n = v / dist;
         let mut j = i as u32;
         let s = hull.points[hull.support_index(&-(r.tr_mul(&n)), &mut j)];
-        let gap = n.dot(&(p - (r * s + t)));
-        if gap <= GJK_TOLERANCE + 1e-12 * dist {
+        // (the climb stayed at `p`: the gap is 0)
+        let s = if j as usize == i { p } else { r * s + t };
+        if n.dot(&(p - s)) <= GJK_TOLERANCE + 1e-12 * dist {
             *start = i as u32;
             return Some(CoreDistance {
                 dist,
@@ -73,7 +74,7 @@ fn vertex_route(
                 pb: pb.act_point(&q),
             });
         }
-        i = j as usize;
+        (i, p) = (j as usize, s);
     }
     *start = i as u32;
     None

@@ -46,11 +46,14 @@ fn cso(a: &Core, pa: &Se3, b: &Core, pb: &Se3, d: &Vec3, hints: &mut [u32; 2]) -
 }
 
 /// The CSO points made in one query and the hull vertices (support hints) behind them,
-/// the last [`RECORDS`] of them: the simplex's points are found among them by their
-/// bits when the query ends (parry's simplex keeps the points, not where they came from).
+/// the last [`RECORDS`] of them: the simplex's points are found among them when the
+/// query ends (parry's simplex keeps the points, not where they came from), by the bits
+/// of their two shapes' first world coordinates. A point taken for another only names
+/// another vertex of the same hull, still a point of it (`replaced`), so a collision of
+/// those bits could cost a warm start its quality, never its validity.
 struct Records {
     n: usize,
-    orig: [[Point<Real>; 2]; RECORDS],
+    keys: [[u64; 2]; RECORDS],
     ids: [[u32; 2]; RECORDS],
 }
 
@@ -61,23 +64,29 @@ impl Records {
     fn new() -> Self {
         Self {
             n: 0,
-            orig: [[Point::origin(); 2]; RECORDS],
+            keys: [[0; 2]; RECORDS],
             ids: [[NO_HINT; 2]; RECORDS],
         }
     }
 
     #[inline]
+    fn key(c: &CSOPoint) -> [u64; 2] {
+        [c.orig1.x.to_bits(), c.orig2.x.to_bits()]
+    }
+
+    #[inline]
     fn push(&mut self, c: &CSOPoint, ids: [u32; 2]) {
         let k = self.n % RECORDS;
-        self.orig[k] = [c.orig1, c.orig2];
+        self.keys[k] = Self::key(c);
         self.ids[k] = ids;
         self.n += 1;
     }
 
     #[inline]
     fn find(&self, c: &CSOPoint) -> [u32; 2] {
+        let key = Self::key(c);
         (0..self.n.min(RECORDS))
-            .find(|&k| self.orig[k] == [c.orig1, c.orig2])
+            .find(|&k| self.keys[k] == key)
             .map_or([NO_HINT; 2], |k| self.ids[k])
     }
 }
