@@ -58,7 +58,7 @@ fn vertex_route(
         let q = clamp_box(&p, h);
         let v = p - q;
         let dist = v.norm();
-        if !(dist > 0.0) {
+        if dist.is_nan() || dist <= 0.0 {
             break; // overlap (or not finite): GJK's answer
         }
         let n = v / dist;
