@@ -1,8 +1,9 @@
 //! The distance between two convex shapes (`shape.rs`): the general entry point, which
 //! dispatches on the two cores to the closed forms (`distance_ball_*.rs`,
 //! `distance_capsule_capsule.rs`, `distance_segment_cuboid.rs`) where both shapes allow
-//! one, to the certified box–box and cylinder–box routes (`distance_cuboid_cuboid.rs`,
-//! `distance_cylinder_cuboid.rs`), and to GJK (`distance_support_map_support_map.rs`)
+//! one, to the certified box–box, cylinder–box and hull–box routes
+//! (`distance_cuboid_cuboid.rs`, `distance_cylinder_cuboid.rs`, `distance_hull_cuboid.rs`),
+//! and to GJK (`distance_support_map_support_map.rs`)
 //! otherwise, then subtracts the radii.
 
 use crate::math::{Real, Vec3};
@@ -15,6 +16,7 @@ use super::distance_ball_cylinder::distance_ball_cylinder;
 use super::distance_capsule_capsule::distance_capsule_capsule;
 use super::distance_cuboid_cuboid::distance_cuboid_cuboid;
 use super::distance_cylinder_cuboid::distance_cylinder_cuboid;
+use super::distance_hull_cuboid::{distance_cuboid_hull, distance_hull_cuboid};
 use super::distance_segment_cuboid::distance_segment_cuboid;
 use super::distance_support_map_support_map::distance_support_map_support_map;
 use super::shape::{ConvexShape, Core, CoreDistance, CONTACT_TOLERANCE};
@@ -76,13 +78,27 @@ fn core_distance(
                 None => distance_support_map_support_map(a, pa, b, pb, warm, stop_above),
             }
         }
-        // Hulls are left to GJK: three support scans of a large hull cost more than they
-        // save.
+        (Core::Hull(hull), Core::Cuboid { half }) => {
+            distance_hull_cuboid((a, hull, pa), (b, half, pb), warm, stop_above)
+        }
+        (Core::Cuboid { half }, Core::Hull(hull)) => {
+            distance_cuboid_hull((a, half, pa), (b, hull, pb), warm, stop_above)
+        }
         (Core::Cuboid { half: ha }, Core::Cuboid { half: hb }) => {
             distance_cuboid_cuboid((a, ha, pa), (b, hb, pb), warm, stop_above)
         }
         _ => distance_support_map_support_map(a, pa, b, pb, warm, stop_above),
     }
+}
+
+/// [`Se3::is_finite`] without branches: `x * 0` is 0 for every finite `x` and NaN
+/// otherwise, so the sum is 0 exactly when every entry is finite (no sum of the entries
+/// themselves, which could overflow).
+#[inline]
+fn finite(p: &Se3) -> bool {
+    let zero = |x: &Real| x * 0.0;
+    let r: Real = p.rot.iter().map(zero).sum();
+    r + zero(&p.trans.x) + zero(&p.trans.y) + zero(&p.trans.z) == 0.0
 }
 
 /// The distance between shape `a` at world pose `pose_a` and `b` at `pose_b`, reusing
@@ -97,7 +113,7 @@ pub fn distance_warm(
     pose_b: &Se3,
     warm: &mut WarmStart,
 ) -> crate::Result<PairDistance> {
-    if !pose_a.is_finite() || !pose_b.is_finite() {
+    if !finite(pose_a) || !finite(pose_b) {
         return Err(crate::Error::NonFinite {
             what: "collision query pose".into(),
         });
