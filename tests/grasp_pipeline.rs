@@ -440,3 +440,49 @@ fn close(a: &serde_json::Value, b: &serde_json::Value, what: &str) {
         _ => assert_eq!(a, b, "{what}"),
     }
 }
+
+/// example-robot-data's `share` directory (the one holding `example-robot-data/`), from
+/// `PGSEL_ERD_DIR`; required when `PGSEL_REQUIRE_REFERENCES=1`.
+fn erd_share() -> Option<PathBuf> {
+    let found = std::env::var("PGSEL_ERD_DIR").ok().and_then(|d| {
+        PathBuf::from(d)
+            .ancestors()
+            .map(Path::to_path_buf)
+            .find(|p| {
+                p.join("example-robot-data/robots/panda_description/urdf/panda.urdf")
+                    .is_file()
+            })
+    });
+    if found.is_none() {
+        assert!(
+            std::env::var("PGSEL_REQUIRE_REFERENCES").as_deref() != Ok("1"),
+            "PGSEL_REQUIRE_REFERENCES=1 but example-robot-data was not found (set PGSEL_ERD_DIR)"
+        );
+        eprintln!("example-robot-data not found (set PGSEL_ERD_DIR): skipped");
+    }
+    found
+}
+
+/// The mesh Panda's scenes (hull pairs warm-started per pair: the hull-box vertex route,
+/// GJK's simplex, the climb's start vertex) give the same bytes on 1, 2 and 3 threads.
+#[test]
+fn mesh_scenes_give_identical_output_on_any_thread_count() {
+    let Some(share) = erd_share() else { return };
+    for name in ["panda_pick_place", "panda_door"] {
+        let path = root().join(format!("assets/scenes/erd/{name}.yaml"));
+        let text = std::fs::read_to_string(&path).unwrap().replacen(
+            "robot:\n",
+            &format!(
+                "robot:\n  package_dirs: {{example-robot-data: '{}'}}\n",
+                share.join("example-robot-data").display()
+            ),
+            1,
+        );
+        let scene = scene_from_text(&text, Format::Yaml, &path, path.parent().unwrap()).unwrap();
+        let one = json_with_threads(&scene, 1);
+        assert!(
+            one == json_with_threads(&scene, 2) && one == json_with_threads(&scene, 3),
+            "{name}: output depends on the thread count"
+        );
+    }
+}
