@@ -152,6 +152,28 @@ impl ErrorKind {
     pub fn is_input(self) -> bool {
         !matches!(self, ErrorKind::Internal | ErrorKind::Cancelled)
     }
+
+    /// The kind's name in a batch's error lines (`kind`, `docs/output.md`) and in the
+    /// rows of `pgsel.distributed`: `urdf`, `scene`, `grasp_file`, `io`, `argument`,
+    /// `frame`, `numerical`, `limit`, `cancelled`, `internal`.
+    ///
+    /// ```
+    /// assert_eq!(pgsel_core::ErrorKind::GraspFile.name(), "grasp_file");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorKind::Urdf => "urdf",
+            ErrorKind::Scene => "scene",
+            ErrorKind::GraspFile => "grasp_file",
+            ErrorKind::Io => "io",
+            ErrorKind::Argument => "argument",
+            ErrorKind::Frame => "frame",
+            ErrorKind::Numerical => "numerical",
+            ErrorKind::Limit => "limit",
+            ErrorKind::Cancelled => "cancelled",
+            ErrorKind::Internal => "internal",
+        }
+    }
 }
 
 impl Error {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use pgsel_core::grasp::{self, RankOptions, Scene};
+use pgsel_core::grasp::{self, lines, RankOptions, Scene};
 use pgsel_core::io::overlay::Files;
 use pgsel_core::{Cancel, ErrorKind};
 use pyo3::prelude::*;
@@ -23,33 +23,6 @@ enum Job {
     Path(PathBuf),
 }
 
-/// The name of an error kind, as in `rank-many`'s error lines.
-fn kind_name(k: ErrorKind) -> &'static str {
-    match k {
-        ErrorKind::Urdf => "urdf",
-        ErrorKind::Scene => "scene",
-        ErrorKind::GraspFile => "grasp_file",
-        ErrorKind::Io => "io",
-        ErrorKind::Argument => "argument",
-        ErrorKind::Frame => "frame",
-        ErrorKind::Numerical => "numerical",
-        ErrorKind::Limit => "limit",
-        ErrorKind::Cancelled => "cancelled",
-        _ => "internal",
-    }
-}
-
-fn error_line(scene: &Path, kind: &str, message: &str, seconds: Value) -> String {
-    let mut s = format!(
-        "{{\"scene\":{},\"status\":\"error\",\"kind\":{},\"error\":{},\"seconds\":{}}}",
-        json!(scene.display().to_string()),
-        json!(kind),
-        json!(message),
-        seconds
-    );
-    s
-}
-
 /// One scene's line, or `Err(Cancelled)` when the batch was interrupted.
 fn one(job: &Job, options: &RankOptions, trajectories: bool) -> pgsel_core::Result<String> {
     let t0 = Instant::now();
@@ -57,12 +30,7 @@ fn one(job: &Job, options: &RankOptions, trajectories: bool) -> pgsel_core::Resu
         if e.kind() == ErrorKind::Cancelled {
             return Err(e);
         }
-        Ok(error_line(
-            path,
-            kind_name(e.kind()),
-            &e.to_string(),
-            seconds,
-        ))
+        Ok(lines::error_line(path, e.kind(), &e.to_string(), seconds))
     };
     let (scene, files, load) = match job {
         Job::Loaded(s, f) => (Arc::clone(s), f.clone(), 0.0),
@@ -83,17 +51,13 @@ fn one(job: &Job, options: &RankOptions, trajectories: bool) -> pgsel_core::Resu
         Err(e) => return fail(&path, e, json!({ "load": load, "rank": rank })),
     };
     let warnings: Vec<String> = scene.warnings.iter().map(|w| w.to_string()).collect();
-    // The scene and status first (a reader sees them at the start of the line), then
-    // the `rank` document's fields as `pgsel rank --format json` has them.
-    let doc = serde_json::to_string(&report.to_json(trajectories)).unwrap_or_default();
-    let mut s = format!(
-        "{{\"scene\":{},\"status\":\"ok\",\"seconds\":{},\"warnings\":{},{}",
-        json!(path.display().to_string()),
-        json!({ "load": load, "rank": rank }),
-        json!(warnings),
-        doc.strip_prefix('{').unwrap_or(&doc)
-    );
-    Ok(s)
+    Ok(lines::ok_line(
+        &path,
+        &warnings,
+        (load, rank),
+        &report,
+        trajectories,
+    ))
 }
 
 /// Rank a batch (private; ``pgsel.distributed`` calls it): each item a ``Scene`` or a
@@ -128,7 +92,7 @@ pub fn _rank_lines(
         cancel: Cancel::new(),
     };
     run_interruptible(py, "rank_many", &options.cancel, || {
-        let lines = grasp::with_threads(threads, || {
+        let out = grasp::with_threads(threads, || {
             jobs.par_iter()
                 .map(|j| {
                     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -139,10 +103,10 @@ pub fn _rank_lines(
                             Job::Loaded(s, _) => s.file().to_path_buf(),
                             Job::Path(p) => p.clone(),
                         };
-                        Ok(error_line(
+                        Ok(lines::error_line(
                             &p,
-                            "internal",
-                            "internal error (panic) while ranking this scene; please report it with the scene file",
+                            ErrorKind::Internal,
+                            lines::PANIC_MESSAGE,
                             json!({}),
                         ))
                     })
@@ -150,6 +114,6 @@ pub fn _rank_lines(
                 .collect::<pgsel_core::Result<Vec<String>>>()
         })
         .map_err(Failure::Core)?;
-        lines.map_err(Failure::Core)
+        out.map_err(Failure::Core)
     })
 }

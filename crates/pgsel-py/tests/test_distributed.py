@@ -1,6 +1,7 @@
 """Many scenes (docs/batch.md): ``threads=``, scenes that carry their files when pickled
 (the in-memory overlay: ranked where the files are gone, equal to the local ranking bit
-for bit), and ``pgsel.distributed.rank_many`` on a local Ray cluster (2 CPUs)."""
+for bit), and ``pgsel.distributed.rank_many`` on a local Ray cluster (2 CPUs), run in an
+interpreter of its own (``ray_driver.py``) so that Ray never starts in the pytest process."""
 
 from __future__ import annotations
 
@@ -106,18 +107,33 @@ def test_a_pickled_scene_carries_its_files(tmp_path):
     assert json.dumps(got, sort_keys=True) == json.dumps(want, sort_keys=True)
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    """One local Ray cluster of 2 CPUs for the module (its start-up takes seconds)."""
-    ray = __import__("ray") if REQUIRE else pytest.importorskip("ray")
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    yield
-    ray.shutdown()
+def ray_rank_many(tmp: Path, items: list, **kwargs) -> list:
+    """``pgsel.distributed.rank_many(items, **kwargs)`` on a local 2-CPU Ray cluster, run
+    by ``ray_driver.py`` in its own interpreter (Ray never starts in this process).
+    ``pgsel.Scene`` items travel pickled, as they do to Ray's workers."""
+    if not REQUIRE:
+        pytest.importorskip("ray")
+    spec = []
+    for k, item in enumerate(items):
+        if isinstance(item, pgsel.Scene):
+            blob = tmp / f"scene{k}.pickle"
+            blob.write_bytes(pickle.dumps(item))
+            spec.append(["pickle", str(blob)])
+        else:
+            spec.append(["path", str(item)])
+    path = tmp / "ray_spec.json"
+    path.write_text(json.dumps({"items": spec, "kwargs": kwargs}))
+    out = subprocess.run(
+        [sys.executable, str(Path(__file__).with_name("ray_driver.py")), str(path)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
 
 
-def test_rank_many_on_ray_equals_local_rank(cluster, tmp_path):
-    import pgsel.distributed as pd
-
+def test_rank_many_on_ray_equals_local_rank(tmp_path):
     scene = _erd_copy(tmp_path) if erd_dir() is not None else None
     shipped = pgsel.Scene.load(scene) if scene is not None else None
     bad = tmp_path / "bad.yaml"
@@ -127,7 +143,7 @@ def test_rank_many_on_ray_equals_local_rank(cluster, tmp_path):
         items.append(shipped)
         want_shipped = as_row(shipped, pgsel.rank(shipped))
         shutil.rmtree(tmp_path / "erd")  # the worker has only what the scene carries
-    rows = list(pd.rank_many(items, batch_size=2, cpus_per_task=2))
+    rows = ray_rank_many(tmp_path, items, batch_size=2, cpus_per_task=2)
     assert len(rows) == len(items)
     by = {r["scene"]: r for r in rows}
     for path in (SCENE_A, SCENE_GPD):
@@ -144,10 +160,8 @@ def test_rank_many_on_ray_equals_local_rank(cluster, tmp_path):
     assert (m["status"], m["kind"]) == ("error", "io")
 
 
-def test_rank_many_rows_equal_rank_many_lines(cluster, tmp_path):
+def test_rank_many_rows_equal_rank_many_lines(tmp_path):
     """The CLI's line for a scene and the Ray row are the same object."""
-    import pgsel.distributed as pd
-
     cli = os.environ.get("PGSEL_CLI")
     if not cli:
         if REQUIRE:
@@ -156,7 +170,7 @@ def test_rank_many_rows_equal_rank_many_lines(cluster, tmp_path):
     out = tmp_path / "out.jsonl"
     subprocess.run([cli, "rank-many", str(SCENE_A), "--out", str(out)], check=True, capture_output=True)
     line = timeless(json.loads(out.read_text()))
-    (row,) = pd.rank_many([str(SCENE_A)], ship_files=False)
+    (row,) = ray_rank_many(tmp_path, [str(SCENE_A)], ship_files=False)
     assert json.dumps(timeless(row), sort_keys=True) == json.dumps(line, sort_keys=True)
 
 

@@ -72,8 +72,11 @@ def test_keyboard_interrupt_stops_a_long_rank_within_a_second(tmp_path):
         print(f"KeyboardInterrupt {lag:.3f} s after SIGINT ({line})")
         assert line.startswith("interrupted"), (line, child.stderr.read())
         assert lag < 1.0, f"KeyboardInterrupt came {lag:.3f} s after SIGINT"
+        # Read on through the same buffered reader: "ok" may already sit in its buffer
+        # beside the "interrupted" line (communicate() reads the pipe underneath it).
+        ok = child.stdout.readline().strip()
         rest, err = child.communicate(timeout=30)
-        assert rest.strip() == "ok", (rest, err)
+        assert (ok, rest.strip()) == ("ok", ""), (ok, rest, err, child.returncode)
         assert child.returncode == 0, err
         assert "panicked" not in err, err
     finally:

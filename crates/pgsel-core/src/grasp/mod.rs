@@ -11,6 +11,7 @@ mod candidates;
 mod evaluate;
 pub mod feasibility;
 pub mod import;
+pub mod lines;
 pub mod objective;
 pub mod objectives;
 pub mod output;

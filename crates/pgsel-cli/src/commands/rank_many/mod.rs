@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use pgsel_core::grasp::{load_scene, rank, RankOptions};
+use pgsel_core::grasp::{lines, load_scene, rank, RankOptions};
 use pgsel_core::{Cancel, ErrorKind};
 use rayon::iter::{ParallelBridge, ParallelIterator};
 use serde_json::{json, Value};
@@ -21,35 +21,6 @@ use crate::args::RankManyArgs;
 use crate::diagnostics::{bad_input, Failure};
 use scenes::{Item, Scenes};
 
-/// The name of an error kind in an error line's `kind`.
-fn kind_name(k: ErrorKind) -> &'static str {
-    match k {
-        ErrorKind::Urdf => "urdf",
-        ErrorKind::Scene => "scene",
-        ErrorKind::GraspFile => "grasp_file",
-        ErrorKind::Io => "io",
-        ErrorKind::Argument => "argument",
-        ErrorKind::Frame => "frame",
-        ErrorKind::Numerical => "numerical",
-        ErrorKind::Limit => "limit",
-        ErrorKind::Cancelled => "cancelled",
-        _ => "internal",
-    }
-}
-
-/// The error line of a scene (newline included).
-fn error_line(scene: &Path, kind: &str, message: &str, seconds: Value) -> String {
-    let mut s = format!(
-        "{{\"scene\":{},\"status\":\"error\",\"kind\":{},\"error\":{},\"seconds\":{}}}",
-        json!(scene.display().to_string()),
-        json!(kind),
-        json!(message),
-        seconds
-    );
-    s.push('\n');
-    s
-}
-
 /// Load and rank one scene: its line, or `None` when the batch was interrupted while it
 /// ran (nothing is written for it; `--resume` ranks it).
 fn one(path: &Path, options: &RankOptions, trajectories: bool) -> Option<(String, bool)> {
@@ -57,7 +28,7 @@ fn one(path: &Path, options: &RankOptions, trajectories: bool) -> Option<(String
     let fail = |e: pgsel_core::Error, seconds: Value| {
         (e.kind() != ErrorKind::Cancelled).then(|| {
             (
-                error_line(path, kind_name(e.kind()), &e.to_string(), seconds),
+                lines::error_line(path, e.kind(), &e.to_string(), seconds) + "\n",
                 false,
             )
         })
@@ -79,16 +50,7 @@ fn one(path: &Path, options: &RankOptions, trajectories: bool) -> Option<(String
     };
     let rank = t1.elapsed().as_secs_f64();
     let warnings: Vec<String> = scene.warnings.iter().map(|w| w.to_string()).collect();
-    // The scene and status first (a reader sees them at the start of the line), then
-    // the `rank` document's fields as `pgsel rank --format json` has them.
-    let doc = serde_json::to_string(&report.to_json(trajectories)).unwrap_or_default();
-    let mut s = format!(
-        "{{\"scene\":{},\"status\":\"ok\",\"seconds\":{},\"warnings\":{},{}",
-        json!(path.display().to_string()),
-        json!({ "load": load, "rank": rank }),
-        json!(warnings),
-        doc.strip_prefix('{').unwrap_or(&doc)
-    );
+    let mut s = lines::ok_line(path, &warnings, (load, rank), &report, trajectories);
     s.push('\n');
     Some((s, true))
 }
@@ -100,12 +62,7 @@ fn one_guarded(path: &Path, options: &RankOptions, trajectories: bool) -> Option
     }))
     .unwrap_or_else(|_| {
         Some((
-            error_line(
-                path,
-                "internal",
-                "internal error (panic) while ranking this scene; please report it with the scene file",
-                json!({}),
-            ),
+            lines::error_line(path, ErrorKind::Internal, lines::PANIC_MESSAGE, json!({})) + "\n",
             false,
         ))
     })
@@ -237,12 +194,12 @@ pub fn run(a: &RankManyArgs) -> Result<(), Failure> {
                     }
                 }
                 Item::Problem(path, message) => (
-                    error_line(
+                    lines::error_line(
                         &path,
-                        "io",
+                        ErrorKind::Io,
                         &format!("{}: {message}", path.display()),
                         json!({}),
-                    ),
+                    ) + "\n",
                     false,
                 ),
             };
