@@ -429,6 +429,32 @@ fn compare_golden(stem: &str, got: &serde_json::Value, want: &serde_json::Value)
             &format!("{id} min_clearance"),
         );
     }
+    let (gs, ws) = (&got["sensitivity"], &want["sensitivity"]);
+    for k in ["norm", "winner"] {
+        assert_eq!(
+            gs["weights"][k], ws["weights"][k],
+            "{stem}: sensitivity.{k}"
+        );
+    }
+    let (gr, wr) = (
+        gs["weights"]["rivals"].as_array().unwrap(),
+        ws["weights"]["rivals"].as_array().unwrap(),
+    );
+    assert_eq!(gr.len(), wr.len(), "{stem}: sensitivity rivals");
+    for (a, b) in gr.iter().zip(wr) {
+        let id = format!("{stem} sensitivity rival {}", a["id"]);
+        for k in ["grasp", "id", "branch"] {
+            assert_eq!(a[k], b[k], "{id}: {k}");
+        }
+        close(&a["change"], &b["change"], &format!("{id}: change"));
+    }
+    assert_eq!(gs["win_shares"]["samples"], ws["win_shares"]["samples"]);
+    assert_eq!(gs["win_shares"]["seed"], ws["win_shares"]["seed"]);
+    // Shares are counts over 10,000 draws: equal, unless a score moved across a tie.
+    assert_eq!(
+        gs["win_shares"]["shares"], ws["win_shares"]["shares"],
+        "{stem}: win shares"
+    );
 }
 
 fn close(a: &serde_json::Value, b: &serde_json::Value, what: &str) {

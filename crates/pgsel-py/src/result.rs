@@ -317,6 +317,20 @@ impl PyRankResult {
         by_objective(&self.report.weights)
     }
 
+    /// How the choice depends on the weights (``docs/method.md#weight-sensitivity``), as
+    /// in the JSON document: ``{"weights": {"norm", "winner", "nearest", "rivals"} or
+    /// None, "win_shares": {"samples", "seed", "shares"}}``. ``nearest`` is the rival
+    /// reached by the smallest relative change of the weights (``change``, the relative
+    /// L2 norm, weights kept >= 0) and the weights there; a rival whose ``change`` is
+    /// None can never win. ``shares[i]`` is grasp ``i``'s share of wins under weights
+    /// drawn uniformly from the simplex (None when infeasible).
+    #[getter]
+    fn sensitivity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = serde_json::to_value(&self.report.sensitivity)
+            .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
+        to_python(py, &v)
+    }
+
     /// The effective sample period ``dt'`` (s).
     #[getter]
     fn dt(&self) -> Real {

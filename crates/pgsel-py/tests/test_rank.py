@@ -266,6 +266,72 @@ def differences(x, dt):
     return v, a
 
 
+def _nearest_switch(w: np.ndarray, d: np.ndarray):
+    """The projection of ``w`` onto ``{x >= 0, d . x <= 0}`` by enumerating which
+    coordinates are zero (16 cases, each a closed form with the halfspace active):
+    independent of pgsel's breakpoint walk. ``None`` when ``d >= 0``."""
+    if (d >= 0).all():
+        return None
+    if d @ w <= 0:
+        return w.copy()
+    best = None
+    for mask in range(16):
+        free = np.array([(mask >> i) & 1 == 0 for i in range(4)])
+        df = np.where(free, d, 0.0)
+        if df @ df == 0:
+            continue
+        x = np.where(free, w, 0.0)
+        x = x - (df @ x) / (df @ df) * df
+        if (x >= -1e-15).all() and d @ x <= 1e-12:
+            if best is None or np.linalg.norm(x - w) < np.linalg.norm(best - w):
+                best = np.maximum(x, 0.0)
+    return best
+
+
+def test_weight_stability_against_an_enumeration(ranked):
+    """``sensitivity.weights`` recomputed from the candidates' costs: per rival grasp the
+    smallest relative L2 change of the weights (kept >= 0) at which one of its candidates
+    scores no more than the winner's, by enumeration (docs/method.md#weight-sensitivity)."""
+    _, res = ranked
+    sens = res.sensitivity
+    assert sens == res.to_dict()["sensitivity"]
+    if res.best is None:
+        assert sens["weights"] is None
+        return
+    w = np.array([res.weights[o] for o in OBJ])
+    cg, cb, c = candidates(res)
+    mu, sd = c.mean(axis=0), c.std(axis=0)
+    z = np.where(sd > 1e-12 * np.maximum(1, np.abs(mu)), (c - mu) / np.where(sd > 0, sd, 1), 0.0)
+    kept = res.branches[res.best]["kept"]
+    (b,) = [k for k in range(len(c)) if cg[k] == res.best and cb[k] == kept]
+    want = {}
+    for k in range(len(c)):
+        if cg[k] == res.best:
+            continue
+        x = _nearest_switch(w, z[k] - z[b])
+        change = None if x is None else float(np.linalg.norm(x - w) / np.linalg.norm(w))
+        g = int(cg[k])
+        old = want.get(g, "unset")
+        if old == "unset" or (change is not None and (old is None or change < old)):
+            want[g] = change
+    got = {r["grasp"]: r["change"] for r in sens["weights"]["rivals"]}
+    assert set(got) == set(want)
+    for g, x in want.items():
+        if x is None:
+            assert got[g] is None, (g, got[g])
+        else:
+            assert got[g] == pytest.approx(x, rel=1e-9, abs=1e-12), g
+    # At the nearest weights the two scores are equal.
+    near = sens["weights"]["nearest"]
+    if near is not None:
+        wn = np.array([near["weights"][o] for o in OBJ])
+        (r,) = [k for k in range(len(c)) if cg[k] == near["grasp"] and cb[k] == near["branch"]]
+        assert z[r] @ wn == pytest.approx(z[b] @ wn, abs=1e-9)
+    shares = [x for x in sens["win_shares"]["shares"] if x is not None]
+    assert sum(shares) == pytest.approx(1.0, abs=1e-12)
+    assert len(shares) == int(res.feasible.sum())
+
+
 def test_costs_against_pinocchio(scene_path, ranked, pin):
     """Replays each feasible grasp's joint trajectory through Pinocchio (the augmented
     robot: the object added to the TCP link at ``T_LC = T_LG T_CG^-1``) and recomputes the

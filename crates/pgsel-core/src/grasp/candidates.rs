@@ -8,6 +8,7 @@ use super::objective::{Costs, PerObjective, Weights};
 use super::ranking::{rank_costs, Ranking};
 use super::report::{BranchReport, Branches, GraspReport, JointTrajectory};
 use super::scene::Scene;
+use super::sensitivity::{self, Sensitivity};
 use super::trajectory::ObjectTrajectory;
 
 /// The ranking of a scene's candidates.
@@ -71,6 +72,14 @@ impl Candidates {
             best,
             winners,
         }
+    }
+
+    /// How the choice depends on the weights ([`sensitivity::of_candidates`]; `ids`:
+    /// the grasps').
+    pub(super) fn sensitivity(&self, ids: &[String], weights: &Weights) -> Sensitivity {
+        let grasp_of: Vec<usize> = self.of.iter().map(|x| x.0).collect();
+        let branch_of: Vec<usize> = self.of.iter().map(|x| x.1).collect();
+        sensitivity::of_candidates(&self.ranking, &grasp_of, &branch_of, ids, weights)
     }
 
     /// The candidate index of `(grasp, branch)`, when it is feasible.

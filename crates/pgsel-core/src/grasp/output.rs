@@ -166,6 +166,7 @@ pub fn to_table(report: &RankReport) -> String {
         }
         None => s.push_str("best: none (no feasible grasp)\n"),
     }
+    s.push_str(&sensitivity_lines(report));
     for res in report.grasps.iter().filter(|g| !g.feasible) {
         if let Some(x) = &res.reason {
             s.push_str(&format!(
@@ -175,6 +176,49 @@ pub fn to_table(report: &RankReport) -> String {
             ));
         }
     }
+    s
+}
+
+/// The table's footer lines on the weights (`docs/method.md#weight-sensitivity`): how far
+/// the weights must move before another grasp wins, and the largest shares of wins under
+/// random weights (at most three).
+fn sensitivity_lines(report: &RankReport) -> String {
+    let Some(w) = &report.sensitivity.weights else {
+        return String::new();
+    };
+    let winner = table_text(&report.grasps[w.winner].id);
+    let mut s = match &w.nearest {
+        Some(r) => format!(
+            "stability: {winner} stays best until the weights change by {:.1}% (relative L2); \
+             then {} wins\n",
+            100.0 * r.change.unwrap_or(0.0),
+            table_text(&r.id)
+        ),
+        None => format!("stability: {winner} is best at every choice of weights\n"),
+    };
+    let shares = &report.sensitivity.win_shares;
+    let mut top: Vec<(usize, Real)> = shares
+        .shares
+        .iter()
+        .enumerate()
+        .filter_map(|(g, x)| x.filter(|&x| x > 0.0).map(|x| (g, x)))
+        .collect();
+    top.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let listed: Vec<String> = top
+        .iter()
+        .take(3)
+        .map(|&(g, x)| format!("{} {:.1}%", table_text(&report.grasps[g].id), 100.0 * x))
+        .collect();
+    s.push_str(&format!(
+        "wins under {} random weightings: {}{}\n",
+        shares.samples,
+        listed.join(", "),
+        if top.len() > 3 {
+            format!(" ({} more)", top.len() - 3)
+        } else {
+            String::new()
+        }
+    ));
     s
 }
 

@@ -84,6 +84,8 @@ pub fn rank_with_progress(
     }
     let t0 = Instant::now();
     let candidates = Candidates::rank(&evaluations, &weights);
+    let ids: Vec<String> = scene.grasps.iter().map(|g| g.id.clone()).collect();
+    let sensitivity = candidates.sensitivity(&ids, &weights);
     timings.ranking = t0.elapsed();
     let object = &p.object;
     let grasps = assemble(
@@ -101,6 +103,7 @@ pub fn rank_with_progress(
         best: candidates.best,
         winners: candidates.winners,
         weights,
+        sensitivity,
         dt: object.dt,
         joint_names: p.model.joint_names(),
         object_trajectory: SampledPoses {

@@ -9,6 +9,7 @@ use super::feasibility::Reason;
 use super::import::GraspSource;
 use super::objective::{Costs, PerObjective, Weights};
 use super::scene::{InputFile, ParamsSpec};
+use super::sensitivity::Sensitivity;
 use super::series::SampleSeries;
 use crate::math::Real;
 
@@ -189,6 +190,10 @@ pub struct RankReport {
     pub winners: PerObjective<Option<usize>>,
     /// Weights in force.
     pub weights: Weights,
+    /// How the choice depends on the weights: the smallest change that makes another
+    /// grasp win, and each grasp's share of wins under random weights
+    /// (`docs/method.md#weight-sensitivity`).
+    pub sensitivity: Sensitivity,
     /// The effective sample period `dt'` (s).
     pub dt: Real,
     /// Active joint names (the columns of every `trajectory.q`).

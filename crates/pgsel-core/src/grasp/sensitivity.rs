@@ -21,6 +21,7 @@
 //!   each draw's winner is the smallest score, ties to the lower index as in the ranking.
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
 
 use super::objective::{Objective, PerObjective, Weights};
 use super::ranking::Ranking;
@@ -174,6 +175,124 @@ pub fn win_shares(ranking: &Ranking, samples: usize, seed: u64) -> Vec<Option<Re
         .enumerate()
         .map(|(g, z)| z.map(|_| wins[g] as Real / samples.max(1) as Real))
         .collect()
+}
+
+/// The norm [`WeightSwitches::change`] is measured in, as the document names it.
+pub const CHANGE_NORM: &str = "relative_l2";
+
+/// `sensitivity` of the rank document (`docs/output.md`): how the choice depends on the
+/// weights.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Sensitivity {
+    /// The winner's weight stability, `null` when no grasp is feasible.
+    pub weights: Option<WeightSwitches>,
+    /// Each grasp's share of wins under weights drawn uniformly from the simplex.
+    pub win_shares: WinShares,
+}
+
+/// The smallest changes of the weights that make another grasp win.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct WeightSwitches {
+    /// How `change` is measured: `"relative_l2"`, `‖w' − w‖₂ / ‖w‖₂` over weights
+    /// `w' ≥ 0`.
+    pub norm: String,
+    /// The winning grasp (index).
+    pub winner: usize,
+    /// The rival reached by the smallest change (the first of `rivals`), `null` when no
+    /// other grasp can win at any weights `≥ 0`.
+    pub nearest: Option<GraspSwitch>,
+    /// Every other feasible grasp, the nearest first; those that can never win last, by
+    /// index.
+    pub rivals: Vec<GraspSwitch>,
+}
+
+/// What it takes for one rival grasp to win.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct GraspSwitch {
+    /// The rival grasp (index).
+    pub grasp: usize,
+    /// Its id.
+    pub id: String,
+    /// Its IK branch that gets there first (index into its `branches.list`).
+    pub branch: usize,
+    /// The smallest relative change of the weights at which it scores no more than the
+    /// winner; `null` when it never can (it is no better in any z-score).
+    pub change: Option<Real>,
+    /// Those nearest weights (`null` with `change`).
+    pub weights: Option<Weights>,
+}
+
+/// Each grasp's share of wins under random weights.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct WinShares {
+    /// Weight vectors drawn ([`WIN_SHARE_SAMPLES`]).
+    pub samples: usize,
+    /// The ChaCha8 seed ([`WIN_SHARE_SEED`]).
+    pub seed: u64,
+    /// Per grasp (input order), the share of draws it wins with any of its candidates;
+    /// `null` for infeasible grasps.
+    pub shares: Vec<Option<Real>>,
+}
+
+/// [`Sensitivity`] of a ranking over candidates: `grasp_of[c]` and `branch_of[c]` are
+/// candidate `c`'s grasp and branch, `ids` the grasps' ids. A rival grasp is reached
+/// through whichever of its candidates needs the smallest change (ties to the lower
+/// candidate); the winner's other branches are not rivals. A grasp's share of wins is
+/// its candidates' shares summed.
+pub fn of_candidates(
+    ranking: &Ranking,
+    grasp_of: &[usize],
+    branch_of: &[usize],
+    ids: &[String],
+    weights: &Weights,
+) -> Sensitivity {
+    let weights = weight_stability(ranking, weights).map(|ws| {
+        let winner = grasp_of[ws.winner];
+        let mut rivals: Vec<GraspSwitch> = Vec::new();
+        // `ws.rivals` is nearest first: a grasp's first appearance is its nearest.
+        for r in &ws.rivals {
+            let g = grasp_of[r.rival];
+            if g == winner || rivals.iter().any(|x| x.grasp == g) {
+                continue;
+            }
+            rivals.push(GraspSwitch {
+                grasp: g,
+                id: ids.get(g).cloned().unwrap_or_default(),
+                branch: branch_of[r.rival],
+                change: r.change,
+                weights: r.weights,
+            });
+        }
+        // Those that never win, by grasp index (their candidates came by candidate
+        // index, which is grasp order already; kept explicit).
+        rivals.sort_by(|a, b| match (a.change, b.change) {
+            (Some(x), Some(y)) => x.total_cmp(&y).then(a.grasp.cmp(&b.grasp)),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => a.grasp.cmp(&b.grasp),
+        });
+        WeightSwitches {
+            norm: CHANGE_NORM.to_string(),
+            winner,
+            nearest: rivals.first().filter(|r| r.change.is_some()).cloned(),
+            rivals,
+        }
+    });
+    let per_candidate = win_shares(ranking, WIN_SHARE_SAMPLES, WIN_SHARE_SEED);
+    let mut shares: Vec<Option<Real>> = vec![None; ids.len()];
+    for (c, share) in per_candidate.iter().enumerate() {
+        if let (Some(x), Some(slot)) = (share, shares.get_mut(grasp_of[c])) {
+            *slot = Some(slot.unwrap_or(0.0) + x);
+        }
+    }
+    Sensitivity {
+        weights,
+        win_shares: WinShares {
+            samples: WIN_SHARE_SAMPLES,
+            seed: WIN_SHARE_SEED,
+            shares,
+        },
+    }
 }
 
 fn to_array(p: &PerObjective<Real>) -> [Real; 4] {
