@@ -308,7 +308,8 @@ def test_weight_stability_against_an_enumeration(ranked):
     for k in range(len(c)):
         if cg[k] == res.best:
             continue
-        x = _nearest_switch(w, z[k] - z[b])
+        d = z[k] - z[b]
+        x = _nearest_switch(w, np.where(np.abs(d) <= 1e-9, 0.0, d))  # Z_TIE
         change = None if x is None else float(np.linalg.norm(x - w) / np.linalg.norm(w))
         g = int(cg[k])
         old = want.get(g, "unset")

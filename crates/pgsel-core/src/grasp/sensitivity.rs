@@ -32,6 +32,13 @@ pub const WIN_SHARE_SAMPLES: usize = 10_000;
 /// The seed of [`win_shares`]' ChaCha8 generator by default.
 pub const WIN_SHARE_SEED: u64 = 0x5EED_0019;
 
+/// Z-score differences no larger than this count as ties in [`weight_stability`]: two
+/// grasps with the same costs (symmetric ones, such as a top grasp turned by 180° about
+/// a symmetric object) differ by roundoff, 1e-16, and a switch through such a difference
+/// (weights that zero out every real difference) would be reported as a change that
+/// makes the rival win by 1e-16.
+pub const Z_TIE: Real = 1e-9;
+
 /// What it takes for one rival to beat the winner.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RivalSwitch {
@@ -75,7 +82,14 @@ pub fn weight_stability(ranking: &Ranking, weights: &Weights) -> Option<WeightSt
         .filter(|&&g| g != winner)
         .filter_map(|&g| {
             let zr = ranking.zscores[g]?;
-            let d = to_array(&PerObjective::from_fn(|i| zr[i] - zb[i]));
+            let d = to_array(&PerObjective::from_fn(|i| {
+                let di = zr[i] - zb[i];
+                if di.abs() <= Z_TIE {
+                    0.0
+                } else {
+                    di
+                }
+            }));
             let x = nearest_switch(&w, &d);
             Some(RivalSwitch {
                 rival: g,
