@@ -31,7 +31,12 @@ pub enum Command {
         /// The schema of `pgsel rank --format json`'s document instead.
         #[arg(long)]
         output: bool,
+        /// The schema of `pgsel refine --format json`'s document instead.
+        #[arg(long, conflicts_with = "output")]
+        refine: bool,
     },
+    /// Refine one grasp continuously on its grasp manifold (docs/refine.md).
+    Refine(RefineArgs),
     /// Expand a grasp sampler spec (or a scene's grasps_sample) into grasps.
     Sample(SampleArgs),
     /// Show a robot model: chain, joints, limits, masses, TCP.
@@ -108,4 +113,45 @@ pub struct SampleArgs {
     /// `grasps_sample` removed (needs --scene).
     #[arg(long)]
     pub write_scene: bool,
+}
+
+/// Output formats of `refine`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RefineFormat {
+    /// A table for humans.
+    Table,
+    /// The JSON document of `docs/refine.md#output`.
+    Json,
+}
+
+/// `pgsel refine` (`docs/refine.md`).
+#[derive(Debug, clap::Args)]
+pub struct RefineArgs {
+    /// Scene file (YAML or JSON).
+    pub scene: PathBuf,
+    /// The grasp to start from: an id, or `best` (the ranking's best).
+    #[arg(long, value_name = "ID|best", default_value = "best")]
+    pub grasp: String,
+    /// Evaluations allowed, the start's included (1 to 100000).
+    #[arg(long, value_name = "N", default_value_t = pgsel_core::grasp::refine::DEFAULT_BUDGET)]
+    pub budget: usize,
+    /// The 6-D neighbourhood's position radius (m), for objects without a cylinder, box
+    /// or sphere shape.
+    #[arg(long, value_name = "M", allow_negative_numbers = true, default_value_t = pgsel_core::grasp::refine::DEFAULT_POSITION_RADIUS)]
+    pub position_radius: f64,
+    /// The 6-D neighbourhood's angle radius (degrees).
+    #[arg(
+        long,
+        value_name = "DEG",
+        allow_negative_numbers = true,
+        default_value_t = 10.0
+    )]
+    pub angle_radius: f64,
+    /// Output format (printed on standard output).
+    #[arg(long, value_enum, default_value_t = RefineFormat::Table)]
+    pub format: RefineFormat,
+    /// Write the refined grasp to this pgsel grasp file (atomically; JSON when FILE ends
+    /// in `.json`, YAML otherwise), to feed back into a scene's `grasps_file`.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }

@@ -13,6 +13,7 @@ mod limits;
 mod payload;
 mod pictures;
 mod pool;
+mod refine;
 mod result;
 mod robot;
 mod scene;
@@ -48,6 +49,7 @@ fn _pgsel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_class::<result::PyRankResult>()?;
     m.add_function(wrap_pyfunction!(result::rank, m)?)?;
+    m.add_function(wrap_pyfunction!(refine::refine, m)?)?;
     m.add_function(wrap_pyfunction!(result::_panic_in_rank_for_test, m)?)?;
     m.add_function(wrap_pyfunction!(scene::_scene_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(result::_rank_result_from_json, m)?)?;

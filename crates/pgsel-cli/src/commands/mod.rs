@@ -1,6 +1,7 @@
 //! One module per subcommand.
 mod inspect;
 mod rank;
+mod refine;
 mod sample;
 mod schema;
 mod validate;
@@ -13,7 +14,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Rank(a) => rank::run(&a),
         Command::Validate { scene } => validate::run(&scene),
-        Command::Schema { output } => schema::run(output),
+        Command::Schema { output, refine } => schema::run(output, refine),
+        Command::Refine(a) => refine::run(&a),
         Command::Sample(a) => sample::run(&a),
         Command::Inspect { urdf, tcp } => inspect::run(&urdf, tcp.as_deref()),
     }

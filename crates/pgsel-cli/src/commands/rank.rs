@@ -15,7 +15,7 @@ use crate::diagnostics::{bad_input, emit, from_core, Failure};
 /// `cancel`, which the ranking polls (it returns within one IK iteration or trajectory
 /// sample, and nothing is written: exit 130, `docs/output.md#exit-status`); a second
 /// signal ends the process at once, also with 130.
-fn stop_on_signals(cancel: &Cancel) {
+pub(super) fn stop_on_signals(cancel: &Cancel) {
     let c = cancel.clone();
     let installed = ctrlc::set_handler(move || {
         if c.is_cancelled() {

@@ -191,6 +191,19 @@ fn candidate(
 
 /// Evaluate grasp `g`: every branch the first sample has (up to `params.ik.branches`).
 pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: bool) -> GraspEval {
+    evaluate_at(p, w, g, &p.scene.grasps[g].t_cg, keep_trajectory)
+}
+
+/// [`evaluate`] with grasp `g`'s pose replaced by `t_cg` (its width and finger world
+/// kept): what ranking a scene holding that grasp at `t_cg` gives, bit for bit
+/// (`refine`'s candidates).
+pub(super) fn evaluate_at(
+    p: &Prepared,
+    w: &mut Worker,
+    g: usize,
+    t_cg: &Se3,
+    keep_trajectory: bool,
+) -> GraspEval {
     let scene = p.scene;
     let grasp = &scene.grasps[g];
     let model = &p.model;
@@ -211,7 +224,7 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
     }
     // Eq. (1) and the first sample's branches.
     let t0 = Instant::now();
-    hand_targets(&p.object, &grasp.t_cg, &mut w.targets);
+    hand_targets(&p.object, t_cg, &mut w.targets);
     let wanted = scene.params.ik.branches_for(model.nq()).max(1);
     // `seeds` as validation made it; `seed` alone for a scene whose list was emptied.
     let seeds = if scene.seeds.is_empty() {
@@ -223,7 +236,7 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
     // same sequence of starts for every grasp, so that nearby grasps get nearby branches
     // (IK from a fixed start moves continuously with the target; a hash does not).
     let rng_seed = if wanted == 1 {
-        restart_seed(&grasp.t_cg, grasp.width)
+        restart_seed(t_cg, grasp.width)
     } else {
         BRANCH_DRAWS_SEED
     };
@@ -279,7 +292,7 @@ pub(super) fn evaluate(p: &Prepared, w: &mut Worker, g: usize, keep_trajectory: 
             };
             recovered = w.ik.recovered;
             tracked.map_err(|f| ik_reason(model, &scene.params.ik, f))?;
-            evaluate_motion(p, w, g, keep_trajectory, out)
+            evaluate_motion(p, w, g, t_cg, keep_trajectory, out)
         });
         out.push(BranchEval {
             branch: branch.clone(),
@@ -602,13 +615,13 @@ fn evaluate_motion(
     p: &Prepared,
     w: &mut Worker,
     g: usize,
+    t_cg: &Se3,
     keep_series: bool,
     out: &mut Evaluation,
 ) -> Result<Costs, Reason> {
     let scene = p.scene;
     let model = &p.model;
     let params = &scene.params;
-    let grasp = &scene.grasps[g];
     let n = p.object.len();
     let dt = p.object.dt;
 
@@ -622,7 +635,7 @@ fn evaluate_motion(
         }
     }
     // T_LC = T_LG · T_CG⁻¹: the object rides on the TCP link.
-    let t_lc = scene.tcp.offset.mul(&grasp.t_cg.inverse());
+    let t_lc = scene.tcp.offset.mul(&t_cg.inverse());
     let payload = Payload::new(
         model,
         scene.tcp.frame,

@@ -16,6 +16,7 @@ pub mod objectives;
 pub mod output;
 pub mod pipeline;
 pub mod ranking;
+pub mod refine;
 pub mod report;
 pub mod sample;
 pub mod scene;
@@ -27,6 +28,7 @@ pub use feasibility::{IkCause, Reason, ReasonCode};
 pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights, MAX_WEIGHT};
 pub use pipeline::{rank, rank_with_progress, RankOptions};
 pub use ranking::{rank_costs, Ranking};
+pub use refine::{refine, RefineOptions, RefineReport, RefineStatus, StartGrasp};
 pub use report::{
     output_schema, BranchReport, Branches, Closest, GraspReport, JointTrajectory, RankReport,
     SampledPoses, Timings, SCHEMA_VERSION,

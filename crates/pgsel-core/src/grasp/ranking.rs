@@ -40,38 +40,14 @@ pub struct Ranking {
 pub fn rank_costs(costs: &[Option<Costs>], weights: &Weights) -> Ranking {
     let n = costs.len();
     let feasible: Vec<usize> = (0..n).filter(|&g| costs[g].is_some()).collect();
-    let m = feasible.len() as Real;
-    let mut mu = PerObjective::splat(0.0);
-    let mut sigma = PerObjective::splat(0.0);
-    if !feasible.is_empty() {
-        let mut column: Vec<Real> = Vec::with_capacity(feasible.len());
-        for i in Objective::ALL {
-            column.clear();
-            column.extend(feasible.iter().filter_map(|&g| costs[g]).map(|c| c[i]));
-            mu[i] = sorted_sum(&mut column) / m;
-            for x in &mut column {
-                *x = (*x - mu[i]).powi(2);
-            }
-            sigma[i] = (sorted_sum(&mut column) / m).sqrt();
-        }
-    }
+    let (mu, sigma) = moments(costs);
     let zscores: Vec<Option<PerObjective<Real>>> = costs
         .iter()
-        .map(|c| {
-            c.map(|c| {
-                PerObjective::from_fn(|i| {
-                    if sigma[i] <= 1e-12 * mu[i].abs().max(1.0) {
-                        0.0
-                    } else {
-                        (c[i] - mu[i]) / sigma[i]
-                    }
-                })
-            })
-        })
+        .map(|c| c.map(|c| zscores_of(&c, &mu, &sigma)))
         .collect();
     let scores: Vec<Option<Real>> = zscores
         .iter()
-        .map(|z| z.map(|z| Objective::ALL.iter().map(|&i| weights[i] * z[i]).sum()))
+        .map(|z| z.map(|z| weighted_score(&z, weights)))
         .collect();
     let mut order = feasible.clone();
     // Stable sort: equal scores keep the lower index first.
@@ -115,6 +91,50 @@ pub fn rank_costs(costs: &[Option<Costs>], weights: &Weights) -> Ranking {
         pareto,
         order,
     }
+}
+
+/// The mean `μ` and population standard deviation `σ` of each objective over the
+/// feasible entries of `costs` (all 0 when none is): the moments of [`rank_costs`]'s
+/// z-scores, summed in ascending order of their terms.
+pub fn moments(costs: &[Option<Costs>]) -> (PerObjective<Real>, PerObjective<Real>) {
+    let feasible: Vec<Costs> = costs.iter().filter_map(|c| *c).collect();
+    let m = feasible.len() as Real;
+    let mut mu = PerObjective::splat(0.0);
+    let mut sigma = PerObjective::splat(0.0);
+    if !feasible.is_empty() {
+        let mut column: Vec<Real> = Vec::with_capacity(feasible.len());
+        for i in Objective::ALL {
+            column.clear();
+            column.extend(feasible.iter().map(|c| c[i]));
+            mu[i] = sorted_sum(&mut column) / m;
+            for x in &mut column {
+                *x = (*x - mu[i]).powi(2);
+            }
+            sigma[i] = (sorted_sum(&mut column) / m).sqrt();
+        }
+    }
+    (mu, sigma)
+}
+
+/// The z-scores of `c` against `μ`, `σ`: `(c_i − μ_i)/σ_i`, and 0 where
+/// `σ_i ≤ 1e-12 · max(1, |μ_i|)` (as [`rank_costs`]).
+pub fn zscores_of(
+    c: &Costs,
+    mu: &PerObjective<Real>,
+    sigma: &PerObjective<Real>,
+) -> PerObjective<Real> {
+    PerObjective::from_fn(|i| {
+        if sigma[i] <= 1e-12 * mu[i].abs().max(1.0) {
+            0.0
+        } else {
+            (c[i] - mu[i]) / sigma[i]
+        }
+    })
+}
+
+/// The score `Σ_i w_i z_i` of z-scores `z` (as [`rank_costs`], the same order of terms).
+pub fn weighted_score(z: &PerObjective<Real>, weights: &Weights) -> Real {
+    Objective::ALL.iter().map(|&i| weights[i] * z[i]).sum()
 }
 
 /// The sum of `x` in ascending order: the same bits whatever order the grasps came in,

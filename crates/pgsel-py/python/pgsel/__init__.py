@@ -29,6 +29,7 @@ from ._pgsel import (
     __version__,
     limits,
     rank,
+    refine,
     set_limits,
 )
 
@@ -53,6 +54,7 @@ __all__ = [
     "grasps",
     "limits",
     "rank",
+    "refine",
     "set_limits",
 ]
 

@@ -268,6 +268,16 @@ def rank(
 ) -> RankResult:
     """Rank every grasp of the scene; the GIL is released while it computes."""
 
+def refine(
+    scene: Scene,
+    grasp: str = "best",
+    budget: int = 300,
+    position_radius: float = 0.01,
+    angle_radius: float = 10.0,
+) -> dict[str, Any]:
+    """Refine one grasp on its grasp manifold (docs/refine.md); the JSON document of
+    `pgsel refine --format json` as a dict. The GIL is released while it computes."""
+
 def _load_grasps(
     path: str | os.PathLike[str],
     format: str,
