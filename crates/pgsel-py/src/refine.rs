@@ -1,6 +1,6 @@
 //! `pgsel.refine`: continuous refinement of one grasp (`docs/refine.md`), returning the
 //! JSON document of `pgsel refine --format json` as a dict.
-use pgsel_core::grasp::refine::{self, RefineOptions, StartGrasp};
+use pgsel_core::grasp::refine::{self as refine_core, RefineOptions, StartGrasp};
 use pgsel_core::Cancel;
 use pyo3::prelude::*;
 
@@ -21,7 +21,7 @@ use crate::scene::{to_python, PyScene};
 ///     ArgumentError: an unknown grasp id, a budget outside 1..100000, a radius <= 0.
 ///     KeyboardInterrupt: Ctrl-C while it ran.
 #[pyfunction]
-#[pyo3(signature = (scene, grasp="best", budget=refine::DEFAULT_BUDGET, position_radius=refine::DEFAULT_POSITION_RADIUS, angle_radius=10.0))]
+#[pyo3(signature = (scene, grasp="best", budget=refine_core::DEFAULT_BUDGET, position_radius=refine_core::DEFAULT_POSITION_RADIUS, angle_radius=10.0))]
 pub fn refine<'py>(
     py: Python<'py>,
     scene: &Bound<'py, PyScene>,
@@ -43,7 +43,7 @@ pub fn refine<'py>(
         cancel: Cancel::new(),
     };
     let report = run_interruptible(py, "refine", &options.cancel, || {
-        guard_core("refine", || refine::refine(&s, &options))
+        guard_core("refine", || refine_core::refine(&s, &options))
     })?;
     let value = serde_json::to_value(&report).map_err(|e| {
         crate::errors::new_err(

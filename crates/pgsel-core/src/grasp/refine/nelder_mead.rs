@@ -109,14 +109,17 @@ impl<E, F: FnMut(&[Real]) -> Result<Real, E>> Search<'_, E, F> {
                 sx.extend_from_slice(x);
             }
         };
-        for i in 0..n {
+        for (i, (&b, (&step, &upper))) in best
+            .iter()
+            .zip(self.p.steps.iter().zip(self.p.upper))
+            .enumerate()
+        {
             let mut x = best.to_vec();
-            let step = self.p.steps[i];
             // Step up, or down when the upper bound is too close.
-            x[i] = if best[i] + step <= self.p.upper[i] {
-                best[i] + step
+            x[i] = if b + step <= upper {
+                b + step
             } else {
-                best[i] - step
+                b - step
             };
             self.clamp(&mut x);
             let v = self.eval(&x)?;
@@ -134,8 +137,8 @@ impl<E, F: FnMut(&[Real]) -> Result<Real, E>> Search<'_, E, F> {
             }
             let mut c = vec![0.0; n];
             for (x, _, _) in &simplex[..n] {
-                for j in 0..n {
-                    c[j] += x[j];
+                for (cj, xj) in c.iter_mut().zip(x) {
+                    *cj += xj;
                 }
             }
             for v in &mut c {

@@ -477,3 +477,53 @@ fn the_gantry_scene_refines_to_its_closed_form_optimum() {
         assert!((phi - 90.0).abs() < 0.1, "{start}: angle {phi}");
     }
 }
+
+#[test]
+fn an_off_manifold_start_is_projected_and_still_never_worse() {
+    // Scene (a) with one more grasp: side-h2-a150 tilted 4 degrees about its x axis and
+    // 2 mm off the surface, as a detector might give it.
+    let scene = scene_a();
+    let g = scene
+        .grasps
+        .iter()
+        .find(|g| g.id == "side-h2-a150")
+        .unwrap();
+    let tilt = nalgebra::Rotation3::from_axis_angle(&Vec3::x_axis(), 4f64.to_radians());
+    let p = g.t_cg.trans * (0.037 / 0.035);
+    let pose = Pose::new(p, &(g.t_cg.rot * tilt.matrix()));
+    let list = |v: &[Real]| {
+        let s: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+        format!("[{}]", s.join(", "))
+    };
+    let text = std::fs::read_to_string(root().join("assets/scenes/cylinder_pick_place.yaml"))
+        .unwrap()
+        .replace(
+            "obstacles:",
+            &format!(
+                "  - {{id: tilted, position: {}, quaternion: {}}}\nobstacles:",
+                list(&pose.position),
+                list(&pose.quaternion)
+            ),
+        );
+    let dir = tmp_dir("tilted");
+    let path = dir.join("scene.yaml");
+    std::fs::write(&path, text).unwrap();
+    let scene = load_scene(&path).unwrap();
+    assert_eq!(scene.grasps.len(), 26);
+    let r = refine_in(&scene, StartGrasp::Id("tilted".into()), 60);
+    let m = r.manifold.as_ref().unwrap();
+    assert!(m.projected);
+    assert!((m.projection_distance - 0.002).abs() < 1e-9, "{m:?}");
+    assert!(
+        (m.projection_angle - 4f64.to_radians()).abs() < 1e-9,
+        "{m:?}"
+    );
+    let projected = r.projected_start.as_ref().unwrap();
+    // Projected onto side-h2-a150's pose (height 0, angle 150 degrees, roll 0).
+    let x = projected.parameters.as_ref().unwrap();
+    assert!(x[0].abs() < 1e-12 && (x[1].to_degrees() - 150.0).abs() < 1e-9 && x[2].abs() < 1e-9);
+    let s0 = r.start.as_ref().unwrap().score.unwrap();
+    let s1 = r.refined.as_ref().unwrap().score.unwrap();
+    assert!(s1 <= s0 && s1 <= projected.score.unwrap_or(Real::INFINITY));
+    assert!(r.search.evaluations <= 60);
+}
