@@ -191,8 +191,9 @@ fn sampled_grasps_lie_on_their_manifolds() {
         let z = t.rot.column(2);
         let towards = -Vec3::new(t.trans.x, t.trans.y, 0.0).normalize();
         assert!((z - towards).norm() < 1e-12);
-        // The roll: the closing line's height component is sin(roll)·(x₀·e_z) = −sin ρ.
-        assert!((t.rot[(2, 1)] + x[2].sin()).abs() < 1e-12, "{t:?}");
+        // The roll: roll 0 has the hand's x axis straight down (x₀ = −e_z), so the
+        // closing line rises by −sin(ρ)·(x₀·e_z) = sin ρ.
+        assert!((t.rot[(2, 1)] - x[2].sin()).abs() < 1e-12, "{t:?}");
     }
 }
 
@@ -481,7 +482,8 @@ fn the_gantry_scene_refines_to_its_closed_form_optimum() {
 #[test]
 fn an_off_manifold_start_is_projected_and_still_never_worse() {
     // Scene (a) with one more grasp: side-h2-a150 tilted 4 degrees about its x axis and
-    // 2 mm off the surface, as a detector might give it.
+    // 2 mm inside the surface, as a detector might give it (the manifold keeps a start's
+    // standoff outside the surface, and puts a start inside it on the surface).
     let scene = scene_a();
     let g = scene
         .grasps
@@ -489,7 +491,7 @@ fn an_off_manifold_start_is_projected_and_still_never_worse() {
         .find(|g| g.id == "side-h2-a150")
         .unwrap();
     let tilt = nalgebra::Rotation3::from_axis_angle(&Vec3::x_axis(), 4f64.to_radians());
-    let p = g.t_cg.trans * (0.037 / 0.035);
+    let p = g.t_cg.trans * (0.033 / 0.035);
     let pose = Pose::new(p, &(g.t_cg.rot * tilt.matrix()));
     let list = |v: &[Real]| {
         let s: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
