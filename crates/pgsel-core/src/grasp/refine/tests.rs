@@ -529,3 +529,47 @@ fn an_off_manifold_start_is_projected_and_still_never_worse() {
     assert!(s1 <= s0 && s1 <= projected.score.unwrap_or(Real::INFINITY));
     assert!(r.search.evaluations <= 60);
 }
+
+#[test]
+fn sphere_and_box_objects_refine_on_their_manifolds() {
+    let text =
+        std::fs::read_to_string(root().join("assets/scenes/cylinder_pick_place.yaml")).unwrap();
+    let cylinder = "shape: {cylinder: {radius: 0.035, height: 0.12}}";
+    assert!(text.contains(cylinder));
+    let dir = tmp_dir("shapes");
+    // A sphere through the cylinder grasps' TCPs at height 0 (they lie on it), a box
+    // inside the cylinder (the a150 grasps 5.3 mm off its -x face, 30 degrees off its
+    // normal: projected onto the face at that standoff).
+    for (name, shape, kind, projected) in [
+        (
+            "sphere",
+            "shape: {sphere: {radius: 0.035}}",
+            ManifoldKind::Sphere,
+            false,
+        ),
+        (
+            "box",
+            "shape: {box: {size: [0.05, 0.05, 0.1]}}",
+            ManifoldKind::BoxFace,
+            true,
+        ),
+    ] {
+        let path = dir.join(format!("{name}.yaml"));
+        std::fs::write(&path, text.replace(cylinder, shape)).unwrap();
+        let scene = load_scene(&path).unwrap();
+        let r = refine_in(&scene, StartGrasp::Id("side-h2-a150".into()), 60);
+        let m = r.manifold.as_ref().unwrap();
+        assert_eq!(m.kind, kind, "{name}");
+        assert_eq!(m.projected, projected, "{name}: {m:?}");
+        if projected {
+            assert!(
+                (m.projection_angle - 30f64.to_radians()).abs() < 1e-9,
+                "{m:?}"
+            );
+        }
+        let s0 = r.start.as_ref().unwrap().score.unwrap();
+        let s1 = r.refined.as_ref().unwrap().score.unwrap();
+        assert!(s1 <= s0, "{name}: {}", r.message);
+        eprintln!("{name}: {}", r.message);
+    }
+}
