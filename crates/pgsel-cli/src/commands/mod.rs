@@ -1,6 +1,7 @@
 //! One module per subcommand.
 mod inspect;
 mod rank;
+mod rank_many;
 mod refine;
 mod sample;
 mod schema;
@@ -13,6 +14,7 @@ use crate::diagnostics::Failure;
 pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
         Command::Rank(a) => rank::run(&a),
+        Command::RankMany(a) => rank_many::run(&a),
         Command::Validate { scene } => validate::run(&scene),
         Command::Schema { output, refine } => schema::run(output, refine),
         Command::Refine(a) => refine::run(&a),

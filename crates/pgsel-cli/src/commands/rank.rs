@@ -29,7 +29,7 @@ pub(super) fn stop_on_signals(cancel: &Cancel) {
 }
 
 /// Parse `C,T,S,M`.
-fn parse_weights(s: &str) -> Result<Weights, Failure> {
+pub(super) fn parse_weights(s: &str) -> Result<Weights, Failure> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 4 {
         return Err(bad_input(format!(
@@ -92,7 +92,11 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
             b.set_position(done as u64);
         }
     };
-    let report = rank_with_progress(&scene, &options, &progress);
+    let threads = a.threads.map(usize::from);
+    let report = pgsel_core::grasp::with_threads(threads, || {
+        rank_with_progress(&scene, &options, &progress)
+    })
+    .map_err(from_core)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
