@@ -2,6 +2,7 @@
 mod inspect;
 mod rank;
 mod rank_many;
+mod refine;
 mod sample;
 mod schema;
 mod validate;
@@ -15,7 +16,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Rank(a) => rank::run(&a),
         Command::RankMany(a) => rank_many::run(&a),
         Command::Validate { scene } => validate::run(&scene),
-        Command::Schema { output } => schema::run(output),
+        Command::Schema { output, refine } => schema::run(output, refine),
+        Command::Refine(a) => refine::run(&a),
         Command::Sample(a) => sample::run(&a),
         Command::Inspect { urdf, tcp } => inspect::run(&urdf, tcp.as_deref()),
     }
