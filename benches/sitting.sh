@@ -24,7 +24,8 @@ out=${1:-$(mktemp -d "${TMPDIR:-/tmp}/pgsel-sitting.XXXXXX")}
 mkdir -p "$out"
 venv=${PGSEL_VENV:-$root/.venv}
 py=$venv/bin/python
-if ! "$py" -c "import pinocchio, coal, yaml, example_robot_data" 2>/dev/null; then
+# example-robot-data 6 (cmeel) has no importable top-level module: ask its metadata.
+if ! "$py" -c "import importlib.metadata as m, pinocchio, coal, yaml; m.distribution('example-robot-data')" 2>/dev/null; then
   echo "sitting.sh: $py lacks pin, coal, pyyaml or example-robot-data (make it with scripts/test, or set PGSEL_VENV)" >&2
   exit 2
 fi
