@@ -80,6 +80,11 @@ pub struct RankArgs {
     /// Include each grasp's joint trajectory and per-sample series (JSON only).
     #[arg(long)]
     pub trajectories: bool,
+    /// Also re-evaluate the best grasps at perturbed poses (`params.pose_sensitivity`:
+    /// by default the best 3, 32 copies each, within ±5 mm and ±5°;
+    /// `docs/method.md#pose-sensitivity`).
+    #[arg(long)]
+    pub pose_sensitivity: bool,
     /// Write a Foxglove recording (MCAP) of the chosen grasps' motions
     /// (`docs/visualization.md`).
     #[arg(long, value_name = "FILE")]
@@ -125,6 +130,11 @@ pub struct RankManyArgs {
     /// Include each grasp's joint trajectory and per-sample series in the lines.
     #[arg(long)]
     pub trajectories: bool,
+    /// Also re-evaluate the best grasps at perturbed poses (`params.pose_sensitivity`:
+    /// by default the best 3, 32 copies each, within ±5 mm and ±5°;
+    /// `docs/method.md#pose-sensitivity`).
+    #[arg(long)]
+    pub pose_sensitivity: bool,
 }
 
 /// `pgsel sample` (`docs/sampler.md`).

@@ -99,6 +99,8 @@ limits! {
     ik_restarts = 10_000, "restarts", "`params.ik.restarts`";
     /// IK iterations per solve.
     ik_iterations = 100_000, "iterations", "`params.ik.max_iterations`";
+    /// Perturbed copies per grasp of the pose sensitivity.
+    pose_copies = 10_000, "copies", "`params.pose_sensitivity.copies`";
     /// Grasps × samples.
     work = 100_000_000, "grasp-samples", "grasps × samples: the work of one ranking";
 }
@@ -246,7 +248,7 @@ mod tests {
             .to_string();
         assert!(e.contains("unknown limit 'sample'"), "{e}");
         assert!(apply_assignment(&mut l, "samples").is_err());
-        assert_eq!(TABLE.len(), 15);
+        assert_eq!(TABLE.len(), 16);
         for info in TABLE {
             assert_eq!(Limits::default().get(info.name), Some(info.default));
         }

@@ -89,6 +89,7 @@ pub fn _rank_lines(
     let options = RankOptions {
         weights,
         trajectories,
+        pose_sensitivity: None,
         cancel: Cancel::new(),
     };
     run_interruptible(py, "rank_many", &options.cancel, || {

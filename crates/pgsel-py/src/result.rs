@@ -47,25 +47,34 @@ fn read_weights(w: &Bound<'_, PyAny>) -> PyResult<Weights> {
 /// the scene's. The GIL is released while it computes (grasps run in parallel); Ctrl-C
 /// stops it within a second and raises ``KeyboardInterrupt``. ``threads`` sizes the
 /// rayon pool it runs on (default: one thread per core; ``docs/batch.md#threads``); the
-/// result does not depend on it.
+/// result does not depend on it. ``pose_sensitivity=True`` (or ``False``) turns the
+/// pose sensitivity of the best grasps on (off) whatever the scene's
+/// ``params.pose_sensitivity.enabled`` says (``docs/method.md#pose-sensitivity``;
+/// :attr:`RankResult.pose_sensitivity`).
 ///
 /// Raises:
 ///     ArgumentError: invalid weights (negative, non-finite, all zero), threads < 1.
 ///     LimitError: IK budgets over the limits (``docs/limits.md``).
 ///     KeyboardInterrupt: Ctrl-C (or another signal handler raised) while it ran.
 #[pyfunction]
-#[pyo3(signature = (scene, weights=None, *, threads=None))]
+#[pyo3(signature = (scene, weights=None, *, threads=None, pose_sensitivity=None))]
 pub fn rank(
     py: Python<'_>,
     scene: &Bound<'_, PyScene>,
     weights: Option<&Bound<'_, PyAny>>,
     threads: Option<i64>,
+    pose_sensitivity: Option<bool>,
 ) -> PyResult<PyRankResult> {
-    let weights = weights_arg(weights)?;
+    let options = RankOptions {
+        weights: weights_arg(weights)?,
+        trajectories: true,
+        pose_sensitivity,
+        cancel: Cancel::new(),
+    };
     let threads = threads_arg(threads)?;
     let s = scene.get();
     let files = s.shipped_files().cloned();
-    rank_interruptibly(py, s.scene().clone(), files, weights, threads, &|_| {})
+    rank_interruptibly(py, s.scene().clone(), files, options, threads, &|_| {})
 }
 
 /// ``weights=`` of :func:`rank`.
@@ -94,15 +103,10 @@ fn rank_interruptibly(
     py: Python<'_>,
     s: Arc<Scene>,
     files: Option<Arc<Files>>,
-    weights: Option<Weights>,
+    options: RankOptions,
     threads: Option<usize>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> PyResult<PyRankResult> {
-    let options = RankOptions {
-        weights,
-        trajectories: true,
-        cancel: Cancel::new(),
-    };
     let report = run_interruptible(py, "rank", &options.cancel, || {
         guard_core("rank", || {
             rank_in_pool(&s, files.as_ref(), &options, threads, progress)
@@ -331,6 +335,21 @@ impl PyRankResult {
         to_python(py, &v)
     }
 
+    /// How the best grasps hold up under small errors of their poses
+    /// (``docs/method.md#pose-sensitivity``), as in the JSON document, or None when it was
+    /// not asked for (``rank(..., pose_sensitivity=True)`` or
+    /// ``params.pose_sensitivity.enabled``): ``{"distribution", "position", "angle",
+    /// "copies", "seed", "offsets", "grasps"}``, each of ``grasps`` with its ``id``,
+    /// ``rank``, listed ``score``, ``rival_score``, ``feasible_share``, ``win_share``,
+    /// the ``spread`` of the feasible copies' scores, ``reasons`` (infeasible copies by
+    /// code) and every copy (``feasible``, ``reason``, ``costs``, ``score``).
+    #[getter]
+    fn pose_sensitivity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = serde_json::to_value(&self.report.pose_sensitivity)
+            .map_err(|e| new_err(Kind::Internal, format!("internal error: {e}")))?;
+        to_python(py, &v)
+    }
+
     /// The effective sample period ``dt'`` (s).
     #[getter]
     fn dt(&self) -> Real {
@@ -506,7 +525,11 @@ impl PyRankResult {
 #[pyfunction]
 pub fn _panic_in_rank_for_test(py: Python<'_>, scene: &Bound<'_, PyScene>) -> PyResult<()> {
     let panic = |done: usize| panic!("test panic in a ranking thread after {done} grasp(s)");
-    rank_interruptibly(py, scene.get().scene().clone(), None, None, None, &panic).map(|_| ())
+    let options = RankOptions {
+        trajectories: true,
+        ..RankOptions::default()
+    };
+    rank_interruptibly(py, scene.get().scene().clone(), None, options, None, &panic).map(|_| ())
 }
 
 /// Rebuild a pickled `RankResult` (private).

@@ -75,6 +75,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
         weights,
         // The recording replays the joint trajectories.
         trajectories: a.trajectories || a.mcap.is_some(),
+        pose_sensitivity: a.pose_sensitivity.then_some(true),
         cancel: cancel.clone(),
     };
     let n = scene.grasps.len();

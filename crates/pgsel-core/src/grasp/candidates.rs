@@ -5,11 +5,13 @@
 //! the grasps themselves.
 use super::evaluate::{Evaluation, GraspEval};
 use super::objective::{Costs, PerObjective, Weights};
-use super::ranking::{rank_costs, Ranking};
+use super::feasibility::Reason;
+use super::ranking::{rank_costs, weighted_score, zscores_of, Ranking};
 use super::report::{BranchReport, Branches, GraspReport, JointTrajectory};
 use super::scene::Scene;
 use super::sensitivity::{self, Sensitivity};
 use super::trajectory::ObjectTrajectory;
+use crate::math::Real;
 
 /// The ranking of a scene's candidates.
 pub(super) struct Candidates {
@@ -82,9 +84,80 @@ impl Candidates {
         sensitivity::of_candidates(&self.ranking, &grasp_of, &branch_of, ids, weights)
     }
 
+    /// The feasible grasps, best first.
+    pub(super) fn grasps_by_rank(&self) -> impl Iterator<Item = usize> + '_ {
+        self.ranking
+            .order
+            .iter()
+            .filter(|&&c| self.kept[self.of[c].0] == Some(c))
+            .map(|&c| self.of[c].0)
+    }
+
+    /// Grasp `g`'s rank among the grasps.
+    pub(super) fn rank_of(&self, g: usize) -> Option<usize> {
+        self.rank.get(g).copied().flatten()
+    }
+
+    /// Grasp `g`'s score (its kept candidate's).
+    pub(super) fn score_of(&self, g: usize) -> Option<Real> {
+        self.kept
+            .get(g)
+            .copied()
+            .flatten()
+            .and_then(|c| self.ranking.scores[c])
+    }
+
+    /// The best score of the candidates of every grasp but `g`.
+    pub(super) fn best_score_without(&self, g: usize) -> Option<Real> {
+        self.ranking
+            .order
+            .iter()
+            .find(|&&c| self.of[c].0 != g)
+            .and_then(|&c| self.ranking.scores[c])
+    }
+
     /// The candidate index of `(grasp, branch)`, when it is feasible.
     fn index(&self, g: usize, b: usize) -> Option<usize> {
         self.of.binary_search(&(g, b)).ok()
+    }
+}
+
+/// The raw costs of every feasible candidate of `evals`, grasp by grasp, branches in
+/// order: what `μ` and `σ` are taken over ([`super::ranking::moments`]).
+pub(super) fn candidate_costs(evals: &[GraspEval]) -> Vec<Option<Costs>> {
+    evals
+        .iter()
+        .flat_map(|e| e.branches.iter().filter_map(|b| b.eval.costs).map(Some))
+        .collect()
+}
+
+/// `e`'s best-scoring feasible branch under frozen `μ`, `σ` and `weights`: `(branch,
+/// costs, z-scores, score)`, the lowest index on ties; `None` when no branch is feasible.
+pub(super) fn best_frozen(
+    e: &GraspEval,
+    mu: &PerObjective<Real>,
+    sigma: &PerObjective<Real>,
+    weights: &Weights,
+) -> Option<(usize, Costs, PerObjective<Real>, Real)> {
+    let mut best: Option<(usize, Costs, PerObjective<Real>, Real)> = None;
+    for (b, br) in e.branches.iter().enumerate() {
+        if let Some(c) = br.eval.costs {
+            let z = zscores_of(&c, mu, sigma);
+            let s = weighted_score(&z, weights);
+            if best.as_ref().is_none_or(|x| s < x.3) {
+                best = Some((b, c, z, s));
+            }
+        }
+    }
+    best
+}
+
+/// Why an infeasible grasp is: its failure before any branch, else the reason of the
+/// branch its row reports ([`furthest`]), as the ranking's row says.
+pub(super) fn reason_of(e: &GraspEval) -> Option<&Reason> {
+    match &e.failure {
+        Some(f) => f.reason.as_ref(),
+        None => furthest(e).and_then(|b| e.branches[b].eval.reason.as_ref()),
     }
 }
 

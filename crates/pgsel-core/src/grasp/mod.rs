@@ -16,6 +16,7 @@ pub mod objective;
 pub mod objectives;
 pub mod output;
 pub mod pipeline;
+pub mod pose_sensitivity;
 pub mod ranking;
 pub mod refine;
 pub mod report;
@@ -29,6 +30,7 @@ pub mod trajectory;
 pub use feasibility::{IkCause, Reason, ReasonCode};
 pub use objective::{Costs, Objective, PerObjective, WeightIssue, Weights, MAX_WEIGHT};
 pub use pipeline::{rank, rank_with_progress, with_threads, RankOptions};
+pub use pose_sensitivity::{GraspPoseSensitivity, PoseSensitivity};
 pub use ranking::{rank_costs, Ranking};
 pub use refine::{refine, RefineOptions, RefineReport, RefineStatus, StartGrasp};
 pub use report::{
@@ -37,7 +39,7 @@ pub use report::{
 };
 pub use scene::{
     load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, Scene, SceneError,
-    SceneFile, SceneIssue, SceneSource, SeedSpec,
+    PoseSensitivitySpec, SceneFile, SceneIssue, SceneSource, SeedSpec,
 };
 pub use series::{SampleClearance, SampleSeries};
 pub use trajectory::{Keyframe, ObjectTrajectory, Profile, Trajectory};

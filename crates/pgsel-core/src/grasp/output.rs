@@ -167,6 +167,7 @@ pub fn to_table(report: &RankReport) -> String {
         None => s.push_str("best: none (no feasible grasp)\n"),
     }
     s.push_str(&sensitivity_lines(report));
+    s.push_str(&pose_lines(report));
     for res in report.grasps.iter().filter(|g| !g.feasible) {
         if let Some(x) = &res.reason {
             s.push_str(&format!(
@@ -219,6 +220,45 @@ fn sensitivity_lines(report: &RankReport) -> String {
             String::new()
         }
     ));
+    s
+}
+
+/// The table's lines on the pose sensitivity (`docs/method.md#pose-sensitivity`), when it
+/// ran: per grasp, the share of perturbed copies that stay feasible and that win, and
+/// the spread of their scores.
+fn pose_lines(report: &RankReport) -> String {
+    let Some(p) = &report.pose_sensitivity else {
+        return String::new();
+    };
+    let mut s = format!(
+        "pose sensitivity ({} copies within ±{} mm and ±{}° in the grasp frame, seed {:#x}):\n",
+        p.copies,
+        1000.0 * p.position,
+        p.angle,
+        p.seed
+    );
+    for g in &p.grasps {
+        let verb = if g.rank == 1 { "still win" } else { "would win" };
+        s.push_str(&format!(
+            "  {} (rank {}, score {:.3}): {:.0}% stay feasible, {:.0}% {verb}",
+            table_text(&g.id),
+            g.rank,
+            g.score,
+            100.0 * g.feasible_share,
+            100.0 * g.win_share,
+        ));
+        if let Some(x) = &g.spread {
+            s.push_str(&format!(
+                "; scores {:.3} to {:.3}, median {:.3}",
+                x.min, x.max, x.median
+            ));
+        }
+        if !g.reasons.is_empty() {
+            let r: Vec<String> = g.reasons.iter().map(|(k, n)| format!("{n} {k}")).collect();
+            s.push_str(&format!("; infeasible: {}", r.join(", ")));
+        }
+        s.push('\n');
+    }
     s
 }
 

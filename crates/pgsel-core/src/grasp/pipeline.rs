@@ -9,9 +9,11 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::candidates::{assemble, Candidates};
+use super::candidates::{assemble, candidate_costs, Candidates};
 use super::evaluate::{evaluate, prepare, GraspEval, Worker};
 use super::objective::Weights;
+use super::pose_sensitivity::{self, Frozen};
+use super::ranking::moments;
 use super::report::{RankReport, SampledPoses, Timings, SCHEMA_VERSION};
 use super::scene::{InputFile, Scene};
 use crate::cancel::Cancel;
@@ -23,6 +25,9 @@ pub struct RankOptions {
     pub weights: Option<Weights>,
     /// Keep each grasp's joint trajectory in the report.
     pub trajectories: bool,
+    /// Turn the pose sensitivity on (`Some(true)`) or off (`Some(false)`) whatever the
+    /// scene's `params.pose_sensitivity.enabled` says.
+    pub pose_sensitivity: Option<bool>,
     /// Set it (from another thread, a signal handler) to stop the ranking: it returns
     /// [`crate::Error::Cancelled`] within one IK iteration or trajectory sample of any
     /// grasp under way. Never set by default.
@@ -87,6 +92,21 @@ pub fn rank_with_progress(
     let ids: Vec<String> = scene.grasps.iter().map(|g| g.id.clone()).collect();
     let sensitivity = candidates.sensitivity(&ids, &weights);
     timings.ranking = t0.elapsed();
+    let spec = scene.params.pose_sensitivity;
+    let pose_sensitivity = if options.pose_sensitivity.unwrap_or(spec.enabled) {
+        let t0 = Instant::now();
+        let (mu, sigma) = moments(&candidate_costs(&evaluations));
+        let frozen = Frozen {
+            mu,
+            sigma,
+            weights: &weights,
+        };
+        let r = pose_sensitivity::pose_sensitivity(&p, &candidates, &frozen, &spec, cancel)?;
+        timings.pose_sensitivity = t0.elapsed();
+        Some(r)
+    } else {
+        None
+    };
     let object = &p.object;
     let grasps = assemble(
         scene,
@@ -104,6 +124,7 @@ pub fn rank_with_progress(
         winners: candidates.winners,
         weights,
         sensitivity,
+        pose_sensitivity,
         dt: object.dt,
         joint_names: p.model.joint_names(),
         object_trajectory: SampledPoses {

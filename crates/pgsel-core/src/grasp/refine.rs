@@ -8,11 +8,11 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::candidates::Candidates;
+use super::candidates::{best_frozen, candidate_costs, reason_of, Candidates};
 use super::evaluate::{evaluate, evaluate_at, prepare, GraspEval, Prepared, Worker};
 use super::feasibility::Reason;
 use super::objective::{Costs, PerObjective, Weights};
-use super::ranking::{moments, weighted_score, zscores_of};
+use super::ranking::moments;
 use super::scene::Scene;
 use crate::cancel::Cancel;
 use crate::math::Real;
@@ -244,20 +244,10 @@ impl Scorer {
     /// Score an evaluated grasp: its best-scoring feasible branch (the lowest index on
     /// ties), or its reason.
     fn score(&self, e: &GraspEval, pose: Pose, parameters: Option<Vec<Real>>) -> ScoredPose {
-        let mut best: Option<(usize, Costs, PerObjective<Real>, Real)> = None;
-        for (b, br) in e.branches.iter().enumerate() {
-            if let Some(c) = br.eval.costs {
-                let z = zscores_of(&c, &self.mu, &self.sigma);
-                let s = weighted_score(&z, &self.weights);
-                if best.as_ref().is_none_or(|x| s < x.3) {
-                    best = Some((b, c, z, s));
-                }
-            }
-        }
-        let reason = match (&best, &e.failure) {
-            (Some(_), _) => None,
-            (None, Some(f)) => f.reason.clone(),
-            (None, None) => e.branches.iter().find_map(|b| b.eval.reason.clone()),
+        let best = best_frozen(e, &self.mu, &self.sigma, &self.weights);
+        let reason = match &best {
+            Some(_) => None,
+            None => reason_of(e).cloned(),
         };
         ScoredPose {
             position: pose.position,
@@ -313,10 +303,7 @@ pub fn refine(scene: &Scene, options: &RefineOptions) -> crate::Result<RefineRep
         )
         .collect::<crate::Result<_>>()?;
     let ranked = Candidates::rank(&evals, &weights);
-    let costs: Vec<Option<Costs>> = evals
-        .iter()
-        .flat_map(|e| e.branches.iter().filter_map(|b| b.eval.costs).map(Some))
-        .collect();
+    let costs = candidate_costs(&evals);
     let (mu, sigma) = moments(&costs);
     let scorer = Scorer { mu, sigma, weights };
     let mut report = RefineReport {

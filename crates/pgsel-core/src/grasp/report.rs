@@ -9,6 +9,7 @@ use super::feasibility::Reason;
 use super::import::GraspSource;
 use super::objective::{Costs, PerObjective, Weights};
 use super::scene::{InputFile, ParamsSpec};
+use super::pose_sensitivity::PoseSensitivity;
 use super::sensitivity::Sensitivity;
 use super::series::SampleSeries;
 use crate::math::Real;
@@ -168,6 +169,8 @@ pub struct Timings {
     pub collision: Duration,
     /// The ranking itself.
     pub ranking: Duration,
+    /// The pose sensitivity's evaluations (wall time).
+    pub pose_sensitivity: Duration,
 }
 
 /// The result of ranking a scene, as `pgsel rank --format json` writes it.
@@ -194,6 +197,11 @@ pub struct RankReport {
     /// grasp win, and each grasp's share of wins under random weights
     /// (`docs/method.md#weight-sensitivity`).
     pub sensitivity: Sensitivity,
+    /// How the best grasps hold up under small errors of their poses, when
+    /// `params.pose_sensitivity.enabled` (`docs/method.md#pose-sensitivity`); `null`
+    /// otherwise.
+    #[serde(default)]
+    pub pose_sensitivity: Option<PoseSensitivity>,
     /// The effective sample period `dt'` (s).
     pub dt: Real,
     /// Active joint names (the columns of every `trajectory.q`).

@@ -236,6 +236,8 @@ class RankResult:
     @property
     def sensitivity(self) -> dict[str, Any]: ...
     @property
+    def pose_sensitivity(self) -> Optional[dict[str, Any]]: ...
+    @property
     def dt(self) -> float: ...
     @property
     def joint_names(self) -> list[str]: ...
@@ -272,8 +274,10 @@ def rank(
     weights: Optional[Union[Mapping[str, float], Sequence[float], ArrayLike]] = None,
     *,
     threads: Optional[int] = None,
+    pose_sensitivity: Optional[bool] = None,
 ) -> RankResult:
-    """Rank every grasp of the scene; the GIL is released while it computes."""
+    """Rank every grasp of the scene; the GIL is released while it computes.
+    `pose_sensitivity` overrides the scene's `params.pose_sensitivity.enabled`."""
 
 def refine(
     scene: Scene,

@@ -156,6 +156,7 @@ pub fn run(a: &RankManyArgs) -> Result<(), Failure> {
     let options = RankOptions {
         weights,
         trajectories: a.trajectories,
+        pose_sensitivity: a.pose_sensitivity.then_some(true),
         cancel: cancel.clone(),
     };
     let writer = Mutex::new(file);

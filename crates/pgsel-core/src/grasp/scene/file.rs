@@ -531,6 +531,8 @@ pub struct ParamsSpec {
     pub checks: ChecksSpec,
     /// IK parameters.
     pub ik: IkSettings,
+    /// How the best grasps hold up under detector error (`docs/method.md#pose-sensitivity`).
+    pub pose_sensitivity: PoseSensitivitySpec,
 }
 
 impl Default for ParamsSpec {
@@ -543,6 +545,47 @@ impl Default for ParamsSpec {
             allowed_self_contacts: Vec::new(),
             checks: ChecksSpec::default(),
             ik: IkSettings::default(),
+            pose_sensitivity: PoseSensitivitySpec::default(),
+        }
+    }
+}
+
+/// `params.pose_sensitivity` (`docs/method.md#pose-sensitivity`): perturbed copies of the
+/// best grasps, each re-evaluated as a grasp of the scene and scored with the ranking's
+/// `μ` and `σ`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct PoseSensitivitySpec {
+    /// Run it (off by default: it costs `grasps × copies` grasp evaluations, about as
+    /// much as ranking that many more grasps; `pgsel rank --pose-sensitivity` turns it on).
+    pub enabled: bool,
+    /// How many of the best grasps, by rank.
+    pub grasps: usize,
+    /// Perturbed copies per grasp.
+    pub copies: usize,
+    /// Each translation component of the offset is uniform on `[-position, position]`,
+    /// in the grasp frame (m).
+    pub position: Real,
+    /// Each component of the offset's rotation vector is uniform on `[-angle, angle]`,
+    /// about the grasp frame's axes (degrees).
+    pub angle: Real,
+    /// The seed of the ChaCha8 generator that draws the offsets (the same offsets for
+    /// every grasp).
+    pub seed: u64,
+}
+
+/// [`PoseSensitivitySpec::seed`] by default.
+pub const POSE_SENSITIVITY_SEED: u64 = 0x5EED_1903;
+
+impl Default for PoseSensitivitySpec {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            grasps: 3,
+            copies: 32,
+            position: 0.005,
+            angle: 5.0,
+            seed: POSE_SENSITIVITY_SEED,
         }
     }
 }
