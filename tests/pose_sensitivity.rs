@@ -107,7 +107,10 @@ fn each_copy_is_what_a_scene_holding_it_ranks() {
             if let Some(costs) = c.costs {
                 let want = frozen_score(&r, &costs);
                 let got = c.score.unwrap();
-                assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "{got} {want}");
+                assert!(
+                    (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                    "{got} {want}"
+                );
             }
         }
     }
@@ -190,7 +193,10 @@ fn winner_alone(dz: f64) -> Scene {
     let text = std::fs::read_to_string(&path).unwrap();
     let from = "pose: {position: [0.55, 0, -0.02]}";
     assert!(text.contains(from));
-    let text = text.replace(from, &format!("pose: {{position: [0.55, 0, {}]}}", -0.02 + dz));
+    let text = text.replace(
+        from,
+        &format!("pose: {{position: [0.55, 0, {}]}}", -0.02 + dz),
+    );
     let mut s = pgsel_core::grasp::scene_from_text(
         &text,
         pgsel_core::grasp::scene::Format::Yaml,
@@ -218,7 +224,11 @@ fn a_grasp_that_needs_an_exact_detector_shows_it() {
     assert!((0.0..=0.002 + 1e-9).contains(&tight), "{tight}");
     let g = &p.grasps[0];
     assert!(g.feasible_share < 0.9, "{}", g.feasible_share);
-    assert!(g.reasons.get("collision").copied().unwrap_or(0) > 0, "{:?}", g.reasons);
+    assert!(
+        g.reasons.get("collision").copied().unwrap_or(0) > 0,
+        "{:?}",
+        g.reasons
+    );
     assert_eq!(
         g.reasons.values().sum::<usize>() + g.feasible,
         g.copies.len()

@@ -487,3 +487,31 @@ fn inspect_suggests_a_seed_for_the_erd_ur5() {
     assert_eq!(q.len(), 6);
     assert!(q.iter().any(|v| v.abs() > 0.1), "{q:?}");
 }
+
+#[test]
+fn pose_sensitivity_flag_adds_the_footer_and_the_field() {
+    let scene = root().join("assets/scenes/cylinder_pick_place.yaml");
+    let s = scene.to_str().unwrap();
+    let plain = pgsel(&["rank", s]);
+    assert_eq!(plain.status.code(), Some(0), "{}", stderr(&plain));
+    assert!(!String::from_utf8_lossy(&plain.stdout).contains("pose sensitivity"));
+    let o = pgsel(&["rank", s, "--pose-sensitivity"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        table.contains("pose sensitivity (32 copies within ±5 mm and ±5° in the grasp frame"),
+        "{table}"
+    );
+    assert!(
+        table.contains("side-h2-a150 (rank 1, score -2.932): "),
+        "{table}"
+    );
+    let j = pgsel(&["rank", s, "--format", "json", "--pose-sensitivity"]);
+    let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
+    let p = &v["pose_sensitivity"];
+    assert_eq!(p["grasps"].as_array().unwrap().len(), 3);
+    assert_eq!(p["offsets"].as_array().unwrap().len(), 32);
+    let plain: serde_json::Value =
+        serde_json::from_slice(&pgsel(&["rank", s, "--format", "json"]).stdout).unwrap();
+    assert!(plain["pose_sensitivity"].is_null());
+}

@@ -4,8 +4,8 @@
 //! reports its best-ranked candidate. With one branch per grasp this is the ranking of
 //! the grasps themselves.
 use super::evaluate::{Evaluation, GraspEval};
-use super::objective::{Costs, PerObjective, Weights};
 use super::feasibility::Reason;
+use super::objective::{Costs, PerObjective, Weights};
 use super::ranking::{rank_costs, weighted_score, zscores_of, Ranking};
 use super::report::{BranchReport, Branches, GraspReport, JointTrajectory};
 use super::scene::Scene;

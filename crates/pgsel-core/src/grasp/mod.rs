@@ -38,8 +38,8 @@ pub use report::{
     SampledPoses, Timings, SCHEMA_VERSION,
 };
 pub use scene::{
-    load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, Scene, SceneError,
-    PoseSensitivitySpec, SceneFile, SceneIssue, SceneSource, SeedSpec,
+    load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, PoseSensitivitySpec,
+    Scene, SceneError, SceneFile, SceneIssue, SceneSource, SeedSpec,
 };
 pub use series::{SampleClearance, SampleSeries};
 pub use trajectory::{Keyframe, ObjectTrajectory, Profile, Trajectory};

@@ -238,7 +238,11 @@ fn pose_lines(report: &RankReport) -> String {
         p.seed
     );
     for g in &p.grasps {
-        let verb = if g.rank == 1 { "still win" } else { "would win" };
+        let verb = if g.rank == 1 {
+            "still win"
+        } else {
+            "would win"
+        };
         s.push_str(&format!(
             "  {} (rank {}, score {:.3}): {:.0}% stay feasible, {:.0}% {verb}",
             table_text(&g.id),

@@ -314,7 +314,13 @@ mod tests {
         for (c, h) in [(0, 0.005), (1, 0.005), (2, 0.005), (3, r), (4, r), (5, r)] {
             let x: Vec<Real> = a
                 .iter()
-                .map(|o| if c < 3 { o.translation[c] } else { o.rotation[c - 3] })
+                .map(|o| {
+                    if c < 3 {
+                        o.translation[c]
+                    } else {
+                        o.rotation[c - 3]
+                    }
+                })
                 .collect();
             assert!(x.iter().all(|v| v.abs() <= h));
             let n = x.len() as Real;
@@ -333,10 +339,7 @@ mod tests {
             let chi2: Real = bins.iter().map(|&b| (b as Real - e).powi(2) / e).sum();
             assert!(chi2 < 27.9, "{c}: chi² {chi2} over 9 degrees of freedom"); // p = 0.001
         }
-        let other = PoseSensitivitySpec {
-            seed: 1,
-            ..spec
-        };
+        let other = PoseSensitivitySpec { seed: 1, ..spec };
         assert_ne!(a[0], offsets(&other)[0]);
     }
 

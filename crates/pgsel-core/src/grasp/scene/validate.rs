@@ -558,14 +558,12 @@ fn params(c: &mut Collector, p: &ParamsSpec) {
         c.push(&format!("{at}.position"), "must be finite and ≥ 0 (m)");
     }
     if !(ps.angle.is_finite() && (0.0..=180.0).contains(&ps.angle)) {
-        c.push(&format!("{at}.angle"), "must be between 0 and 180 (degrees)");
+        c.push(
+            &format!("{at}.angle"),
+            "must be between 0 and 180 (degrees)",
+        );
     }
-    within_limit(
-        c,
-        &format!("{at}.copies"),
-        "pose_copies",
-        ps.copies as u64,
-    );
+    within_limit(c, &format!("{at}.copies"), "pose_copies", ps.copies as u64);
     within_limit(c, &format!("{at}.grasps"), "grasps", ps.grasps as u64);
 }
 
