@@ -185,6 +185,8 @@ pub(super) fn assemble(
                     })
                 }),
                 series: shown.series,
+                approach: shown.approach,
+                retreat: shown.retreat,
             }
         })
         .collect()

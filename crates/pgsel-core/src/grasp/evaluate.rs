@@ -4,9 +4,11 @@
 //! the grasps of a scene, a [`Worker`] is one thread's scratch.
 use std::time::Instant;
 
-use super::feasibility::{effort_violation, velocity_violation, IkCause, Reason, ReasonCode};
+use super::approach::{follow, PathArm, PathContext, PathScratch, Which};
+use super::feasibility::{effort_violation, velocity_violation, Reason, ReasonCode};
 use super::objective::Costs;
 use super::objectives::{manipulability_cost, manipulability_index, safety_cost, torque_cost};
+use super::reasons::{collision_reason, ik_reason, object_reason, self_reason};
 use super::report::{Closest, Timings};
 use super::scene::Scene;
 use super::seed::restart_seed;
@@ -17,7 +19,7 @@ use crate::algorithm::{
 };
 use crate::cancel::Cancel;
 use crate::collision::{CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter};
-use crate::ik::{Branch, Continuation, FreshStarts, IkSolver, TrajectoryFailure};
+use crate::ik::{Branch, FreshStarts, IkSolver};
 use crate::math::{Jacobian, Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
@@ -59,6 +61,8 @@ pub(super) struct Worker {
     pub(super) branches: Vec<Branch>,
     /// How many rows of `q` the candidate under way has solved.
     pub(super) solved: usize,
+    /// The approach's and retreat's buffers.
+    pub(super) paths: PathScratch,
 }
 
 impl Worker {
@@ -85,6 +89,7 @@ impl Worker {
             time: Timings::default(),
             branches: Vec::with_capacity(p.scene.params.ik.branches_for(p.model.nq())),
             solved: 0,
+            paths: PathScratch::default(),
         }
     }
 }
@@ -97,6 +102,9 @@ pub(super) struct Evaluation {
     pub(super) closest: Option<Closest>,
     pub(super) trajectory: Option<Vec<Vec<Real>>>,
     pub(super) series: Option<SampleSeries>,
+    /// The approach's and retreat's joint paths (kept only with trajectories).
+    pub(super) approach: Option<super::report::ApproachPath>,
+    pub(super) retreat: Option<super::report::ApproachPath>,
     /// Samples its IK solved (the whole trajectory once tracked).
     pub(super) solved: usize,
 }
@@ -131,6 +139,8 @@ impl Evaluation {
             closest: None,
             trajectory: None,
             series: None,
+            approach: None,
+            retreat: None,
             solved: 0,
         }
     }
@@ -264,6 +274,7 @@ pub(super) fn evaluate_at(
         rng_seed: BRANCH_DRAWS_SEED,
     };
     let branches = std::mem::take(&mut w.branches);
+    let n = p.object.len();
     let mut out = Vec::with_capacity(branches.len());
     for branch in &branches {
         let mut recovered = 0;
@@ -272,6 +283,20 @@ pub(super) fn evaluate_at(
                 row.copy_from_slice(&branch.q0);
                 w.solved = 1;
             }
+            let ctx = path_context(p, g, &starts);
+            let (end, pose) = (w.targets[0], p.object.poses[0]);
+            let spec = &scene.params.approach;
+            follow(
+                &ctx,
+                Which::Approach,
+                spec,
+                w.arm(),
+                &end,
+                &branch.q0,
+                &pose,
+                keep_trajectory,
+                &mut out.approach,
+            )?;
             if wanted > 1 {
                 screen(p, w, g, &branch.q0, out)?;
             }
@@ -292,7 +317,21 @@ pub(super) fn evaluate_at(
             };
             recovered = w.ik.recovered;
             tracked.map_err(|f| ik_reason(model, &scene.params.ik, f))?;
-            evaluate_motion(p, w, g, t_cg, keep_trajectory, out)
+            let costs = evaluate_motion(p, w, g, t_cg, keep_trajectory, out)?;
+            let (end, pose, q) = (w.targets[n - 1], p.object.poses[n - 1], w.q[n - 1].clone());
+            let spec = &scene.params.retreat;
+            follow(
+                &ctx,
+                Which::Retreat,
+                spec,
+                w.arm(),
+                &end,
+                &q,
+                &pose,
+                keep_trajectory,
+                &mut out.retreat,
+            )?;
+            Ok(costs)
         });
         out.push(BranchEval {
             branch: branch.clone(),
@@ -304,6 +343,31 @@ pub(super) fn evaluate_at(
     GraspEval {
         failure: None,
         branches: out,
+    }
+}
+
+/// The approach's and retreat's view of grasp `g` (its finger world).
+fn path_context<'a>(p: &'a Prepared, g: usize, starts: &'a FreshStarts<'a>) -> PathContext<'a> {
+    PathContext {
+        model: &p.model,
+        tcp: &p.scene.tcp,
+        world: p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]),
+        object_shape: p.object_shape.as_ref(),
+        filter: &p.filter,
+        params: &p.scene.params,
+        starts,
+    }
+}
+
+impl Worker {
+    fn arm(&mut self) -> PathArm<'_> {
+        PathArm {
+            ik: &mut self.ik,
+            data: &mut self.data,
+            coll: &mut self.coll,
+            time: &mut self.time,
+            scratch: &mut self.paths,
+        }
     }
 }
 
@@ -352,180 +416,6 @@ fn screen(
     w.coll.reset();
     w.time.collision += t0.elapsed();
     hit.map_or(Ok(()), Err)
-}
-
-fn object_reason(world: &CollisionWorld, b: usize, k: usize) -> Reason {
-    let link = world.body_link(b);
-    Reason {
-        link: Some(link.to_string()),
-        ..Reason::new(
-            ReasonCode::ObjectCollision,
-            format!("link '{link}' overlaps the held object at sample {k}"),
-            Some(k),
-        )
-    }
-}
-
-fn self_reason(world: &CollisionWorld, a: usize, b: usize, k: usize) -> Reason {
-    let (la, lb) = (world.body_link(a), world.body_link(b));
-    Reason {
-        link: Some(la.to_string()),
-        obstacle: Some(lb.to_string()),
-        ..Reason::new(
-            ReasonCode::SelfCollision,
-            format!("links '{la}' and '{lb}' overlap at sample {k}"),
-            Some(k),
-        )
-    }
-}
-
-fn collision_reason(world: &CollisionWorld, b: usize, h: usize, k: usize) -> Reason {
-    let (link, obstacle) = (world.body_link(b), world.obstacle_id(h));
-    Reason {
-        link: Some(link.to_string()),
-        obstacle: Some(obstacle.to_string()),
-        ..Reason::new(
-            ReasonCode::Collision,
-            format!("link '{link}' touches obstacle '{obstacle}' at sample {k}"),
-            Some(k),
-        )
-    }
-}
-
-/// The reason of a trajectory IK failure, with which of the three it is and the knob
-/// to try (`docs/method.md#ik-failures`).
-fn ik_reason(model: &Model, ik: &crate::ik::IkSettings, f: TrajectoryFailure) -> Reason {
-    let name = |j: usize| {
-        model
-            .joints
-            .get(j)
-            .map_or_else(|| format!("#{j}"), |j| j.name.clone())
-    };
-    let step_knobs = "try more branches (params.ik.branches), other seeds (robot.seed) or a \
-                      larger params.ik.max_joint_step";
-    match f {
-        TrajectoryFailure::Ik {
-            sample,
-            failure,
-            cause,
-        } => {
-            let errors = format!(
-                "best error {:.2e} m, {:.2e} rad{}",
-                failure.position_error,
-                failure.orientation_error,
-                if failure.reason == crate::ik::IkFailureReason::Singular {
-                    ", at a singular configuration"
-                } else {
-                    ""
-                }
-            );
-            let (message, cause, joint) = match cause {
-                None => (
-                    format!(
-                        "no IK solution at sample {sample} ({:?}; {errors})",
-                        failure.reason
-                    ),
-                    None,
-                    None,
-                ),
-                Some(Continuation::OutOfReach { attempts }) if sample == 0 => (
-                    format!(
-                        "sample 0 is out of reach: no IK solution from {attempts} starts (the \
-                         seeds, then random draws; {errors}); if the pose should be reachable, \
-                         give a seed near it (robot.seed) or more params.ik.restarts"
-                    ),
-                    Some(IkCause::OutOfReach),
-                    None,
-                ),
-                Some(Continuation::OutOfReach { attempts }) => (
-                    format!(
-                        "sample {sample} is out of reach: no IK solution from sample {}'s \
-                         configuration nor from {attempts} fresh starts ({errors}); the hand's \
-                         path leaves the arm's workspace there",
-                        sample - 1
-                    ),
-                    Some(IkCause::OutOfReach),
-                    None,
-                ),
-                Some(Continuation::StepLimit { step, joint, .. }) => (
-                    format!(
-                        "sample {sample} is reachable but not within max_joint_step ({}) of \
-                         sample {}: the closest solution found steps {step:.4} on joint '{}'; \
-                         {step_knobs}",
-                        ik.max_joint_step,
-                        sample - 1,
-                        name(joint)
-                    ),
-                    Some(IkCause::StepLimit),
-                    Some(name(joint)),
-                ),
-                Some(Continuation::JointLimits {
-                    joint,
-                    upper,
-                    step,
-                    step_joint,
-                }) => {
-                    let j = &model.joints[joint.min(model.joints.len().saturating_sub(1))];
-                    let (side, value) = if upper {
-                        ("upper", j.upper)
-                    } else {
-                        ("lower", j.lower)
-                    };
-                    (
-                        format!(
-                            "joint limits block the continuation at sample {sample}: joint '{}' \
-                             is held at its {side} limit {value} and no solution lies within \
-                             max_joint_step ({}) of sample {} (the closest found steps {step:.4} \
-                             on joint '{}'); try more branches (params.ik.branches) or other \
-                             seeds (robot.seed)",
-                            j.name,
-                            ik.max_joint_step,
-                            sample - 1,
-                            name(step_joint)
-                        ),
-                        Some(IkCause::JointLimits),
-                        Some(j.name.clone()),
-                    )
-                }
-            };
-            Reason {
-                joint,
-                cause,
-                ..Reason::new(ReasonCode::IkFailed, message, Some(sample))
-            }
-        }
-        TrajectoryFailure::JointStep {
-            sample,
-            joint,
-            step,
-            limit,
-            cause,
-        } => {
-            let closest = match cause {
-                Continuation::StepLimit { step, joint, .. } => {
-                    format!(
-                        "the closest solution found steps {step:.4} on joint '{}'",
-                        name(joint)
-                    )
-                }
-                _ => "no closer solution was found".to_string(),
-            };
-            let n = name(joint);
-            Reason {
-                joint: Some(n.clone()),
-                cause: Some(IkCause::StepLimit),
-                ..Reason::new(
-                    ReasonCode::JointStep,
-                    format!(
-                        "joint '{n}' steps {step:.4} into sample {sample}, above the limit \
-                         {limit}: the pose is reachable but not within the step limit \
-                         ({closest}); {step_knobs}"
-                    ),
-                    Some(sample),
-                )
-            }
-        }
-    }
 }
 
 pub(super) fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {

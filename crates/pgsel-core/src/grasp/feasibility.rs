@@ -23,6 +23,10 @@ use crate::model::Model;
 pub enum ReasonCode {
     /// The grasp is wider than the gripper opens (`gripper.max_width`).
     GripperWidth,
+    /// The approach to the grasp (`params.approach`) is blocked: IK cannot follow it
+    /// within the step limit, or a link touches an obstacle, the object (not yet held)
+    /// or itself along it (`docs/method.md#approach-and-retreat`).
+    ApproachBlocked,
     /// IK failed at some sample.
     IkFailed,
     /// A joint moved more than the largest allowed step between two samples.
@@ -39,6 +43,9 @@ pub enum ReasonCode {
     SelfCollision,
     /// The TCP Jacobian is degenerate (`a_k < 1e-12`).
     Degenerate,
+    /// The retreat from the placed object (`params.retreat`) is blocked, as
+    /// [`ReasonCode::ApproachBlocked`] after the last sample.
+    RetreatBlocked,
     /// A cost came out NaN or infinite.
     NonFinite,
 }
@@ -48,6 +55,7 @@ impl ReasonCode {
     pub fn as_str(&self) -> &'static str {
         match self {
             ReasonCode::GripperWidth => "gripper_width",
+            ReasonCode::ApproachBlocked => "approach_blocked",
             ReasonCode::IkFailed => "ik_failed",
             ReasonCode::JointStep => "joint_step",
             ReasonCode::VelocityLimit => "velocity_limit",
@@ -56,6 +64,7 @@ impl ReasonCode {
             ReasonCode::ObjectCollision => "object_collision",
             ReasonCode::SelfCollision => "self_collision",
             ReasonCode::Degenerate => "degenerate",
+            ReasonCode::RetreatBlocked => "retreat_blocked",
             ReasonCode::NonFinite => "non_finite",
         }
     }

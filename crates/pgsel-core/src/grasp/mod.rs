@@ -7,6 +7,7 @@
 //! let report = rank(&scene, &RankOptions::default()).unwrap();
 //! println!("best: {:?}", report.best);
 //! ```
+mod approach;
 mod candidates;
 mod evaluate;
 pub mod feasibility;
@@ -17,6 +18,7 @@ pub mod objectives;
 pub mod output;
 pub mod pipeline;
 pub mod ranking;
+mod reasons;
 pub mod refine;
 pub mod report;
 pub mod sample;
@@ -32,8 +34,8 @@ pub use pipeline::{rank, rank_with_progress, with_threads, RankOptions};
 pub use ranking::{rank_costs, Ranking};
 pub use refine::{refine, RefineOptions, RefineReport, RefineStatus, StartGrasp};
 pub use report::{
-    output_schema, BranchReport, Branches, Closest, GraspReport, JointTrajectory, RankReport,
-    SampledPoses, Timings, SCHEMA_VERSION,
+    output_schema, ApproachPath, BranchReport, Branches, Closest, GraspReport, JointTrajectory,
+    RankReport, SampledPoses, Timings, SCHEMA_VERSION,
 };
 pub use scene::{
     load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, Scene, SceneError,

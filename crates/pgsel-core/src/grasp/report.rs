@@ -37,6 +37,18 @@ pub struct JointTrajectory {
     pub q: Vec<Vec<Real>>,
 }
 
+/// The joint path of the approach or the retreat (`docs/method.md#approach-and-retreat`),
+/// in motion order: the approach ends at the transport's first row, the retreat starts
+/// at its last (the same values, bit for bit).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct ApproachPath {
+    /// Per row, how far the TCP is back from the grasp along its approach axis (m).
+    pub distance: Vec<Real>,
+    /// Joint values, one row per step, one column per active joint (rad or m). When IK
+    /// could not follow the whole path, the rows it solved (those nearest the grasp).
+    pub q: Vec<Vec<Real>>,
+}
+
 /// The resampled object trajectory `T_WC(t_k)`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SampledPoses {
@@ -105,6 +117,15 @@ pub struct GraspReport {
     )]
     #[schemars(with = "Option<JointTrajectory>")]
     pub trajectory: Option<Option<JointTrajectory>>,
+    /// The approach's joint path (`params.approach`): absent unless asked for
+    /// (`--trajectories`) and when the approach is off or was not reached (no IK
+    /// solution at sample 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub approach: Option<ApproachPath>,
+    /// The retreat's joint path (`params.retreat`): absent unless asked for, when off,
+    /// and when the transport failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retreat: Option<ApproachPath>,
     /// Per-sample clearance, torque, effort, effective mass and manipulability: absent
     /// unless asked for (`--trajectories`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -234,15 +255,17 @@ impl RankReport {
         self.object_trajectory.len()
     }
 
-    /// The document as JSON; without `trajectories`, the grasps' `trajectory` and `series` fields are
-    /// left out (as `pgsel rank` without `--trajectories`).
+    /// The document as JSON; without `trajectories`, the grasps' `trajectory`, `series`,
+    /// `approach` and `retreat` fields are left out (as `pgsel rank` without
+    /// `--trajectories`).
     pub fn to_json(&self, trajectories: bool) -> serde_json::Value {
         let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);
         if !trajectories {
             if let Some(gs) = v.get_mut("grasps").and_then(|g| g.as_array_mut()) {
                 for g in gs.iter_mut().filter_map(|g| g.as_object_mut()) {
-                    g.remove("trajectory");
-                    g.remove("series");
+                    for k in ["trajectory", "series", "approach", "retreat"] {
+                        g.remove(k);
+                    }
                 }
             }
         }

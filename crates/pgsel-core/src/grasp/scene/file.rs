@@ -531,6 +531,50 @@ pub struct ParamsSpec {
     pub checks: ChecksSpec,
     /// IK parameters.
     pub ik: IkSettings,
+    /// The approach before the transport: the TCP moves along its approach axis (its
+    /// z) from `distance` back to the grasp, the object at its first pose and not yet
+    /// held (`docs/method.md#approach-and-retreat`). `distance: 0` turns it off.
+    pub approach: PathSpec,
+    /// The retreat after the transport: the TCP backs off the placed object along its
+    /// approach axis by `distance`. `distance: 0` turns it off.
+    pub retreat: PathSpec,
+}
+
+/// A straight TCP path along the approach axis (`params.approach`, `params.retreat`):
+/// `distance` (m) in `steps` equal steps, each one an IK sample checked for collision.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct PathSpec {
+    /// Length of the path along the approach axis (m), `>= 0`; 0 turns it off.
+    pub distance: Real,
+    /// Number of equal steps (IK samples past the grasp), `>= 1` when `distance > 0`.
+    pub steps: usize,
+}
+
+impl PathSpec {
+    /// The default approach and retreat: 0.10 m in 10 steps of 1 cm
+    /// (`docs/method.md#approach-and-retreat`).
+    pub const DEFAULT: PathSpec = PathSpec {
+        distance: 0.10,
+        steps: 10,
+    };
+
+    /// Off: no path.
+    pub const OFF: PathSpec = PathSpec {
+        distance: 0.0,
+        steps: 0,
+    };
+
+    /// True when the path has length (`distance > 0`).
+    pub fn is_on(&self) -> bool {
+        self.distance > 0.0 && self.steps > 0
+    }
+}
+
+impl Default for PathSpec {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 impl Default for ParamsSpec {
@@ -543,6 +587,8 @@ impl Default for ParamsSpec {
             allowed_self_contacts: Vec::new(),
             checks: ChecksSpec::default(),
             ik: IkSettings::default(),
+            approach: PathSpec::DEFAULT,
+            retreat: PathSpec::DEFAULT,
         }
     }
 }

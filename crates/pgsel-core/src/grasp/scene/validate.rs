@@ -552,6 +552,31 @@ fn params(c: &mut Collector, p: &ParamsSpec) {
             c.push("params.ik", m);
         }
     }
+    path_spec(c, "params.approach", &p.approach);
+    path_spec(c, "params.retreat", &p.retreat);
+}
+
+/// `params.approach` or `params.retreat`: a finite distance >= 0 and, when it is > 0, at
+/// least one step (at most the `samples` limit).
+fn path_spec(c: &mut Collector, path: &str, s: &super::file::PathSpec) {
+    if !(s.distance.is_finite() && s.distance >= 0.0 && s.distance <= MAX_COORDINATE) {
+        c.push(
+            &format!("{path}.distance"),
+            format!(
+                "must be a finite number >= 0 (m; 0 turns the path off), got {}",
+                crate::math::Shown(s.distance)
+            ),
+        );
+    } else if s.distance > 0.0 {
+        if s.steps == 0 {
+            c.push(
+                &format!("{path}.steps"),
+                "must be at least 1 when the distance is > 0 (or give distance 0 to turn the path off)",
+            );
+        } else {
+            within_limit(c, &format!("{path}.steps"), "samples", s.steps as u64);
+        }
+    }
 }
 
 /// The grasps (after import and sampling) and the work `grasps × samples` of a ranking,

@@ -1,0 +1,340 @@
+//! The approach before the transport and the retreat after it
+//! (`docs/method.md#approach-and-retreat`): the TCP moves along its approach axis (the
+//! grasp frame's z, from the hand into the object) between the grasp and a point
+//! `distance` back, in `steps` equal steps. IK follows the path from the transport's
+//! first (approach) or last (retreat) configuration with the transport's tracking, so
+//! the path joins the transport exactly; each row is then checked against the
+//! obstacles, the object (at its first or last pose, not held: an obstacle for every arm
+//! body but the hand's) and the arm itself. A failure is `approach_blocked` or
+//! `retreat_blocked`. The paths are feasibility only: they enter none of the costs.
+use std::time::Instant;
+
+use super::feasibility::{Reason, ReasonCode};
+use super::reasons::ik_reason;
+use super::report::{ApproachPath, Timings};
+use super::scene::{ParamsSpec, PathSpec};
+use crate::algorithm::forward_kinematics;
+use crate::collision::{CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter};
+use crate::ik::{Continuation, FreshStarts, IkSolver, Tcp, TrajectoryFailure};
+use crate::math::Real;
+use crate::model::{Data, Model};
+use crate::spatial::Se3;
+
+/// Which of the two paths.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Which {
+    /// Before the first sample: from `distance` back to the grasp.
+    Approach,
+    /// After the last sample: from the placed grasp `distance` back.
+    Retreat,
+}
+
+impl Which {
+    fn name(self) -> &'static str {
+        match self {
+            Which::Approach => "approach",
+            Which::Retreat => "retreat",
+        }
+    }
+
+    fn code(self) -> ReasonCode {
+        match self {
+            Which::Approach => ReasonCode::ApproachBlocked,
+            Which::Retreat => ReasonCode::RetreatBlocked,
+        }
+    }
+
+    /// The motion-order row of the row solved `j`-th from the transport (`j = 0`: the
+    /// transport's own configuration).
+    fn row(self, j: usize, steps: usize) -> usize {
+        match self {
+            Which::Approach => steps - j,
+            Which::Retreat => j,
+        }
+    }
+}
+
+/// What a path's checks read, shared by the branches of a grasp.
+pub(super) struct PathContext<'a> {
+    pub(super) model: &'a Model,
+    pub(super) tcp: &'a Tcp,
+    /// The grasp's world (its finger width).
+    pub(super) world: &'a CollisionWorld,
+    /// The object's shape, when the object check is on.
+    pub(super) object_shape: Option<&'a ObjectShape>,
+    pub(super) filter: &'a SelfCollisionFilter,
+    pub(super) params: &'a ParamsSpec,
+    /// The fresh starts of a failed continuation, as the transport's.
+    pub(super) starts: &'a FreshStarts<'a>,
+}
+
+/// The mutable state a path uses: one thread's solver, data and collision scratch.
+pub(super) struct PathArm<'w> {
+    pub(super) ik: &'w mut IkSolver,
+    pub(super) data: &'w mut Data,
+    pub(super) coll: &'w mut CollisionScratch,
+    pub(super) time: &'w mut Timings,
+    pub(super) scratch: &'w mut PathScratch,
+}
+
+/// A thread's buffers for the paths (targets and rows in solve order).
+#[derive(Default)]
+pub(super) struct PathScratch {
+    targets: Vec<Se3>,
+    q: Vec<Vec<Real>>,
+}
+
+/// The TCP target `s` metres back along the approach axis (z) of `grasp`.
+fn backed_off(grasp: &Se3, s: Real) -> Se3 {
+    let z = grasp.rot.column(2).into_owned();
+    Se3::new(grasp.rot, grasp.trans - z * s)
+}
+
+/// Follow `which` path of `spec` from the transport's configuration `q_end` at the TCP
+/// pose `end` (`T_WG` at the first or last sample), the object at `object_pose`; when
+/// `keep`, leave the rows solved (in motion order) in `out`.
+///
+/// # Errors
+/// The path's reason (`approach_blocked` / `retreat_blocked`): IK cannot follow it, or a
+/// row collides ([`check_path`]).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn follow(
+    ctx: &PathContext,
+    which: Which,
+    spec: &PathSpec,
+    arm: PathArm,
+    end: &Se3,
+    q_end: &[Real],
+    object_pose: &Se3,
+    keep: bool,
+    out: &mut Option<ApproachPath>,
+) -> Result<(), Reason> {
+    if !spec.is_on() {
+        return Ok(());
+    }
+    let steps = spec.steps;
+    let ds = spec.distance / steps as Real;
+    let PathArm {
+        ik,
+        data,
+        coll,
+        time,
+        scratch,
+    } = arm;
+    let t0 = Instant::now();
+    scratch.targets.clear();
+    scratch
+        .targets
+        .extend((0..=steps).map(|j| backed_off(end, ds * j as Real)));
+    scratch.q.resize(steps + 1, Vec::new());
+    for row in &mut scratch.q {
+        row.resize(q_end.len(), 0.0);
+    }
+    let tracked = ik.track_checked(
+        ctx.model,
+        data,
+        ctx.tcp,
+        &scratch.targets,
+        q_end,
+        ctx.starts,
+        &mut scratch.q,
+    );
+    time.ik += t0.elapsed();
+    let solved = match &tracked {
+        Ok(_) => steps + 1,
+        Err(f) => f.sample(),
+    };
+    if keep {
+        // Motion order: the approach ends at the grasp, the retreat starts there.
+        let mut rows: Vec<(Real, Vec<Real>)> = (0..solved)
+            .map(|j| (ds * j as Real, scratch.q[j].clone()))
+            .collect();
+        if which == Which::Approach {
+            rows.reverse();
+        }
+        let (distance, q) = rows.into_iter().unzip();
+        *out = Some(ApproachPath { distance, q });
+    }
+    if let Err(f) = tracked {
+        return Err(ik_blocked(ctx, which, steps, ds, f));
+    }
+    let t0 = Instant::now();
+    let hit = check_path(ctx, data, coll, &scratch.q, object_pose);
+    time.collision += t0.elapsed();
+    match hit {
+        None => Ok(()),
+        Some((j, hit)) => Err(hit.reason(ctx.world, which, which.row(j, steps), ds * j as Real)),
+    }
+}
+
+/// What blocked a row of a path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum PathHit {
+    /// Arm body `b` touches obstacle `h`.
+    Obstacle(usize, usize),
+    /// Arm body `b` (not the hand's) overlaps the object.
+    Object(usize),
+    /// Arm bodies `a` and `b` overlap.
+    SelfCollision(usize, usize),
+}
+
+impl PathHit {
+    fn reason(self, world: &CollisionWorld, which: Which, row: usize, s: Real) -> Reason {
+        let name = which.name();
+        let at = format!("at {name} row {row} ({s:.4} m from the grasp along its approach axis)");
+        let (message, link, obstacle) = match self {
+            PathHit::Obstacle(b, h) => {
+                let (l, o) = (world.body_link(b), world.obstacle_id(h));
+                (
+                    format!("the {name} is blocked: link '{l}' touches obstacle '{o}' {at}"),
+                    l.to_string(),
+                    Some(o.to_string()),
+                )
+            }
+            PathHit::Object(b) => {
+                let l = world.body_link(b);
+                (
+                    format!(
+                        "the {name} is blocked: link '{l}' overlaps the object (not held, at its {} pose) {at}",
+                        if which == Which::Approach { "first" } else { "last" }
+                    ),
+                    l.to_string(),
+                    None,
+                )
+            }
+            PathHit::SelfCollision(a, b) => {
+                let (la, lb) = (world.body_link(a), world.body_link(b));
+                (
+                    format!("the {name} is blocked: links '{la}' and '{lb}' overlap {at}"),
+                    la.to_string(),
+                    Some(lb.to_string()),
+                )
+            }
+        };
+        Reason {
+            link: Some(link),
+            obstacle,
+            ..Reason::new(which.code(), message, Some(row))
+        }
+    }
+}
+
+/// The collision checks of a path whose rows `rows` are in solve order: `rows[0]` is the
+/// transport's own configuration (checked there, so not here), each next row one step
+/// further from it. Checks, at each other row (its samples), the world's obstacles (unless
+/// `params.allow_collision`), the object at `object_pose` (arm bodies but the hand's,
+/// when the object check is on) and self-collision (when on); returns the first hit in
+/// that order of checks (a check at every row before the next check), the nearest row
+/// first, with its row's solve index.
+///
+/// This is the seam for the between-sample certification (issue 20 part 1): the motion
+/// is the joints interpolated linearly between consecutive rows, `rows[0]` included, and
+/// a certifier that clears those intervals replaces this body; the callers need no
+/// change.
+pub(super) fn check_path(
+    ctx: &PathContext,
+    data: &mut Data,
+    coll: &mut CollisionScratch,
+    rows: &[Vec<Real>],
+    object_pose: &Se3,
+) -> Option<(usize, PathHit)> {
+    let (model, world, params) = (ctx.model, ctx.world, ctx.params);
+    let obstacles = !params.allow_collision && world.num_obstacles() > 0;
+    let mut contact = None;
+    let mut object = None;
+    let mut selfc = None;
+    // Cold warm starts: the result must not depend on what this thread checked before.
+    coll.reset();
+    for (j, q) in rows.iter().enumerate().skip(1) {
+        if forward_kinematics(model, data, q).is_err() {
+            continue;
+        }
+        if obstacles && contact.is_none() {
+            let f = world.sample(model, data, coll, params.delta);
+            contact = f.contact.map(|(b, h)| (j, PathHit::Obstacle(b, h)));
+        }
+        // Once an earlier check has failed, the later ones cannot change the outcome.
+        if contact.is_some() {
+            break;
+        }
+        if object.is_none() {
+            if let Some(shape) = ctx.object_shape {
+                object = world
+                    .object_overlap(model, data, coll, shape, object_pose)
+                    .map(|b| (j, PathHit::Object(b)));
+            }
+        }
+        if object.is_none() && selfc.is_none() && params.checks.self_collision {
+            selfc = world
+                .self_collision(model, data, coll, ctx.filter)
+                .map(|(a, b)| (j, PathHit::SelfCollision(a, b)));
+        }
+    }
+    coll.reset();
+    contact.or(object).or(selfc)
+}
+
+/// The reason of a path IK cannot follow: which step, how far back, and why.
+fn ik_blocked(
+    ctx: &PathContext,
+    which: Which,
+    steps: usize,
+    ds: Real,
+    f: TrajectoryFailure,
+) -> Reason {
+    let j = f.sample();
+    let name = which.name();
+    let joint = |i: usize| {
+        ctx.model
+            .joints
+            .get(i)
+            .map_or_else(|| format!("#{i}"), |j| j.name.clone())
+    };
+    let why = match &f {
+        TrajectoryFailure::Ik { cause, failure, .. } => match cause {
+            Some(Continuation::OutOfReach { .. }) => format!(
+                "the pose is out of reach (no IK solution from the previous row nor from fresh \
+                 starts; best error {:.2e} m, {:.2e} rad)",
+                failure.position_error, failure.orientation_error
+            ),
+            Some(Continuation::StepLimit { step, joint: i, .. }) => format!(
+                "the pose is reachable but not within max_joint_step ({}) of the previous row: \
+                 the closest solution found steps {step:.4} on joint '{}'",
+                ctx.params.ik.max_joint_step,
+                joint(*i)
+            ),
+            Some(Continuation::JointLimits {
+                joint: i, upper, ..
+            }) => format!(
+                "joint limits block it: joint '{}' is held at its {} limit",
+                joint(*i),
+                if *upper { "upper" } else { "lower" }
+            ),
+            None => format!("no IK solution ({:?})", failure.reason),
+        },
+        TrajectoryFailure::JointStep {
+            joint: i,
+            step,
+            limit,
+            ..
+        } => format!(
+            "joint '{}' steps {step:.4} into it, above the limit {limit}",
+            joint(*i)
+        ),
+    };
+    let inner = ik_reason(ctx.model, &ctx.params.ik, f);
+    let row = which.row(j, steps);
+    Reason {
+        joint: inner.joint,
+        cause: inner.cause,
+        ..Reason::new(
+            which.code(),
+            format!(
+                "the {name} is blocked: IK cannot follow it at {name} row {row} ({:.4} m from \
+                 the grasp along its approach axis): {why}",
+                ds * j as Real
+            ),
+            Some(row),
+        )
+    }
+}
