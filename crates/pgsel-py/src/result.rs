@@ -200,6 +200,27 @@ impl PyRankResult {
         }
         Ok(j as usize)
     }
+
+    /// An approach or retreat path as ``(distance, q)`` numpy arrays.
+    fn path_out<'py>(
+        &self,
+        py: Python<'py>,
+        path: Option<&pgsel_core::grasp::ApproachPath>,
+    ) -> PyResult<Option<Trajectory<'py>>> {
+        let Some(p) = path else { return Ok(None) };
+        let dof = self.report.joint_names.len();
+        if p.q.iter().any(|row| row.len() != dof) || p.q.len() != p.distance.len() {
+            return Err(new_err(
+                Kind::Internal,
+                "internal error: approach or retreat row of the wrong size",
+            ));
+        }
+        let flat: Vec<Real> = p.q.iter().flatten().copied().collect();
+        Ok(Some((
+            vec_out(py, &p.distance),
+            mat_out(py, p.q.len(), dof, flat)?,
+        )))
+    }
 }
 
 fn by_objective<T: Copy>(x: &PerObjective<T>) -> BTreeMap<String, T> {
@@ -374,6 +395,30 @@ impl PyRankResult {
         }
         let flat: Vec<Real> = tr.q.iter().flatten().copied().collect();
         Ok((vec_out(py, &tr.t), mat_out(py, tr.q.len(), dof, flat)?))
+    }
+
+    /// The approach's joint path of grasp ``i`` (``docs/output.md#trajectories``):
+    /// ``(distance, q)``, ``distance`` of shape ``(R,)`` (m back from the grasp along its
+    /// approach axis, from ``params.approach.distance`` down to 0) and ``q`` of shape
+    /// ``(R, dof)``, its last row ``trajectory(i)[1][0]``; ``None`` when the approach is
+    /// off or was not reached.
+    ///
+    /// Raises:
+    ///     IndexError: ``i`` out of range.
+    fn approach<'py>(&self, py: Python<'py>, i: isize) -> PyResult<Option<Trajectory<'py>>> {
+        let i = self.check_index(i)?;
+        self.path_out(py, self.report.grasps[i].approach.as_ref())
+    }
+
+    /// The retreat's joint path of grasp ``i``: ``(distance, q)`` as :meth:`approach`,
+    /// from 0 up to ``params.retreat.distance``, its first row the trajectory's last;
+    /// ``None`` when the retreat is off or the transport failed.
+    ///
+    /// Raises:
+    ///     IndexError: ``i`` out of range.
+    fn retreat<'py>(&self, py: Python<'py>, i: isize) -> PyResult<Option<Trajectory<'py>>> {
+        let i = self.check_index(i)?;
+        self.path_out(py, self.report.grasps[i].retreat.as_ref())
     }
 
     /// Grasp ``i``'s per-sample series (``docs/output.md#series``): a dict of ``t``,

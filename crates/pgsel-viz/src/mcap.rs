@@ -172,10 +172,19 @@ pub fn write_mcap<W: Write + Seek>(
 
 /// How many of a grasp's `solved` samples are replayed: all of a feasible grasp's; an
 /// infeasible one's up to and including the sample its check failed at (an IK failure's
-/// trajectory already ends before that sample).
+/// trajectory already ends before that sample). A blocked approach or retreat is not a
+/// transport sample (its `sample` is a row of the path): what was solved is replayed.
 pub fn replayed(g: &GraspReport, solved: usize) -> usize {
     match &g.reason {
-        Some(r) if !matches!(r.code, ReasonCode::IkFailed | ReasonCode::JointStep) => {
+        Some(r)
+            if !matches!(
+                r.code,
+                ReasonCode::IkFailed
+                    | ReasonCode::JointStep
+                    | ReasonCode::ApproachBlocked
+                    | ReasonCode::RetreatBlocked
+            ) =>
+        {
             r.sample.map_or(solved, |k| solved.min(k + 1))
         }
         _ => solved,

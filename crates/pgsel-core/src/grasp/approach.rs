@@ -298,9 +298,9 @@ fn ik_blocked(
                 failure.position_error, failure.orientation_error
             ),
             Some(Continuation::StepLimit { step, joint: i, .. }) => format!(
-                "the pose is reachable but not within max_joint_step ({}) of the previous row: \
-                 the closest solution found steps {step:.4} on joint '{}'",
-                ctx.params.ik.max_joint_step,
+                "the pose is reachable but not within the step limit (params.ik.max_joint_step, \
+                 max_prismatic_step) of the previous row: the closest solution found steps \
+                 {step:.4} on joint '{}'",
                 joint(*i)
             ),
             Some(Continuation::JointLimits {

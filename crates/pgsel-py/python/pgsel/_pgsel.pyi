@@ -241,6 +241,13 @@ class RankResult:
     def joint_names(self) -> list[str]: ...
     def trajectory(self, i: int) -> Tuple[F64Array, F64Array]:
         """(t, q): t of shape (N,), q of shape (N, dof)."""
+    def approach(self, i: int) -> Optional[Tuple[F64Array, F64Array]]:
+        """(distance, q) of the approach (distance from params.approach.distance down to
+        0, q of shape (R, dof), its last row trajectory(i)[1][0]); None when off or not
+        reached."""
+    def retreat(self, i: int) -> Optional[Tuple[F64Array, F64Array]]:
+        """(distance, q) of the retreat (from 0 up to params.retreat.distance, its first
+        row the trajectory's last); None when off or the transport failed."""
     def series(self, i: int) -> dict[str, Any]:
         """Per-sample clearance, torque_norm, effort_ratio, effective_mass and
         manipulability arrays of shape (N,) (NaN where not computed), with t and the
