@@ -262,8 +262,19 @@ fn every_feasibility_reason_is_triggered() {
     );
     assert!(run(&gantry_scene("gantry.urdf", 0.5, &allowed, LINE_X)).grasps[0].feasible);
 
-    // object_collision: a held object tall enough to reach the x-carriage box.
-    let tall = gantry_scene("gantry.urdf", 0.5, "", LINE_X).replace(
+    // object_collision: a held object tall enough to reach the x-carriage box. The
+    // carriage is inside it at the first pose already, so with the approach on (the
+    // default) the approach is blocked first, by the object not yet held
+    // (tests/approach_retreat.rs); the transport's check is seen with it off.
+    let approach_on = gantry_scene("gantry.urdf", 0.5, "", LINE_X).replace(
+        "  inertia: {ixx: 1e-3, iyy: 2e-3, izz: 3e-3}",
+        "  inertia: {ixx: 1e-3, iyy: 2e-3, izz: 3e-3}\n  shape: {box: {size: [0.2, 0.2, 2.0]}}",
+    );
+    let (c, r) = reason_of(&approach_on);
+    assert_eq!(c, ReasonCode::ApproachBlocked);
+    assert_eq!((r.link.as_deref(), r.obstacle.as_deref()), (Some("cx"), None));
+    let no_approach = "params: {approach: {distance: 0}}\n";
+    let tall = gantry_scene("gantry.urdf", 0.5, no_approach, LINE_X).replace(
         "  inertia: {ixx: 1e-3, iyy: 2e-3, izz: 3e-3}",
         "  inertia: {ixx: 1e-3, iyy: 2e-3, izz: 3e-3}\n  shape: {box: {size: [0.2, 0.2, 2.0]}}",
     );
@@ -305,7 +316,13 @@ trajectory:
 grasps:
   - {id: spin}
 ";
+    // One joint cannot move the TCP along its approach axis: with the approach on (the
+    // default) IK cannot follow it; the degenerate Jacobian is seen with the paths off.
     let (c, r) = reason_of(spin);
+    assert_eq!(c, ReasonCode::ApproachBlocked);
+    assert!(r.message.contains("IK cannot follow"), "{}", r.message);
+    let spin = format!("{spin}params: {{approach: {{distance: 0}}, retreat: {{distance: 0}}}}\n");
+    let (c, r) = reason_of(&spin);
     assert_eq!(c, ReasonCode::Degenerate);
     assert_eq!(r.sample, Some(0));
 }

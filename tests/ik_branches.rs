@@ -415,8 +415,9 @@ fn ik_failures_in_a_ranking_carry_their_cause() {
     assert!(seen > 0);
 }
 
-/// With one branch, every bundled scene ranks as before the branches: the golden outputs
-/// recorded before issue 16 (`golden_<scene>_k1.json`), on every field they have but the
+/// With one branch (and the approach and retreat off), every bundled scene ranks as
+/// before the branches: the golden outputs recorded before issue 16
+/// (`golden_<scene>_k1.json`), on every field they have but the
 /// IK settings (which gained fields) and the reasons' messages (which now say which IK
 /// failure it is). Bit for bit but for what the collision distances feed: since issue
 /// 17, GJK starts from the pair's last simplex, so a distance that GJK decides may end
@@ -428,6 +429,9 @@ fn one_branch_gives_the_ranking_of_before_the_branches() {
     for stem in ["cylinder_pick_place", "mug_line_obstacle", "sliding_door"] {
         let mut scene = load_scene(&root().join(format!("assets/scenes/{stem}.yaml"))).unwrap();
         scene.params.ik.branches = 1;
+        // Recorded before the approach and retreat (issue 20) too: they are off here.
+        scene.params.approach = pgsel_core::grasp::scene::PathSpec::OFF;
+        scene.params.retreat = pgsel_core::grasp::scene::PathSpec::OFF;
         let got = rank(&scene, &RankOptions::default())
             .unwrap()
             .to_json(false);

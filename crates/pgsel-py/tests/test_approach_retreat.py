@@ -210,3 +210,56 @@ def test_a_retreat_into_the_table_is_blocked(tmp_path, panda):
     assert reason["link"] in hit, (reason, hit)
     for qr in path["q"][:row]:
         assert panda.overlapping_links(qr) == set()
+
+
+def test_scene_a_changes_only_where_coal_sees_the_overlap(panda_a):
+    """Scene (a) with the default paths: each grasp a path blocks names a pair that
+    really overlaps (coal) at the row named: two links, or a link and the table.
+    (tests/approach_retreat.rs checks that these grasps are feasible without the paths
+    and that nothing else changes.)"""
+    res = rank(REPO / "assets/scenes/cylinder_pick_place.yaml")
+    codes = ("approach_blocked", "retreat_blocked")
+    blocked = [g for g in res["grasps"] if g["reason"] and g["reason"]["code"] in codes]
+    assert blocked, "scene (a) has grasps whose approach or retreat is blocked"
+    for g in blocked:
+        r = g["reason"]
+        path = g["approach"] if r["code"] == "approach_blocked" else g["retreat"]
+        q = path["q"][r["sample"]]
+        if r["obstacle"] == "table":
+            assert r["link"] in panda_a.overlapping_links(q), (g["id"], r)
+            continue
+        pair = frozenset((r["link"], r["obstacle"]))
+        seen = panda_a.self_overlaps(q)
+        assert pair in seen, (g["id"], r, seen)
+
+
+class PandaA(Panda):
+    """Scene (a)'s Panda (the fingers are not among the links checked here)."""
+
+    def self_overlaps(self, q) -> set[frozenset]:
+        """The pairs of links with collision primitives that overlap (coal)."""
+        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, np.asarray(q))
+        gos = self.geom.geometryObjects
+        links = [self.model.frames[go.parentFrame].name for go in gos]
+        out = set()
+        for a in range(len(gos)):
+            for b in range(a + 1, len(gos)):
+                if links[a] == links[b]:
+                    continue
+                ma, mb = self.gdata.oMg[a], self.gdata.oMg[b]
+                req, res = coal.CollisionRequest(), coal.CollisionResult()
+                if coal.collide(
+                    gos[a].geometry,
+                    coal.Transform3s(ma.rotation, ma.translation),
+                    gos[b].geometry,
+                    coal.Transform3s(mb.rotation, mb.translation),
+                    req,
+                    res,
+                ):
+                    out.add(frozenset((links[a], links[b])))
+        return out
+
+
+@pytest.fixture(scope="module")
+def panda_a():
+    return PandaA()

@@ -109,7 +109,8 @@ pub struct GraspReport {
     /// The joint trajectory: absent unless asked for (`--trajectories`), `null` when IK
     /// did not solve sample 0 (or the grasp failed `gripper_width`). For a grasp whose IK
     /// failed at sample `k > 0` (`ik_failed`, `joint_step`) it holds samples `0..k`, the
-    /// ones solved, so `t` and `q` can be shorter than the object trajectory.
+    /// ones solved, so `t` and `q` can be shorter than the object trajectory; for an
+    /// `approach_blocked` grasp, sample 0 only (the transport was not tracked).
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",
