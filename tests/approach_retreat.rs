@@ -130,7 +130,8 @@ fn a_ball_under_the_last_pose_blocks_the_retreat_only() {
 /// without the paths, bit for bit.
 #[test]
 fn paths_join_the_transport_and_do_not_change_it() {
-    let extra = "params: {approach: {distance: 0.2, steps: 7}, retreat: {distance: 0.05, steps: 3}}\n";
+    let extra =
+        "params: {approach: {distance: 0.2, steps: 7}, retreat: {distance: 0.05, steps: 3}}\n";
     let on = run(&scene(extra));
     let off = run(&scene(
         "params: {approach: {distance: 0}, retreat: {distance: 0}}\n",
@@ -158,7 +159,10 @@ fn paths_join_the_transport_and_do_not_change_it() {
     let doc = on.to_json(false);
     assert!(doc["grasps"][0].get("approach").is_none());
     let doc = on.to_json(true);
-    assert_eq!(doc["grasps"][0]["approach"]["q"].as_array().unwrap().len(), 8);
+    assert_eq!(
+        doc["grasps"][0]["approach"]["q"].as_array().unwrap().len(),
+        8
+    );
     assert_eq!(doc["settings"]["approach"]["steps"], 7);
 }
 
@@ -168,7 +172,10 @@ fn paths_join_the_transport_and_do_not_change_it() {
 #[test]
 fn ik_that_cannot_follow_the_path_blocks_it() {
     let s = scene("params: {approach: {distance: 0.1, steps: 1}}\n");
-    let r = run(&s).grasps[0].reason.clone().expect("blocked by the step limit");
+    let r = run(&s).grasps[0]
+        .reason
+        .clone()
+        .expect("blocked by the step limit");
     assert_eq!(r.code, ReasonCode::ApproachBlocked, "{}", r.message);
     assert_eq!(r.joint.as_deref(), Some("z"), "{}", r.message);
     assert!(r.message.contains("IK cannot follow"), "{}", r.message);
@@ -182,8 +189,14 @@ fn bad_paths_are_refused_naming_the_field() {
     for (params, field) in [
         ("{approach: {distance: -0.1}}", "params.approach.distance"),
         ("{retreat: {distance: .nan}}", "params.retreat.distance"),
-        ("{approach: {distance: 0.1, steps: 0}}", "params.approach.steps"),
-        ("{retreat: {distance: 0.1, steps: 100000000}}", "params.retreat.steps"),
+        (
+            "{approach: {distance: 0.1, steps: 0}}",
+            "params.approach.steps",
+        ),
+        (
+            "{retreat: {distance: 0.1, steps: 100000000}}",
+            "params.retreat.steps",
+        ),
     ] {
         let text = format!(
             "robot: {{urdf: gantry.urdf, tcp: tool}}
@@ -251,7 +264,11 @@ fn scene_a_changes_only_where_the_paths_say_why() {
                 // Infeasible either way: the paths may only come first (the approach)
                 // or not at all (the retreat is checked after the transport passed).
                 let (ca, cb) = (code(a).unwrap(), code(b).unwrap());
-                assert!(ca == cb || ca == ReasonCode::ApproachBlocked, "{}: {ca:?} vs {cb:?}", a.id);
+                assert!(
+                    ca == cb || ca == ReasonCode::ApproachBlocked,
+                    "{}: {ca:?} vs {cb:?}",
+                    a.id
+                );
             }
         }
         // A branch feasible with the paths is feasible without them.

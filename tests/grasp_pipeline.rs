@@ -272,7 +272,10 @@ fn every_feasibility_reason_is_triggered() {
     );
     let (c, r) = reason_of(&approach_on);
     assert_eq!(c, ReasonCode::ApproachBlocked);
-    assert_eq!((r.link.as_deref(), r.obstacle.as_deref()), (Some("cx"), None));
+    assert_eq!(
+        (r.link.as_deref(), r.obstacle.as_deref()),
+        (Some("cx"), None)
+    );
     let no_approach = "params: {approach: {distance: 0}}\n";
     let tall = gantry_scene("gantry.urdf", 0.5, no_approach, LINE_X).replace(
         "  inertia: {ixx: 1e-3, iyy: 2e-3, izz: 3e-3}",

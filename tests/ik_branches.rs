@@ -224,11 +224,15 @@ fn a_reachable_pose_too_far_in_joint_space_names_the_smallest_step() {
 }
 
 /// Scene (a) with one branch: grasp side-h4-a180's arm is held at panda_joint2's lower
-/// limit at sample 33, and the other solutions of that pose are far away.
+/// limit at sample 33, and the other solutions of that pose are far away. (Its grasp
+/// configuration overlaps itself, so with the approach on it is `approach_blocked`
+/// first: the transport's IK is seen with the paths off.)
 #[test]
 fn a_joint_held_at_its_limit_is_named() {
     let mut scene = scene_a();
     scene.params.ik.branches = 1;
+    scene.params.approach = pgsel_core::grasp::scene::PathSpec::OFF;
+    scene.params.retreat = pgsel_core::grasp::scene::PathSpec::OFF;
     let r = rank(&scene, &RankOptions::default()).unwrap();
     let g = r.grasps.iter().find(|g| g.id == "side-h4-a180").unwrap();
     let reason = g.reason.as_ref().unwrap();
@@ -407,6 +411,11 @@ fn ik_failures_in_a_ranking_carry_their_cause() {
                     if cause != IkCause::OutOfReach {
                         assert!(reason.message.contains("params.ik.branches"));
                     }
+                }
+                // A path IK cannot follow carries the IK failure's cause.
+                ReasonCode::ApproachBlocked | ReasonCode::RetreatBlocked => {
+                    let by_ik = reason.message.contains("IK cannot follow");
+                    assert_eq!(reason.cause.is_some(), by_ik, "{}", reason.message);
                 }
                 _ => assert!(reason.cause.is_none()),
             }

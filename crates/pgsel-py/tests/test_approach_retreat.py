@@ -2,19 +2,23 @@
 checked against independent references: Pinocchio for the kinematics, coal for the
 geometry.
 
-Scene (a)'s cylinder and table, held by one side grasp tilted 20 degrees upward: its
-approach axis (the grasp frame's z) rises toward the object, so the hand comes in from
-below and behind. At the grasp the arm clears the table; 0.1 m back along the approach
-axis it is 3.4 cm lower and the wrist (panda_link7's spheres) sinks into the table. The
-place pose is at the same height, so the retreat is blocked the same way.
+The gantry of tests/data/gantry.urdf (three prismatic joints and a spherical wrist; the
+tool is a sphere of radius 0.03 m) carries the object along x at height 0.5 above a table
+whose top is at 0.445. With the identity grasp the approach axis (the grasp frame's z) is
+the world's z: the hand comes in from below, through the table. At the grasp the tool
+clears the table by 2.5 cm; 0.03 m back along the approach axis it is inside. The place
+pose is over the same table, so the retreat is blocked the same way.
 
-`pgsel rank --trajectories` must call the grasp `approach_blocked` (with the retreat
-off as well: `retreat_blocked`) and feasible with both off. From its output, Pinocchio
-(forward kinematics of the same URDF) checks that the approach rows' TCP poses lie on the
-approach line at the stated distances with the grasp's orientation, ending at the
-grasp, and coal (the URDF's collision primitives placed by Pinocchio) that the row named
-by the reason really overlaps the table, with the named link, while the grasp's own
-configuration does not. The approach's last row is the transport's first, bit for bit.
+`pgsel rank --trajectories` must call the grasp `approach_blocked` (with the approach off:
+`retreat_blocked`) and feasible with both off. From its output, Pinocchio (forward
+kinematics of the same URDF) checks that every row's TCP pose lies on the approach line
+at the stated distance with the grasp's orientation, ending at the grasp, and coal (the
+URDF's collision primitives placed by Pinocchio) that the row named by the reason really
+overlaps the table, with the named link, while the rows nearer the grasp do not. The
+approach's last row is the transport's first, bit for bit; the retreat's first its last.
+
+Scene (a) (the bundled Panda): every grasp the default paths block names two links that
+coal sees overlapping at the row named.
 """
 
 from __future__ import annotations
@@ -31,11 +35,10 @@ pin = pytest.importorskip("pinocchio")
 coal = pytest.importorskip("coal")
 
 REPO = Path(__file__).resolve().parents[3]
-URDF = REPO / "assets/robots/panda/panda.urdf"
-TCP = "panda_hand_tcp"
-WIDTH = 0.07  # the fingers at 0.035 each (gripper.finger_joints of builtin:panda)
-TILT = np.radians(20.0)
-TABLE = {"size": [0.6, 1.2, 0.04], "position": [0.55, 0.0, -0.02]}
+GANTRY = REPO / "tests/data/gantry.urdf"
+PANDA = REPO / "assets/robots/panda/panda.urdf"
+TABLE = {"size": [1.2, 0.4, 0.04], "position": [0.5, 0.0, 0.425]}  # top at z = 0.445
+TABLE_A = {"size": [0.6, 1.2, 0.04], "position": [0.55, 0.0, -0.02]}  # scene (a)'s
 
 
 def pgsel_bin() -> Path:
@@ -50,36 +53,16 @@ def pgsel_bin() -> Path:
     return REPO / "target/release/pgsel"
 
 
-def tilted_grasp():
-    """A side grasp from -x (approach along +x), its approach axis turned up by TILT."""
-    c, s = np.cos(TILT), np.sin(TILT)
-    z = np.array([c, 0.0, s])
-    y = np.array([0.0, 1.0, 0.0])
-    x = np.cross(y, z)
-    R = np.column_stack([x, y, z])
-    q = pin.Quaternion(R)
-    return np.array([-0.035, 0.0, 0.03]), R, [q.x, q.y, q.z, q.w]
-
-
 def scene(tmp_path: Path, params: dict) -> Path:
-    p, _, quat = tilted_grasp()
     doc = {
-        "robot": {"urdf": "builtin:panda", "tcp": TCP, "seed": [0, -0.785, 0, -2.356, 0, 1.571, 0.785]},
-        "object": {
-            "mass": 0.4,
-            "inertia": {"ixx": 5.3e-4, "iyy": 5.3e-4, "izz": 2.45e-4},
-            "shape": {"cylinder": {"radius": 0.035, "height": 0.12}},
-        },
+        "robot": {"urdf": str(GANTRY), "tcp": "tool", "seed": [0.3, 0, 0.5, 0, 0, 0]},
+        "object": {"mass": 0.5, "inertia": {"ixx": 1e-3, "iyy": 2e-3, "izz": 3e-3}},
         "trajectory": {
-            "dt": 0.03,
+            "dt": 0.02,
             "profile": "min_jerk",
-            "keyframes": [
-                {"t": 0.0, "position": [0.5, -0.2, 0.1]},
-                {"t": 1.5, "position": [0.5, 0.0, 0.3]},
-                {"t": 3.0, "position": [0.5, 0.2, 0.1]},
-            ],
+            "keyframes": [{"t": 0.0, "position": [0.3, 0, 0.5]}, {"t": 1.0, "position": [0.7, 0, 0.5]}],
         },
-        "grasps": [{"id": "tilted", "position": p.tolist(), "quaternion": quat, "width": WIDTH}],
+        "grasps": [{"id": "from-below"}],
         "obstacles": [{"id": "table", "box": {"size": TABLE["size"]}, "pose": {"position": TABLE["position"]}}],
         "params": params,
     }
@@ -98,118 +81,141 @@ def rank(path: Path) -> dict:
     return json.loads(out.stdout)
 
 
-class Panda:
-    """Pinocchio's Panda with the fingers locked at the grasp's width, and coal's table."""
+class Robot:
+    """Pinocchio's model of a URDF (`lock`: joints held at a value), its collision
+    primitives, and coal's table."""
 
-    def __init__(self):
-        full = pin.buildModelFromUrdf(str(URDF))
-        geom = pin.buildGeomFromUrdf(full, str(URDF), pin.GeometryType.COLLISION)
-        q_full = pin.neutral(full)
-        lock = []
-        for name in ("panda_finger_joint1", "panda_finger_joint2"):
-            j = full.getJointId(name)
-            lock.append(j)
-            q_full[full.joints[j].idx_q] = WIDTH / 2
-        self.model, self.geom = pin.buildReducedModel(full, geom, lock, q_full)
+    def __init__(self, urdf: Path, tcp: str, table: dict, lock: dict | None = None):
+        full = pin.buildModelFromUrdf(str(urdf))
+        geom = pin.buildGeomFromUrdf(full, str(urdf), pin.GeometryType.COLLISION)
+        if lock:
+            q = pin.neutral(full)
+            ids = []
+            for name, value in lock.items():
+                j = full.getJointId(name)
+                ids.append(j)
+                q[full.joints[j].idx_q] = value
+            self.model, self.geom = pin.buildReducedModel(full, geom, ids, q)
+        else:
+            self.model, self.geom = full, geom
         self.data = self.model.createData()
         self.gdata = pin.GeometryData(self.geom)
-        self.tcp = self.model.getFrameId(TCP)
-        self.table = coal.Box(*TABLE["size"])
-        self.table_tf = coal.Transform3s(np.eye(3), np.array(TABLE["position"]))
+        self.tcp = self.model.getFrameId(tcp)
+        self.table = coal.Box(*table["size"])
+        self.table_tf = coal.Transform3s(np.eye(3), np.array(table["position"]))
 
     def tcp_pose(self, q) -> pin.SE3:
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q))
         return self.data.oMf[self.tcp]
 
+    def place(self, q):
+        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, np.asarray(q))
+        return [
+            (self.model.frames[go.parentFrame].name, go.geometry, self.gdata.oMg[k])
+            for k, go in enumerate(self.geom.geometryObjects)
+        ]
+
     def overlapping_links(self, q) -> set[str]:
         """The links any of whose collision primitives overlaps the table (coal)."""
-        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, np.asarray(q))
         hit = set()
-        for k, go in enumerate(self.geom.geometryObjects):
-            m = self.gdata.oMg[k]
+        for link, shape, m in self.place(q):
             req, res = coal.CollisionRequest(), coal.CollisionResult()
-            if coal.collide(go.geometry, coal.Transform3s(m.rotation, m.translation), self.table, self.table_tf, req, res):
-                hit.add(self.model.frames[go.parentFrame].name)
+            if coal.collide(shape, coal.Transform3s(m.rotation, m.translation), self.table, self.table_tf, req, res):
+                hit.add(link)
         return hit
+
+    def self_overlaps(self, q) -> set[frozenset]:
+        """The pairs of links with collision primitives that overlap (coal)."""
+        placed = self.place(q)
+        out = set()
+        for a, (la, sa, ma) in enumerate(placed):
+            for lb, sb, mb in placed[a + 1 :]:
+                if la == lb:
+                    continue
+                req, res = coal.CollisionRequest(), coal.CollisionResult()
+                ta = coal.Transform3s(ma.rotation, ma.translation)
+                tb = coal.Transform3s(mb.rotation, mb.translation)
+                if coal.collide(sa, ta, sb, tb, req, res):
+                    out.add(frozenset((la, lb)))
+        return out
 
 
 @pytest.fixture(scope="module")
-def panda():
-    return Panda()
+def gantry():
+    return Robot(GANTRY, "tool", TABLE)
+
+
+@pytest.fixture(scope="module")
+def panda_a():
+    # Scene (a)'s Panda; the fingers (not among the links checked here) at 0.
+    return Robot(PANDA, "panda_hand_tcp", TABLE_A, {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0})
 
 
 def grasp_pose(res, k: int) -> pin.SE3:
-    """T_WG at sample k: T_WC(t_k) . T_CG, from the output's object trajectory."""
-    p, R, _ = tilted_grasp()
+    """T_WG at sample k: T_WC(t_k) . T_CG with the identity grasp."""
     pos = np.array(res["object_trajectory"]["position"][k])
     x, y, z, w = res["object_trajectory"]["quaternion"][k]
-    t_wc = pin.SE3(pin.Quaternion(w, x, y, z).toRotationMatrix(), pos)
-    return t_wc * pin.SE3(R, p)
+    return pin.SE3(pin.Quaternion(w, x, y, z).toRotationMatrix(), pos)
 
 
-def check_line(panda: Panda, path: dict, end: pin.SE3, distance: float, steps: int) -> None:
+def check_line(robot: Robot, path: dict, end: pin.SE3, distance: float, steps: int) -> None:
     """Every row's TCP on the approach line of `end`, at its stated distance back."""
     d = np.array(path["distance"])
     assert len(path["q"]) == steps + 1
     assert np.allclose(np.abs(np.diff(d)), distance / steps, atol=1e-15)
     axis = end.rotation[:, 2]
     for s, q in zip(d, path["q"]):
-        tcp = panda.tcp_pose(q)
+        tcp = robot.tcp_pose(q)
         want = end.translation - s * axis
         assert np.linalg.norm(tcp.translation - want) < 1e-6, (s, tcp.translation, want)
-        # Same orientation as the grasp (IK's orientation tolerance, 1e-4 rad).
+        # The grasp's orientation (within IK's orientation tolerance, 1e-4 rad).
         assert np.linalg.norm(pin.log3(end.rotation.T @ tcp.rotation)) < 1e-4
 
 
-def test_an_approach_through_the_table_is_blocked(tmp_path, panda):
+def test_an_approach_through_the_table_is_blocked(tmp_path, gantry):
     res = rank(scene(tmp_path, {"retreat": {"distance": 0}}))
     g = res["grasps"][0]
     reason = g["reason"]
     assert reason is not None and reason["code"] == "approach_blocked", reason
-    assert reason["obstacle"] == "table", reason
+    assert (reason["link"], reason["obstacle"]) == ("tool", "table"), reason
     path = g["approach"]
     assert path["distance"][0] == pytest.approx(0.1) and path["distance"][-1] == 0.0
     # The approach ends at the transport's first configuration, bit for bit.
     q0 = g["trajectory"]["q"][0]
     assert path["q"][-1] == q0
-    end = grasp_pose(res, 0)
-    check_line(panda, path, end, 0.1, 10)
-    # Coal: the row at fault overlaps the table with the named link; the grasp does not.
+    check_line(gantry, path, grasp_pose(res, 0), 0.1, 10)
+    # Coal: the row at fault overlaps the table with the named link; the rows nearer the
+    # grasp, the grasp included, do not.
     row = reason["sample"]
-    assert 0 <= row < 10
-    hit = panda.overlapping_links(path["q"][row])
-    assert reason["link"] in hit, (reason, hit)
-    assert panda.overlapping_links(q0) == set()
-    # It is the nearest blocked row to the grasp: every row after it is clear.
+    assert path["distance"][row] == pytest.approx(0.03)
+    assert reason["link"] in gantry.overlapping_links(path["q"][row])
     for q in path["q"][row + 1 :]:
-        assert panda.overlapping_links(q) == set()
-    # The same grasp without the approach is feasible.
+        assert gantry.overlapping_links(q) == set()
+    # The same grasp without the approach (and the retreat) is feasible, its transport
+    # starting at the same configuration.
     off = rank(scene(tmp_path, {"approach": {"distance": 0}, "retreat": {"distance": 0}}))
     assert off["grasps"][0]["feasible"], off["grasps"][0]["reason"]
     assert "approach" not in off["grasps"][0]
-    # ... and its transport starts at the same configuration (the approach is solved from
-    # it, not the other way round).
     assert off["grasps"][0]["trajectory"]["q"][0] == q0
 
 
-def test_a_retreat_into_the_table_is_blocked(tmp_path, panda):
+def test_a_retreat_into_the_table_is_blocked(tmp_path, gantry):
     res = rank(scene(tmp_path, {"approach": {"distance": 0}}))
     g = res["grasps"][0]
     reason = g["reason"]
     assert reason is not None and reason["code"] == "retreat_blocked", reason
-    assert reason["obstacle"] == "table", reason
+    assert (reason["link"], reason["obstacle"]) == ("tool", "table"), reason
     q = g["trajectory"]["q"]
     assert len(q) == len(res["object_trajectory"]["t"])
     path = g["retreat"]
     assert path["q"][0] == q[-1]
     assert path["distance"][0] == 0.0 and path["distance"][-1] == pytest.approx(0.1)
-    check_line(panda, path, grasp_pose(res, len(q) - 1), 0.1, 10)
+    check_line(gantry, path, grasp_pose(res, len(q) - 1), 0.1, 10)
     row = reason["sample"]
-    assert 0 < row <= 10
-    hit = panda.overlapping_links(path["q"][row])
-    assert reason["link"] in hit, (reason, hit)
+    assert path["distance"][row] == pytest.approx(0.03)
+    assert reason["link"] in gantry.overlapping_links(path["q"][row])
     for qr in path["q"][:row]:
-        assert panda.overlapping_links(qr) == set()
+        assert gantry.overlapping_links(qr) == set()
 
 
 def test_scene_a_changes_only_where_coal_sees_the_overlap(panda_a):
@@ -231,35 +237,3 @@ def test_scene_a_changes_only_where_coal_sees_the_overlap(panda_a):
         pair = frozenset((r["link"], r["obstacle"]))
         seen = panda_a.self_overlaps(q)
         assert pair in seen, (g["id"], r, seen)
-
-
-class PandaA(Panda):
-    """Scene (a)'s Panda (the fingers are not among the links checked here)."""
-
-    def self_overlaps(self, q) -> set[frozenset]:
-        """The pairs of links with collision primitives that overlap (coal)."""
-        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, np.asarray(q))
-        gos = self.geom.geometryObjects
-        links = [self.model.frames[go.parentFrame].name for go in gos]
-        out = set()
-        for a in range(len(gos)):
-            for b in range(a + 1, len(gos)):
-                if links[a] == links[b]:
-                    continue
-                ma, mb = self.gdata.oMg[a], self.gdata.oMg[b]
-                req, res = coal.CollisionRequest(), coal.CollisionResult()
-                if coal.collide(
-                    gos[a].geometry,
-                    coal.Transform3s(ma.rotation, ma.translation),
-                    gos[b].geometry,
-                    coal.Transform3s(mb.rotation, mb.translation),
-                    req,
-                    res,
-                ):
-                    out.add(frozenset((links[a], links[b])))
-        return out
-
-
-@pytest.fixture(scope="module")
-def panda_a():
-    return PandaA()

@@ -159,7 +159,11 @@ pub(super) fn follow(
         return Err(ik_blocked(ctx, which, steps, ds, f));
     }
     let t0 = Instant::now();
-    let hit = check_path(ctx, data, coll, &scratch.q, object_pose);
+    // The approach comes first: the grasp's own configuration is checked with it (a
+    // grasp whose configuration collides is blocked at its last row). The retreat's
+    // first row passed the transport's checks.
+    let first = usize::from(which == Which::Retreat);
+    let hit = check_path(ctx, data, coll, &scratch.q, first, object_pose);
     time.collision += t0.elapsed();
     match hit {
         None => Ok(()),
@@ -181,7 +185,11 @@ pub(super) enum PathHit {
 impl PathHit {
     fn reason(self, world: &CollisionWorld, which: Which, row: usize, s: Real) -> Reason {
         let name = which.name();
-        let at = format!("at {name} row {row} ({s:.4} m from the grasp along its approach axis)");
+        let at = if s == 0.0 {
+            format!("at the grasp itself ({name} row {row})")
+        } else {
+            format!("at {name} row {row} ({s:.4} m from the grasp along its approach axis)")
+        };
         let (message, link, obstacle) = match self {
             PathHit::Obstacle(b, h) => {
                 let (l, o) = (world.body_link(b), world.obstacle_id(h));
@@ -220,8 +228,8 @@ impl PathHit {
 }
 
 /// The collision checks of a path whose rows `rows` are in solve order: `rows[0]` is the
-/// transport's own configuration (checked there, so not here), each next row one step
-/// further from it. Checks, at each other row (its samples), the world's obstacles (unless
+/// transport's own configuration, each next row one step further from it. Checks, at
+/// each row from `rows[first]` on (its samples), the world's obstacles (unless
 /// `params.allow_collision`), the object at `object_pose` (arm bodies but the hand's,
 /// when the object check is on) and self-collision (when on); returns the first hit in
 /// that order of checks (a check at every row before the next check), the nearest row
@@ -236,6 +244,7 @@ pub(super) fn check_path(
     data: &mut Data,
     coll: &mut CollisionScratch,
     rows: &[Vec<Real>],
+    first: usize,
     object_pose: &Se3,
 ) -> Option<(usize, PathHit)> {
     let (model, world, params) = (ctx.model, ctx.world, ctx.params);
@@ -245,7 +254,7 @@ pub(super) fn check_path(
     let mut selfc = None;
     // Cold warm starts: the result must not depend on what this thread checked before.
     coll.reset();
-    for (j, q) in rows.iter().enumerate().skip(1) {
+    for (j, q) in rows.iter().enumerate().skip(first) {
         if forward_kinematics(model, data, q).is_err() {
             continue;
         }
