@@ -114,6 +114,14 @@ pub(super) fn follow(
     }
     let steps = spec.steps;
     let ds = spec.distance / steps as Real;
+    // Row `j`'s distance from the grasp, the last one exactly `distance`.
+    let at = |j: usize| {
+        if j == steps {
+            spec.distance
+        } else {
+            ds * j as Real
+        }
+    };
     let PathArm {
         ik,
         data,
@@ -125,7 +133,7 @@ pub(super) fn follow(
     scratch.targets.clear();
     scratch
         .targets
-        .extend((0..=steps).map(|j| backed_off(end, ds * j as Real)));
+        .extend((0..=steps).map(|j| backed_off(end, at(j))));
     scratch.q.resize(steps + 1, Vec::new());
     for row in &mut scratch.q {
         row.resize(q_end.len(), 0.0);
@@ -146,9 +154,8 @@ pub(super) fn follow(
     };
     if keep {
         // Motion order: the approach ends at the grasp, the retreat starts there.
-        let mut rows: Vec<(Real, Vec<Real>)> = (0..solved)
-            .map(|j| (ds * j as Real, scratch.q[j].clone()))
-            .collect();
+        let mut rows: Vec<(Real, Vec<Real>)> =
+            (0..solved).map(|j| (at(j), scratch.q[j].clone())).collect();
         if which == Which::Approach {
             rows.reverse();
         }
@@ -156,7 +163,8 @@ pub(super) fn follow(
         *out = Some(ApproachPath { distance, q });
     }
     if let Err(f) = tracked {
-        return Err(ik_blocked(ctx, which, steps, ds, f));
+        let j = f.sample();
+        return Err(ik_blocked(ctx, which, which.row(j, steps), at(j), f));
     }
     let t0 = Instant::now();
     // The approach comes first: the grasp's own configuration is checked with it (a
@@ -167,7 +175,7 @@ pub(super) fn follow(
     time.collision += t0.elapsed();
     match hit {
         None => Ok(()),
-        Some((j, hit)) => Err(hit.reason(ctx.world, which, which.row(j, steps), ds * j as Real)),
+        Some((j, hit)) => Err(hit.reason(ctx.world, which, which.row(j, steps), at(j))),
     }
 }
 
@@ -287,11 +295,10 @@ pub(super) fn check_path(
 fn ik_blocked(
     ctx: &PathContext,
     which: Which,
-    steps: usize,
-    ds: Real,
+    row: usize,
+    s: Real,
     f: TrajectoryFailure,
 ) -> Reason {
-    let j = f.sample();
     let name = which.name();
     let joint = |i: usize| {
         ctx.model
@@ -332,16 +339,14 @@ fn ik_blocked(
         ),
     };
     let inner = ik_reason(ctx.model, &ctx.params.ik, f);
-    let row = which.row(j, steps);
     Reason {
         joint: inner.joint,
         cause: inner.cause,
         ..Reason::new(
             which.code(),
             format!(
-                "the {name} is blocked: IK cannot follow it at {name} row {row} ({:.4} m from \
-                 the grasp along its approach axis): {why}",
-                ds * j as Real
+                "the {name} is blocked: IK cannot follow it at {name} row {row} ({s:.4} m from \
+                 the grasp along its approach axis): {why}"
             ),
             Some(row),
         )
