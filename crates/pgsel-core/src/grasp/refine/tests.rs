@@ -16,8 +16,18 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// Scene (a) without the approach and retreat: these tests were written on the transport
+/// alone, and the paths (on by default since issue 20) block its former best grasp
+/// side-h2-a150, the start several of them refine.
 fn scene_a() -> Scene {
-    load_scene(&root().join("assets/scenes/cylinder_pick_place.yaml")).unwrap()
+    let mut s = load_scene(&root().join("assets/scenes/cylinder_pick_place.yaml")).unwrap();
+    paths_off(&mut s);
+    s
+}
+
+fn paths_off(s: &mut Scene) {
+    s.params.approach = crate::grasp::scene::PathSpec::OFF;
+    s.params.retreat = crate::grasp::scene::PathSpec::OFF;
 }
 
 fn tmp_dir(name: &str) -> PathBuf {
@@ -361,7 +371,7 @@ fn bad_options_and_infeasible_starts() {
     assert_eq!(r.search.evaluations, 1);
 }
 
-/// Scene (a) with its grasps replaced by `grasps_file`.
+/// Scene (a) with its grasps replaced by `grasps_file` (the paths off, as [`scene_a`]).
 fn scene_from_grasp_file(dir: &Path, file: &str) -> Scene {
     let text =
         std::fs::read_to_string(root().join("assets/scenes/cylinder_pick_place.yaml")).unwrap();
@@ -382,7 +392,9 @@ fn scene_from_grasp_file(dir: &Path, file: &str) -> Scene {
     }
     let path = dir.join("scene.yaml");
     std::fs::write(&path, out).unwrap();
-    load_scene(&path).unwrap()
+    let mut s = load_scene(&path).unwrap();
+    paths_off(&mut s);
+    s
 }
 
 #[test]
@@ -556,7 +568,8 @@ fn sphere_and_box_objects_refine_on_their_manifolds() {
     ] {
         let path = dir.join(format!("{name}.yaml"));
         std::fs::write(&path, text.replace(cylinder, shape)).unwrap();
-        let scene = load_scene(&path).unwrap();
+        let mut scene = load_scene(&path).unwrap();
+        paths_off(&mut scene);
         let r = refine_in(&scene, StartGrasp::Id("side-h2-a150".into()), 60);
         let m = r.manifold.as_ref().unwrap();
         assert_eq!(m.kind, kind, "{name}");
