@@ -298,22 +298,37 @@ fn bad_files_name_file_and_row() {
 /// A grasp's width opens the fingers for its collision checks: a small sphere beside the
 /// left fingertip (0.055 m along the TCP's y, where the open finger's pad is and the closed
 /// one's is not) is hit with the fingers at 0.08 m and cleared by 2 cm with them closed;
-/// a width above `gripper.max_width` is `gripper_width` before any IK.
+/// a width above `gripper.max_width` is `gripper_width` before any IK. (The approach,
+/// on by default, checks the grasp's own configuration first: the open finger is
+/// `approach_blocked` there; the transport's check is seen with the paths off.)
 #[test]
 fn finger_width_sets_the_fingers_for_collision() {
     use pgsel_core::grasp::scene::{scene_from_text, Format};
     use pgsel_core::prelude::{rank, RankOptions, ReasonCode};
-    let scene = |width: f64| {
+    let scene_with = |width: f64, paths: &str| {
         let text = format!(
             "robot: {{urdf: 'builtin:panda'}}\n\
              object: {{mass: 0.1, inertia: {{ixx: 1e-5, iyy: 1e-5, izz: 1e-5}}}}\n\
              trajectory:\n  dt: 0.1\n  keyframes:\n    - {{t: 0, position: [0.5, 0, 0.3]}}\n    - {{t: 1, position: [0.505, 0, 0.3]}}\n\
              grasps:\n  - {{id: top, quaternion: [0, 1, 0, 0], width: {width}}}\n\
              obstacles:\n  - {{id: pebble, sphere: {{radius: 0.004}}, pose: {{position: [0.5, 0.055, 0.3]}}}}\n\
-             params: {{allowed_self_contacts: [[panda_link5, panda_link7]]}}\n"
+             params: {{allowed_self_contacts: [[panda_link5, panda_link7]]{paths}}}\n"
         );
         scene_from_text(&text, Format::Yaml, "fingers.yaml".as_ref(), &dir()).unwrap()
     };
+    let on = rank(&scene_with(0.08, ""), &RankOptions::default()).unwrap();
+    let r = on.grasps[0]
+        .reason
+        .clone()
+        .expect("the open finger is in the way");
+    assert_eq!(r.code, ReasonCode::ApproachBlocked, "{r:?}");
+    assert_eq!(
+        (r.link.as_deref(), r.obstacle.as_deref()),
+        (Some("panda_leftfinger"), Some("pebble")),
+        "{r:?}"
+    );
+    assert!(r.message.contains("at the grasp itself"), "{}", r.message);
+    let scene = |width: f64| scene_with(width, ", approach: {distance: 0}, retreat: {distance: 0}");
     let open = rank(&scene(0.08), &RankOptions::default()).unwrap();
     let g = &open.grasps[0];
     let r = g
