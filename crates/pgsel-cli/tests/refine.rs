@@ -78,8 +78,10 @@ fn the_table_names_start_refined_and_the_improvement() {
     let o = pgsel(&["refine", SCENE, "--budget", "30"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let t = String::from_utf8(o.stdout).unwrap();
+    // Scene (a)'s best grasp (side-h2-a150 before the approach and retreat, which block
+    // it; issue 20).
     for want in [
-        "side-h2-a150",
+        "side-h3-a150",
         "start",
         "refined",
         "improvement",
@@ -128,7 +130,7 @@ fn the_grasp_file_feeds_back_into_a_scene() {
     assert!(r.status.success(), "{}", stderr(&r));
     let rv: Value = serde_json::from_slice(&r.stdout).unwrap();
     let g = &rv["grasps"][0];
-    assert_eq!(g["id"], "side-h2-a150-refined");
+    assert_eq!(g["id"], "side-h3-a150-refined");
     assert_eq!(g["costs"], v["refined"]["costs"]);
 }
 
