@@ -224,11 +224,15 @@ fn a_reachable_pose_too_far_in_joint_space_names_the_smallest_step() {
 }
 
 /// Scene (a) with one branch: grasp side-h4-a180's arm is held at panda_joint2's lower
-/// limit at sample 33, and the other solutions of that pose are far away.
+/// limit at sample 33, and the other solutions of that pose are far away. (Its grasp
+/// configuration overlaps itself, so with the approach on it is `approach_blocked`
+/// first: the transport's IK is seen with the paths off.)
 #[test]
 fn a_joint_held_at_its_limit_is_named() {
     let mut scene = scene_a();
     scene.params.ik.branches = 1;
+    scene.params.approach = pgsel_core::grasp::scene::PathSpec::OFF;
+    scene.params.retreat = pgsel_core::grasp::scene::PathSpec::OFF;
     let r = rank(&scene, &RankOptions::default()).unwrap();
     let g = r.grasps.iter().find(|g| g.id == "side-h4-a180").unwrap();
     let reason = g.reason.as_ref().unwrap();
@@ -408,6 +412,11 @@ fn ik_failures_in_a_ranking_carry_their_cause() {
                         assert!(reason.message.contains("params.ik.branches"));
                     }
                 }
+                // A path IK cannot follow carries the IK failure's cause.
+                ReasonCode::ApproachBlocked | ReasonCode::RetreatBlocked => {
+                    let by_ik = reason.message.contains("IK cannot follow");
+                    assert_eq!(reason.cause.is_some(), by_ik, "{}", reason.message);
+                }
                 _ => assert!(reason.cause.is_none()),
             }
         }
@@ -415,8 +424,9 @@ fn ik_failures_in_a_ranking_carry_their_cause() {
     assert!(seen > 0);
 }
 
-/// With one branch, every bundled scene ranks as before the branches: the golden outputs
-/// recorded before issue 16 (`golden_<scene>_k1.json`), on every field they have but the
+/// With one branch (and the approach and retreat off), every bundled scene ranks as
+/// before the branches: the golden outputs recorded before issue 16
+/// (`golden_<scene>_k1.json`), on every field they have but the
 /// IK settings (which gained fields) and the reasons' messages (which now say which IK
 /// failure it is). Bit for bit but for what the collision distances feed: since issue
 /// 17, GJK starts from the pair's last simplex, so a distance that GJK decides may end
@@ -428,6 +438,9 @@ fn one_branch_gives_the_ranking_of_before_the_branches() {
     for stem in ["cylinder_pick_place", "mug_line_obstacle", "sliding_door"] {
         let mut scene = load_scene(&root().join(format!("assets/scenes/{stem}.yaml"))).unwrap();
         scene.params.ik.branches = 1;
+        // Recorded before the approach and retreat (issue 20) too: they are off here.
+        scene.params.approach = pgsel_core::grasp::scene::PathSpec::OFF;
+        scene.params.retreat = pgsel_core::grasp::scene::PathSpec::OFF;
         let got = rank(&scene, &RankOptions::default())
             .unwrap()
             .to_json(false);

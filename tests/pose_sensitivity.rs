@@ -187,8 +187,12 @@ fn the_result_does_not_depend_on_the_threads() {
     assert_eq!((on.grasps.len(), on.copies), (3, 32));
 }
 
-/// Scene (a) reduced to its winner, with the table raised by `dz`.
+/// Scene (a) reduced to its winner, with the table raised by `dz` (and the approach and
+/// retreat off: the raised table is about the transport's clearance, which the
+/// listed pose's `min_clearance` measures).
 fn winner_alone(dz: f64) -> Scene {
+    let best = rank(&scene_a(), &RankOptions::default()).unwrap();
+    let id = best.grasps[best.best.unwrap()].id.clone();
     let path = common::repo_root().join("assets/scenes/cylinder_pick_place.yaml");
     let text = std::fs::read_to_string(&path).unwrap();
     let from = "pose: {position: [0.55, 0, -0.02]}";
@@ -204,8 +208,10 @@ fn winner_alone(dz: f64) -> Scene {
         path.parent().unwrap(),
     )
     .unwrap();
-    s.grasps.retain(|g| g.id == "side-h2-a150");
+    s.grasps.retain(|g| g.id == id);
     assert_eq!(s.grasps.len(), 1);
+    s.params.approach = pgsel_core::grasp::scene::PathSpec::OFF;
+    s.params.retreat = pgsel_core::grasp::scene::PathSpec::OFF;
     with_pose(s, PoseSensitivitySpec::default())
 }
 

@@ -502,12 +502,15 @@ fn pose_sensitivity_flag_adds_the_footer_and_the_field() {
         table.contains("pose sensitivity (32 copies within ±5 mm and ±5° in the grasp frame"),
         "{table}"
     );
-    assert!(
-        table.contains("side-h2-a150 (rank 1, score -2.932): "),
-        "{table}"
-    );
     let j = pgsel(&["rank", s, "--format", "json", "--pose-sensitivity"]);
     let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
+    let best = &v["grasps"][v["best"].as_u64().unwrap() as usize];
+    let line = format!(
+        "{} (rank 1, score {:.3}): ",
+        best["id"].as_str().unwrap(),
+        best["score"].as_f64().unwrap()
+    );
+    assert!(table.contains(&line), "{line} in {table}");
     let p = &v["pose_sensitivity"];
     assert_eq!(p["grasps"].as_array().unwrap().len(), 3);
     assert_eq!(p["offsets"].as_array().unwrap().len(), 32);

@@ -7,6 +7,7 @@
 //! let report = rank(&scene, &RankOptions::default()).unwrap();
 //! println!("best: {:?}", report.best);
 //! ```
+mod approach;
 mod candidates;
 mod evaluate;
 pub mod feasibility;
@@ -18,6 +19,7 @@ pub mod output;
 pub mod pipeline;
 pub mod pose_sensitivity;
 pub mod ranking;
+mod reasons;
 pub mod refine;
 pub mod report;
 pub mod sample;
@@ -34,8 +36,8 @@ pub use pose_sensitivity::{GraspPoseSensitivity, PoseSensitivity};
 pub use ranking::{rank_costs, Ranking};
 pub use refine::{refine, RefineOptions, RefineReport, RefineStatus, StartGrasp};
 pub use report::{
-    output_schema, BranchReport, Branches, Closest, GraspReport, JointTrajectory, RankReport,
-    SampledPoses, Timings, SCHEMA_VERSION,
+    output_schema, ApproachPath, BranchReport, Branches, Closest, GraspReport, JointTrajectory,
+    RankReport, SampledPoses, Timings, SCHEMA_VERSION,
 };
 pub use scene::{
     load_scene, scene_from_spec, scene_from_text, scene_schema, Grasp, Object, PoseSensitivitySpec,
