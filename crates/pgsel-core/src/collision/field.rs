@@ -45,7 +45,7 @@ use crate::spatial::Se3;
 /// which is tight for elongated bodies facing a box face; for spheres the point–box bound is already exact (and
 /// needs no placement).
 #[inline]
-fn lower_bound(
+pub(super) fn lower_bound(
     c: &Vec3,
     r: Real,
     shape: &ConvexShape,

@@ -26,6 +26,9 @@
 //! - `spec.rs`: what a scene gives ([`ShapeSpec`], [`ObstacleSpec`], [`CollisionOptions`]);
 //!   `world.rs`: [`CollisionWorld`], its [`CollisionScratch`], [`SampleField`] and the
 //!   filters; `field_state.rs`: the field's passes and the state it carries.
+//! - `between.rs`: the certification of the motion between samples
+//!   ([`CollisionWorld::certify_path`]): travel bounds per body and joint, conservative
+//!   advancement per interval; `travel.rs`: its travel bounds and buffers.
 //! - `reference.rs`: the plain every-pair field and self-collision check the tests
 //!   compare against (hidden from the docs).
 //!
@@ -33,6 +36,7 @@
 //! links fixed to the base follow, `num_bodies()..num_bodies() + num_fixed_bodies()`, and
 //! only take part in self-collision.
 
+mod between;
 mod bodies;
 mod closest;
 mod describe;
@@ -62,9 +66,11 @@ mod reference;
 mod self_collision;
 mod shape;
 mod spec;
+mod travel;
 mod warm;
 mod world;
 
+pub use between::{PathChecks, PathHit, PathOther, PathStats, BETWEEN_EPSILON};
 pub use describe::{hull_triangles, ShapeDescription};
 pub use distance::{distance, distance_warm, PairDistance};
 pub use mesh::{load_mesh_hull, load_mesh_vertices};

@@ -7,6 +7,7 @@ use super::field_state::{field_rows, BodyState, FieldRows, PairState};
 use super::obstacles::{shape_from_spec, Obstacle};
 use super::shape::ConvexShape;
 use super::spec::{CollisionOptions, ObstacleSpec, ShapeSpec};
+use super::travel::{BetweenScratch, TravelBounds};
 use super::warm::WarmStart;
 use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, GeometryModel, Model};
@@ -46,6 +47,8 @@ pub struct CollisionWorld {
     pub(super) field_rows: FieldRows,
     /// Per candidate pair (as `self_pairs`): what its test in the run loop reads.
     pub(super) self_rows: Vec<SelfPairRow>,
+    /// The moving bodies' travel bounds between samples (`between.rs`).
+    pub(super) travel: TravelBounds,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -89,6 +92,8 @@ pub struct CollisionScratch {
     pub(super) centers: Vec<Vec3>,
     pub(super) centered: Vec<bool>,
     pub(super) self_state: SelfState,
+    /// The between-samples certifier's buffers and recorded rows.
+    pub(super) between: BetweenScratch,
 }
 
 /// The self-collision check's state carried between queries (see `self_collision::self_collision`).
@@ -119,6 +124,7 @@ impl CollisionScratch {
             .for_each(|p| p.warm = WarmStart::cold());
         self.placed = false;
         self.self_state.placed = false;
+        self.between.forget();
     }
 }
 
@@ -338,6 +344,7 @@ impl CollisionWorld {
             .map(|b| (tcp_body.is_some() && b.body == tcp_body) || below_tcp(b.link_index))
             .collect();
 
+        let travel = TravelBounds::new(model, &bodies[..num_moving]);
         Ok(Self {
             bodies,
             num_moving,
@@ -353,6 +360,7 @@ impl CollisionWorld {
             self_runs,
             field_rows,
             self_rows,
+            travel,
         })
     }
 
@@ -404,6 +412,7 @@ impl CollisionWorld {
         w.groups = groups;
         w.group_of = group_of;
         w.field_rows = field_rows(&w.bodies[..w.num_moving], &w.obstacles, &w.skip);
+        w.travel = TravelBounds::new(moved, &w.bodies[..w.num_moving]);
         w
     }
 
@@ -429,6 +438,11 @@ impl CollisionWorld {
                 pair_bound: vec![Real::NEG_INFINITY; self.self_pairs.len()],
                 warm: vec![WarmStart::cold(); self.self_pairs.len()],
             },
+            between: BetweenScratch::new(
+                self.num_moving,
+                self.self_pairs.len(),
+                self.num_model_bodies,
+            ),
         }
     }
 

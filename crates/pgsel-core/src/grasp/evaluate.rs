@@ -4,6 +4,7 @@
 //! the grasps of a scene, a [`Worker`] is one thread's scratch.
 use std::time::Instant;
 
+use super::between::{self, collision_reason, object_reason, self_reason};
 use super::feasibility::{effort_violation, velocity_violation, IkCause, Reason, ReasonCode};
 use super::objective::Costs;
 use super::objectives::{manipulability_cost, manipulability_index, safety_cost, torque_cost};
@@ -354,44 +355,6 @@ fn screen(
     hit.map_or(Ok(()), Err)
 }
 
-fn object_reason(world: &CollisionWorld, b: usize, k: usize) -> Reason {
-    let link = world.body_link(b);
-    Reason {
-        link: Some(link.to_string()),
-        ..Reason::new(
-            ReasonCode::ObjectCollision,
-            format!("link '{link}' overlaps the held object at sample {k}"),
-            Some(k),
-        )
-    }
-}
-
-fn self_reason(world: &CollisionWorld, a: usize, b: usize, k: usize) -> Reason {
-    let (la, lb) = (world.body_link(a), world.body_link(b));
-    Reason {
-        link: Some(la.to_string()),
-        obstacle: Some(lb.to_string()),
-        ..Reason::new(
-            ReasonCode::SelfCollision,
-            format!("links '{la}' and '{lb}' overlap at sample {k}"),
-            Some(k),
-        )
-    }
-}
-
-fn collision_reason(world: &CollisionWorld, b: usize, h: usize, k: usize) -> Reason {
-    let (link, obstacle) = (world.body_link(b), world.obstacle_id(h));
-    Reason {
-        link: Some(link.to_string()),
-        obstacle: Some(obstacle.to_string()),
-        ..Reason::new(
-            ReasonCode::Collision,
-            format!("link '{link}' touches obstacle '{obstacle}' at sample {k}"),
-            Some(k),
-        )
-    }
-}
-
 /// The reason of a trajectory IK failure, with which of the three it is and the knob
 /// to try (`docs/method.md#ik-failures`).
 fn ik_reason(model: &Model, ik: &crate::ik::IkSettings, f: TrajectoryFailure) -> Reason {
@@ -684,6 +647,7 @@ fn evaluate_motion(
             continue;
         }
         let f = world.sample(model, &w.data, &mut w.coll, params.delta);
+        world.record_sample(k, &w.q[k], &mut w.coll);
         j_c += f.cost;
         if keep_series {
             if let Some((b, h)) = f.closest {
@@ -735,6 +699,9 @@ fn evaluate_motion(
         if let Some((k, (b, h))) = contact {
             return Err(collision_reason(world, b, h, k));
         }
+        let checks = between::obstacle_checks(params);
+        let coll = (&mut w.data, &mut w.coll);
+        between::certify(model, world, coll, &w.q, checks, &mut w.time.collision)?;
     }
     if let Some((k, b)) = object_hit {
         return Err(object_reason(world, b, k));
@@ -742,6 +709,9 @@ fn evaluate_motion(
     if let Some((k, (a, b))) = self_hit {
         return Err(self_reason(world, a, b, k));
     }
+    let checks = between::self_checks(params, &p.filter);
+    let coll = (&mut w.data, &mut w.coll);
+    between::certify(model, world, coll, &w.q, checks, &mut w.time.collision)?;
 
     // Manipulability (eqs. 6-7) and safety (eqs. 4-5).
     let t0 = Instant::now();

@@ -33,10 +33,16 @@ pub enum ReasonCode {
     EffortLimit,
     /// An arm body touches an obstacle.
     Collision,
+    /// An arm body touches an obstacle between two samples, the joints interpolated
+    /// linearly (`docs/method.md#between-samples`).
+    CollisionBetween,
     /// An arm body overlaps the held object.
     ObjectCollision,
     /// Two non-adjacent arm bodies overlap.
     SelfCollision,
+    /// Two non-adjacent arm bodies touch between two samples, the joints interpolated
+    /// linearly (`docs/method.md#between-samples`).
+    SelfCollisionBetween,
     /// The TCP Jacobian is degenerate (`a_k < 1e-12`).
     Degenerate,
     /// A cost came out NaN or infinite.
@@ -53,8 +59,10 @@ impl ReasonCode {
             ReasonCode::VelocityLimit => "velocity_limit",
             ReasonCode::EffortLimit => "effort_limit",
             ReasonCode::Collision => "collision",
+            ReasonCode::CollisionBetween => "collision_between",
             ReasonCode::ObjectCollision => "object_collision",
             ReasonCode::SelfCollision => "self_collision",
+            ReasonCode::SelfCollisionBetween => "self_collision_between",
             ReasonCode::Degenerate => "degenerate",
             ReasonCode::NonFinite => "non_finite",
         }
@@ -79,6 +87,11 @@ pub struct Reason {
     /// For `ik_failed` and `joint_step`: which of the three IK failures it is
     /// (`docs/method.md#ik-failures`); `null` otherwise.
     pub cause: Option<IkCause>,
+    /// For `collision_between` and `self_collision_between`: the parameter `s` in
+    /// `(0, 1)` of the point between `sample` and `sample + 1` where the contact was
+    /// found (`docs/method.md#between-samples`); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub s: Option<Real>,
 }
 
 /// Which of the three IK failures a grasp's `ik_failed` or `joint_step` is
@@ -119,6 +132,7 @@ impl Reason {
             link: None,
             obstacle: None,
             cause: None,
+            s: None,
         }
     }
 }

@@ -7,6 +7,7 @@
 //! let report = rank(&scene, &RankOptions::default()).unwrap();
 //! println!("best: {:?}", report.best);
 //! ```
+mod between;
 mod candidates;
 mod evaluate;
 pub mod feasibility;

@@ -500,6 +500,10 @@ pub struct ChecksSpec {
     pub object_collision: bool,
     /// Arm against itself.
     pub self_collision: bool,
+    /// The motion between samples, the joints interpolated linearly: arm against
+    /// obstacles (unless `allow_collision`) and, with `self_collision`, against itself
+    /// (`docs/method.md#between-samples`).
+    pub between_samples: bool,
 }
 
 impl Default for ChecksSpec {
@@ -509,6 +513,7 @@ impl Default for ChecksSpec {
             effort_limit: true,
             object_collision: true,
             self_collision: true,
+            between_samples: true,
         }
     }
 }

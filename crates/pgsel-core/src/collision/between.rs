@@ -1,0 +1,503 @@
+//! Certification of the motion between samples (`docs/method.md#between-samples`).
+//!
+//! Motion model: between consecutive rows `q_k`, `q_{k+1}` of a joint path the joints move
+//! linearly, `q(s) = q_k + s (q_{k+1} − q_k)`, `s ∈ [0, 1]`. A point `p` of the body on
+//! model body `b` then moves at `|dp/ds| ≤ Σ_{i ≤ b} |Δq_i| r_i(p)`, `r_i(p)` its
+//! distance from joint `i`'s axis (revolute) or 1 (prismatic). [`TravelBounds`] holds
+//! `r_ij`, an upper bound of `r_i` over body `j`'s points valid in every configuration:
+//! the distance from axis `i` of the next joint's origin (constant in body `i`'s frame),
+//! plus the lengths of the joint offsets down to body `j`'s frame, plus the distance of
+//! body `j`'s points from its frame's origin (prismatic joints in between add their
+//! largest `|q|` over the interval). So over `[a, b] ⊂ [0, 1]` no point of body `j`
+//! travels more than `(b − a) T_j`, `T_j = Σ_i |Δq_i| r_ij`.
+//!
+//! Conservative advancement with both ends: when lower bounds `d_a`, `d_b` on the
+//! distance at `a` and `b` satisfy `d_a + d_b > (b − a) T_j`, the body is clear of every
+//! obstacle on all of `[a, b]` (it can close at most `(b − a) T_j` in all). Otherwise
+//! `[a, a + d_a/T_j]` and `[b − d_b/T_j, b]` are clear and the body is queried at the
+//! middle `m` of the gap between them; the pair is declared in contact once the lower
+//! bound at a query point is at most [`BETWEEN_EPSILON`], else both halves are checked
+//! again. A half of length below `2 ε / T_j` with ends above `ε` always clears, so the
+//! subdivision ends. At the samples the distances are those the field has already
+//! computed ([`CollisionWorld::record_sample`]): an interval that clears from its ends
+//! costs no distance query at all.
+//!
+//! Self-collision: two bodies' distance changes only through the joints that move one
+//! and not the other (those after the lower one's model body), so the pair's travel is
+//! `Σ_{i ∈ (b_x, b_y]} |Δq_i| r_iy`; the ends are bounded by the bounding spheres first,
+//! then by the pair query.
+
+use super::distance::separation_unchecked;
+use super::field::lower_bound;
+use super::shape::ConvexShape;
+use super::travel::BetweenScratch;
+use super::warm::WarmStart;
+use super::world::{CollisionScratch, CollisionWorld, SelfCollisionFilter};
+use crate::algorithm::forward_kinematics;
+use crate::math::Real;
+use crate::model::{Data, Model};
+use crate::spatial::Se3;
+
+/// The resolution of the certification: a (body, obstacle) or self pair whose distance
+/// lower bound at a point inside an interval is at most this (m) is declared in contact.
+pub const BETWEEN_EPSILON: Real = 1e-4;
+
+/// Subtracted from each end's distance before the clearance test: a margin over the
+/// pair query's rounding (GJK stops within [`GJK_TOLERANCE`](super::GJK_TOLERANCE)).
+const SLACK: Real = 1e-9;
+
+/// A gap narrower than this (in `s`) that does not clear is declared in contact
+/// (unreachable with finite distances: see the module docs).
+const MIN_GAP: Real = 1e-12;
+
+/// What [`CollisionWorld::certify_path`] checks.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PathChecks<'a> {
+    /// The moving bodies against the obstacles (pairs of `allowed_contacts` excepted).
+    pub obstacles: bool,
+    /// The self-collision candidate pairs, those `filter` allows excepted.
+    pub self_collision: Option<&'a SelfCollisionFilter>,
+}
+
+/// The counts of one certification.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PathStats {
+    /// Intervals certified (path rows − 1, finite ones).
+    pub intervals: usize,
+    /// (interval, body or pair) units that did not clear from the interval's ends.
+    pub subdivided: usize,
+    /// Points inside intervals where the arm was placed and queried.
+    pub points: usize,
+    /// Pair distance queries against obstacles (at points inside intervals, and at path
+    /// rows whose field [`CollisionWorld::record_sample`] did not record).
+    pub queries: usize,
+    /// Pair distance queries of self pairs (at rows and inside intervals).
+    pub self_queries: usize,
+}
+
+/// What a body hit between two rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathOther {
+    /// Obstacle `h` of the world.
+    Obstacle(usize),
+    /// Body `b` of the world (self-collision; moving or fixed).
+    Body(usize),
+}
+
+/// The first contact found between two rows of a path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathHit {
+    /// Between rows `interval` and `interval + 1`.
+    pub interval: usize,
+    /// The parameter in `(0, 1)` of the point where it was found.
+    pub s: Real,
+    /// The moving body (for self-collision, the pair's first body).
+    pub body: usize,
+    /// The obstacle or the second body.
+    pub other: PathOther,
+    /// The counts up to the hit.
+    pub stats: PathStats,
+}
+
+/// Moving body `j`'s lower bound on its distance to the nearest obstacle at the placement
+/// in `data.omi`, and that obstacle: exact where below `need` (a pair known to be at least
+/// `need` away gives that bound only). `(inf, usize::MAX)` when every obstacle is allowed.
+fn body_distance(
+    w: &CollisionWorld,
+    model: &Model,
+    data: &Data,
+    j: usize,
+    need: Real,
+    queries: &mut usize,
+) -> (Real, usize) {
+    let body = &w.bodies[j];
+    let nh = w.obstacles.len();
+    let pose = body.pose(model, &data.omi);
+    let c = pose.act_point(&body.shape.bound_center);
+    let mut best = (Real::INFINITY, usize::MAX);
+    for (h, o) in w.obstacles.iter().enumerate() {
+        if w.skip[j * nh + h] {
+            continue;
+        }
+        let mut placed = || pose;
+        let lb = lower_bound(&c, body.shape.bound_radius, &body.shape, &mut placed, o);
+        if lb >= best.0 || lb > need {
+            if lb < best.0 {
+                best = (lb, h);
+            }
+            continue;
+        }
+        *queries += 1;
+        let stop = need.min(best.0);
+        let d = separation_unchecked(
+            &body.shape,
+            &pose,
+            &o.shape,
+            &o.pose,
+            &mut WarmStart::cold(),
+            stop,
+        )
+        .distance;
+        if d < best.0 {
+            best = (d, h);
+        }
+    }
+    best
+}
+
+/// A lower bound on the distance of bodies `x` and `y` at the placement in `data.omi`:
+/// the bounding spheres', or with `exact` the pair query's (stopping above `need`).
+fn pair_distance(
+    w: &CollisionWorld,
+    model: &Model,
+    data: &Data,
+    (x, y): (usize, usize),
+    need: Real,
+    exact: bool,
+) -> Real {
+    let place = |j: usize| -> (Se3, &ConvexShape) {
+        let p = if j < w.num_moving {
+            w.bodies[j].pose(model, &data.omi)
+        } else {
+            w.fixed_poses[j - w.num_moving]
+        };
+        (p, &w.bodies[j].shape)
+    };
+    let ((px, sx), (py, sy)) = (place(x), place(y));
+    let spheres = (py.act_point(&sy.bound_center) - px.act_point(&sx.bound_center)).norm()
+        - sx.bound_radius
+        - sy.bound_radius;
+    if !exact || spheres > need {
+        return spheres;
+    }
+    separation_unchecked(sx, &px, sy, &py, &mut WarmStart::cold(), need)
+        .distance
+        .max(spheres)
+}
+
+/// One unit (a body against the obstacles, or a self pair) over one interval whose ends
+/// did not clear: conservative advancement with both ends (module docs). `dist(data,
+/// need)` is the unit's lower bound at the placement in `data.omi`, with the obstacle or
+/// body it is against. `Some((s, other))` at the first contact.
+#[allow(clippy::too_many_arguments)]
+fn refine<F>(
+    model: &Model,
+    data: &mut Data,
+    bs: &mut BetweenScratch,
+    qk: &[Real],
+    travel: Real,
+    (da, db): (Real, Real),
+    points: &mut usize,
+    mut dist: F,
+) -> Option<(Real, usize)>
+where
+    F: FnMut(&Data, Real) -> (Real, usize),
+{
+    bs.stack.clear();
+    bs.stack.push([0.0, 1.0, da, db]);
+    while let Some([a, b, da, db]) = bs.stack.pop() {
+        let gap = (b - a) * travel - (da - SLACK) - (db - SLACK);
+        if gap < 0.0 {
+            continue;
+        }
+        let lo = a + (da / travel).max(0.0);
+        let hi = b - (db / travel).max(0.0);
+        let m = (0.5 * (lo + hi)).clamp(a, b);
+        for ((q, &q0), &d) in bs.q.iter_mut().zip(qk).zip(&bs.dq) {
+            *q = q0 + m * d;
+        }
+        *points += 1;
+        if forward_kinematics(model, data, &bs.q).is_err() {
+            continue;
+        }
+        let (dm, other) = dist(data, 0.5 * gap + 2.0 * SLACK);
+        if dm <= BETWEEN_EPSILON || b - a < MIN_GAP {
+            return Some((m, other));
+        }
+        bs.stack.push([m, b, dm, db]);
+        bs.stack.push([a, m, da, dm]);
+    }
+    None
+}
+
+impl CollisionWorld {
+    /// Record the field's per-body distances of the sample just computed by
+    /// [`CollisionWorld::sample`] at joint row `q`, as row `k` of the path
+    /// [`CollisionWorld::certify_path`] will certify next: the certifier then needs no
+    /// distance query at that row. A row is used only if the path's row `k` is `q`, bit for
+    /// bit; [`CollisionScratch::reset`] forgets every row.
+    pub fn record_sample(&self, k: usize, q: &[Real], scratch: &mut CollisionScratch) {
+        let (nb, nq) = (self.num_moving, q.len());
+        if self.obstacles.is_empty() || !q.iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let bs = &mut scratch.between;
+        if bs.rec_ok.len() <= k {
+            bs.rec_ok.resize(k + 1, false);
+            bs.rec_q.resize((k + 1) * nq, 0.0);
+            bs.rec_d.resize((k + 1) * nb, 0.0);
+        }
+        bs.rec_q[k * nq..(k + 1) * nq].copy_from_slice(q);
+        for (d, &(best, _)) in bs.rec_d[k * nb..(k + 1) * nb].iter_mut().zip(&scratch.best) {
+            *d = best;
+        }
+        bs.rec_ok[k] = true;
+    }
+
+    /// An upper bound on how far any point of moving body `j` travels when the joints
+    /// move linearly from `qa` to `qb` (`Σ_i |Δq_i| r_ij`, `docs/method.md#between-samples`).
+    ///
+    /// # Panics
+    /// When `j >= num_bodies()` or `qa`, `qb` are shorter than the model's `nq`.
+    pub fn travel_bound(&self, j: usize, qa: &[Real], qb: &[Real]) -> Real {
+        let dq: Vec<Real> = qa.iter().zip(qb).map(|(a, b)| b - a).collect();
+        let qmax: Vec<Real> = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| a.abs().max(b.abs()))
+            .collect();
+        self.travel.travel(j, 0, &dq, &qmax)
+    }
+
+    /// Certify the motion between consecutive rows of the joint path `path` (each row a
+    /// configuration of `model`, the model this world was built for): with the joints
+    /// interpolated linearly between rows, no moving body touches an obstacle
+    /// (`checks.obstacles`; pairs of `allowed_contacts` excepted) and no candidate self
+    /// pair touches (`checks.self_collision`), to the resolution [`BETWEEN_EPSILON`]
+    /// (`docs/method.md#between-samples`). The rows themselves are not checked (that is
+    /// the per-sample checks' job): a row in contact makes the intervals next to it
+    /// subdivide until a point inside is.
+    ///
+    /// The distances at rows recorded with [`CollisionWorld::record_sample`] are reused;
+    /// other rows are queried. `data` is overwritten (forward kinematics at the rows and
+    /// the points inside). Intervals with a non-finite row are skipped. Obstacles are
+    /// checked over the whole path before self pairs, so the hit reported is the first
+    /// in that order, then by interval, then by body or pair.
+    ///
+    /// An extra obstacle (such as the object at a fixed pose, exempting the hand) is a
+    /// world with it among the obstacles and `allowed_contacts` for the exempt links.
+    ///
+    /// # Errors
+    /// The first contact found, as a [`PathHit`] (with the counts up to it).
+    pub fn certify_path(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        scratch: &mut CollisionScratch,
+        path: &[Vec<Real>],
+        checks: PathChecks<'_>,
+    ) -> Result<PathStats, Box<PathHit>> {
+        let mut stats = PathStats::default();
+        if checks.obstacles && !self.obstacles.is_empty() {
+            self.certify_obstacles(model, data, scratch, path, &mut stats)?;
+        }
+        if let Some(filter) = checks.self_collision {
+            self.certify_self(model, data, scratch, path, filter, &mut stats)?;
+        }
+        stats.intervals = path
+            .windows(2)
+            .filter(|w| w.iter().flatten().all(|v| v.is_finite()))
+            .count();
+        Ok(stats)
+    }
+
+    /// Per moving body: its distance at row `k` into `ends`, recorded or queried.
+    fn row_distances(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        bs: &mut BetweenScratch,
+        path: &[Vec<Real>],
+        k: usize,
+        into_a: bool,
+        queries: &mut usize,
+    ) {
+        let (nb, nq) = (self.num_moving, model.nq());
+        let q = &path[k];
+        let recorded = bs.rec_ok.get(k).copied().unwrap_or(false)
+            && bs.rec_q[k * nq..(k + 1) * nq]
+                .iter()
+                .zip(q)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        let ends = if into_a { &mut bs.end_a } else { &mut bs.end_b };
+        if recorded {
+            ends[..nb].copy_from_slice(&bs.rec_d[k * nb..(k + 1) * nb]);
+            return;
+        }
+        if forward_kinematics(model, data, q).is_err() {
+            ends[..nb].iter_mut().for_each(|d| *d = Real::NAN);
+            return;
+        }
+        for (j, d) in ends[..nb].iter_mut().enumerate() {
+            *d = body_distance(self, model, data, j, Real::INFINITY, queries).0;
+        }
+    }
+
+    fn interval_motion(bs: &mut BetweenScratch, qa: &[Real], qb: &[Real]) -> bool {
+        for (((d, m), a), b) in bs.dq.iter_mut().zip(bs.qmax.iter_mut()).zip(qa).zip(qb) {
+            *d = b - a;
+            *m = a.abs().max(b.abs());
+        }
+        bs.dq.iter().all(|d| d.is_finite())
+    }
+
+    fn certify_obstacles(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        scratch: &mut CollisionScratch,
+        path: &[Vec<Real>],
+        stats: &mut PathStats,
+    ) -> Result<(), Box<PathHit>> {
+        let bs = &mut scratch.between;
+        let nb = self.num_moving;
+        for k in 0..path.len().saturating_sub(1) {
+            if k == 0 {
+                self.row_distances(model, data, bs, path, 0, true, &mut stats.queries);
+            } else {
+                std::mem::swap(&mut bs.end_a, &mut bs.end_b);
+            }
+            self.row_distances(model, data, bs, path, k + 1, false, &mut stats.queries);
+            if !Self::interval_motion(bs, &path[k], &path[k + 1]) {
+                continue;
+            }
+            for j in 0..nb {
+                let (da, db) = (bs.end_a[j], bs.end_b[j]);
+                let t = self.travel.travel(j, 0, &bs.dq, &bs.qmax);
+                if !(da + db - 2.0 * SLACK <= t) {
+                    continue; // clear from both ends (or no obstacle, or non-finite)
+                }
+                stats.subdivided += 1;
+                let queries = &mut stats.queries;
+                let hit = refine(
+                    model,
+                    data,
+                    bs,
+                    &path[k],
+                    t,
+                    (da, db),
+                    &mut stats.points,
+                    |data, need| body_distance(self, model, data, j, need, queries),
+                );
+                if let Some((s, h)) = hit {
+                    return Err(Box::new(PathHit {
+                        interval: k,
+                        s,
+                        body: j,
+                        other: PathOther::Obstacle(h),
+                        stats: *stats,
+                    }));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn certify_self(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        scratch: &mut CollisionScratch,
+        path: &[Vec<Real>],
+        filter: &SelfCollisionFilter,
+        stats: &mut PathStats,
+    ) -> Result<(), Box<PathHit>> {
+        let bs = &mut scratch.between;
+        let np = self.self_pairs.len();
+        let model_body = |j: usize| {
+            if j < self.num_moving {
+                self.bodies[j].body
+            } else {
+                None
+            }
+        };
+        for k in 0..path.len().saturating_sub(1) {
+            // Bounding-sphere bounds at both rows (row k's carried over from the last
+            // interval); pair queries only where they do not clear.
+            if k > 0 {
+                std::mem::swap(&mut bs.end_a, &mut bs.end_b);
+                std::mem::swap(&mut bs.exact_a, &mut bs.exact_b);
+            }
+            for (row, at_b) in [(k, false), (k + 1, true)] {
+                if row == k && k > 0 {
+                    continue;
+                }
+                let placed = forward_kinematics(model, data, &path[row]).is_ok();
+                let (ends, exact) = if at_b {
+                    (&mut bs.end_b, &mut bs.exact_b)
+                } else {
+                    (&mut bs.end_a, &mut bs.exact_a)
+                };
+                for p in 0..np {
+                    ends[p] = if placed {
+                        pair_distance(self, model, data, self.self_pairs[p], 0.0, false)
+                    } else {
+                        Real::NAN
+                    };
+                    exact[p] = false;
+                }
+            }
+            if !Self::interval_motion(bs, &path[k], &path[k + 1]) {
+                continue;
+            }
+            for p in 0..np {
+                if filter.allowed.get(p).copied().unwrap_or(false) {
+                    continue;
+                }
+                let (x, y) = self.self_pairs[p];
+                // The pair's relative travel: the joints after the lower model body.
+                let (bx, by) = (model_body(x), model_body(y));
+                let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
+                let Some(_) = model_body(upper) else { continue }; // both on the base
+                let first = lower.map_or(0, |b| b + 1);
+                let t = self.travel.travel(upper, first, &bs.dq, &bs.qmax);
+                let clear = |bs: &BetweenScratch| !(bs.end_a[p] + bs.end_b[p] - 2.0 * SLACK <= t);
+                if clear(bs) {
+                    continue;
+                }
+                // The pair query at the ends, then subdivision.
+                for at_b in [false, true] {
+                    let (ends, exact, q) = if at_b {
+                        (&mut bs.end_b, &mut bs.exact_b, &path[k + 1])
+                    } else {
+                        (&mut bs.end_a, &mut bs.exact_a, &path[k])
+                    };
+                    if !exact[p] && forward_kinematics(model, data, q).is_ok() {
+                        stats.self_queries += 1;
+                        ends[p] = pair_distance(self, model, data, (x, y), t, true);
+                        exact[p] = true;
+                    }
+                }
+                if clear(bs) {
+                    continue;
+                }
+                stats.subdivided += 1;
+                let queries = &mut stats.self_queries;
+                let (da, db) = (bs.end_a[p], bs.end_b[p]);
+                let hit = refine(
+                    model,
+                    data,
+                    bs,
+                    &path[k],
+                    t,
+                    (da, db),
+                    &mut stats.points,
+                    |data, need| {
+                        *queries += 1;
+                        (pair_distance(self, model, data, (x, y), need, true), y)
+                    },
+                );
+                if let Some((s, _)) = hit {
+                    return Err(Box::new(PathHit {
+                        interval: k,
+                        s,
+                        body: x,
+                        other: PathOther::Body(y),
+                        stats: *stats,
+                    }));
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,123 @@
+//! The collision reasons (`docs/method.md#feasibility`): at a sample, and between two
+//! samples with the certifier of `docs/method.md#between-samples`
+//! ([`CollisionWorld::certify_path`]).
+use std::time::{Duration, Instant};
+
+use super::feasibility::{Reason, ReasonCode};
+use super::scene::ParamsSpec;
+use crate::collision::{
+    CollisionScratch, CollisionWorld, PathChecks, PathHit, PathOther, SelfCollisionFilter,
+};
+use crate::math::Real;
+use crate::model::{Data, Model};
+
+/// The obstacle part of the between-samples check, as `params` asks for it: on with
+/// `checks.between_samples` unless `allow_collision`.
+pub(super) fn obstacle_checks(params: &ParamsSpec) -> PathChecks<'static> {
+    PathChecks {
+        obstacles: params.checks.between_samples && !params.allow_collision,
+        self_collision: None,
+    }
+}
+
+/// The self-collision part: on with `checks.between_samples` and `checks.self_collision`.
+pub(super) fn self_checks<'a>(
+    params: &ParamsSpec,
+    filter: &'a SelfCollisionFilter,
+) -> PathChecks<'a> {
+    PathChecks {
+        obstacles: false,
+        self_collision: (params.checks.between_samples && params.checks.self_collision)
+            .then_some(filter),
+    }
+}
+
+/// Certify the tracked joint path `q` (its samples' field recorded in `coll`) against
+/// `checks`; the first contact as a `collision_between` or `self_collision_between`
+/// reason. The time goes to `time`.
+pub(super) fn certify(
+    model: &Model,
+    world: &CollisionWorld,
+    (data, coll): (&mut Data, &mut CollisionScratch),
+    q: &[Vec<Real>],
+    checks: PathChecks<'_>,
+    time: &mut Duration,
+) -> Result<(), Reason> {
+    if !checks.obstacles && checks.self_collision.is_none() {
+        return Ok(());
+    }
+    let t0 = Instant::now();
+    let r = world.certify_path(model, data, coll, q, checks);
+    *time += t0.elapsed();
+    r.map(|_| ()).map_err(|hit| between_reason(world, &hit))
+}
+
+/// The reason of a contact between samples `hit.interval` and `hit.interval + 1`.
+pub(crate) fn between_reason(world: &CollisionWorld, hit: &PathHit) -> Reason {
+    let (k, s) = (hit.interval, hit.s);
+    let link = world.body_link(hit.body);
+    let (code, other, message) = match hit.other {
+        PathOther::Obstacle(h) => {
+            let o = world.obstacle_id(h);
+            let m = format!(
+                "link '{link}' touches obstacle '{o}' between samples {k} and {} (s = {s:.3} \
+                 of the way, the joints interpolated linearly); every sample is clear",
+                k + 1
+            );
+            (ReasonCode::CollisionBetween, o, m)
+        }
+        PathOther::Body(b) => {
+            let lb = world.body_link(b);
+            let m = format!(
+                "links '{link}' and '{lb}' touch between samples {k} and {} (s = {s:.3} of \
+                 the way, the joints interpolated linearly); every sample is clear",
+                k + 1
+            );
+            (ReasonCode::SelfCollisionBetween, lb, m)
+        }
+    };
+    Reason {
+        link: Some(link.to_string()),
+        obstacle: Some(other.to_string()),
+        s: Some(s),
+        ..Reason::new(code, message, Some(k))
+    }
+}
+
+pub(super) fn object_reason(world: &CollisionWorld, b: usize, k: usize) -> Reason {
+    let link = world.body_link(b);
+    Reason {
+        link: Some(link.to_string()),
+        ..Reason::new(
+            ReasonCode::ObjectCollision,
+            format!("link '{link}' overlaps the held object at sample {k}"),
+            Some(k),
+        )
+    }
+}
+
+pub(super) fn self_reason(world: &CollisionWorld, a: usize, b: usize, k: usize) -> Reason {
+    let (la, lb) = (world.body_link(a), world.body_link(b));
+    Reason {
+        link: Some(la.to_string()),
+        obstacle: Some(lb.to_string()),
+        ..Reason::new(
+            ReasonCode::SelfCollision,
+            format!("links '{la}' and '{lb}' overlap at sample {k}"),
+            Some(k),
+        )
+    }
+}
+
+pub(super) fn collision_reason(world: &CollisionWorld, b: usize, h: usize, k: usize) -> Reason {
+    let (link, obstacle) = (world.body_link(b), world.obstacle_id(h));
+    Reason {
+        link: Some(link.to_string()),
+        obstacle: Some(obstacle.to_string()),
+        ..Reason::new(
+            ReasonCode::Collision,
+            format!("link '{link}' touches obstacle '{obstacle}' at sample {k}"),
+            Some(k),
+        )
+    }
+}
