@@ -21,4 +21,4 @@ pub use kinematics::{
 pub use payload::{validate_inertia, Payload};
 pub use rnea::{gravity, rnea};
 #[cfg(test)]
-pub(crate) use shared::{panda_fast_path_variants, random_arm};
+pub(crate) use shared::{panda_fast_path_variants, random_arm, random_arm_urdf};

@@ -210,7 +210,8 @@ where
         if forward_kinematics(model, data, &bs.q).is_err() {
             continue;
         }
-        let (dm, other) = dist(data, 0.5 * gap + 2.0 * SLACK);
+        // Never below twice the resolution: a bound at most ε is then the pair query's.
+        let (dm, other) = dist(data, (0.5 * gap + 2.0 * SLACK).max(2.0 * BETWEEN_EPSILON));
         if dm <= BETWEEN_EPSILON || b - a < MIN_GAP {
             return Some((m, other));
         }

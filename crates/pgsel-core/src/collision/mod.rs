@@ -37,6 +37,8 @@
 //! only take part in self-collision.
 
 mod between;
+#[cfg(test)]
+mod between_tests;
 mod bodies;
 mod closest;
 mod describe;
