@@ -70,6 +70,9 @@ impl TravelBounds {
     /// within `|q_m| ≤ qmax_m`.
     #[inline]
     pub(super) fn travel(&self, j: usize, first: usize, dq: &[Real], qmax: &[Real]) -> Real {
+        if self.nq == 0 {
+            return 0.0;
+        }
         let mb = self.body[j];
         let row = &self.r[j * self.nq..(j + 1) * self.nq];
         let mut t = 0.0;

@@ -259,7 +259,11 @@ pub(super) fn highlight_entities(
     };
     let mut names = Vec::new();
     names.extend(reason.link.clone());
-    if reason.code == pgsel_core::grasp::ReasonCode::SelfCollision {
+    if matches!(
+        reason.code,
+        pgsel_core::grasp::ReasonCode::SelfCollision
+            | pgsel_core::grasp::ReasonCode::SelfCollisionBetween
+    ) {
         names.extend(reason.obstacle.clone());
     }
     let red = rgba(1.0, 0.05, 0.05, 0.75);

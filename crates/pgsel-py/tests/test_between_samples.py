@@ -1,0 +1,170 @@
+"""The motion between samples (issue 20, docs/method.md#between-samples), through the CLI.
+
+A 2 mm plate is placed across the hand's path halfway between two samples of a coarse
+trajectory. coal (3.x, through Pinocchio's geometry of the same URDF) checks the geometry
+independently: every collision element is clear of the plate at every sample of the
+joint path pgsel reports, and the hand overlaps it at the middle of the interval and at
+the point pgsel names. The grasp must then be `collision_between` at that interval with
+the plate named; the same plate lifted out of the way (coal: clear at 200 points of every
+interval) leaves the grasp feasible.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pin = pytest.importorskip("pinocchio")
+coal = pytest.importorskip("coal")
+
+REPO = Path(__file__).resolve().parents[3]
+URDF = REPO / "assets/robots/panda/panda.urdf"
+TCP = "panda_hand_tcp"
+PLATE = [0.002, 0.03, 0.03]
+
+
+def pgsel_bin() -> Path:
+    env = os.environ.get("PGSEL_CLI") or os.environ.get("PGSEL_BIN")
+    if env:
+        return Path(env)
+    for p in (REPO / "target/release/pgsel", REPO / "target/debug/pgsel"):
+        if p.is_file():
+            return p
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "pgsel-cli"], cwd=REPO, check=True)
+    return REPO / "target/release/pgsel"
+
+
+def scene(obstacles, between=True):
+    # A side grasp from the robot's side (approach along +x), the object carried 0.6 m
+    # across in three steps of 0.2 m.
+    R = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+    q = pin.Quaternion(R)
+    return {
+        "robot": {"urdf": "builtin:panda", "tcp": TCP},
+        "object": {"mass": 0.2, "inertia": {"ixx": 1e-4, "iyy": 1e-4, "izz": 1e-4}},
+        "trajectory": {
+            "dt": 1.0,
+            "keyframes": [
+                {"t": 0.0, "position": [0.45, -0.3, 0.35]},
+                {"t": 3.0, "position": [0.45, 0.3, 0.35]},
+            ],
+        },
+        "grasps": [{"id": "g", "position": [-0.03, 0.0, 0.0], "quaternion": [q.x, q.y, q.z, q.w]}],
+        "obstacles": obstacles,
+        "params": {"ik": {"max_joint_step": 1.0}, "checks": {"between_samples": between}},
+    }
+
+
+def rank(tmp_path: Path, doc, name: str):
+    path = tmp_path / f"{name}.json"
+    path.write_text(json.dumps(doc))
+    out = subprocess.run(
+        [str(pgsel_bin()), "rank", str(path), "--format", "json", "--trajectories"],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+def reduced_panda():
+    full = pin.buildModelFromUrdf(str(URDF))
+    geom = pin.buildGeomFromUrdf(full, str(URDF), pin.COLLISION, package_dirs=[str(URDF.parent)])
+    lock = [full.getJointId(n) for n in ("panda_finger_joint1", "panda_finger_joint2")]
+    model, geom = pin.buildReducedModel(full, geom, lock, pin.neutral(full))
+    return model, geom
+
+
+def plate_obstacle(center, normal, name="plate"):
+    x = normal / np.linalg.norm(normal)
+    y = np.cross([0.0, 0.0, 1.0], x)
+    y /= np.linalg.norm(y)
+    R = np.column_stack([x, y, np.cross(x, y)])
+    q = pin.Quaternion(R)
+    pose = {"position": [float(v) for v in center], "quaternion": [q.x, q.y, q.z, q.w]}
+    return {"id": name, "box": {"size": PLATE}, "pose": pose}, pin.SE3(R, np.asarray(center))
+
+
+class Geometry:
+    """The arm's collision elements (coal, placed by Pinocchio) against one box."""
+
+    def __init__(self, placement: pin.SE3):
+        self.model, self.geom = reduced_panda()
+        self.data = self.model.createData()
+        self.gdata = pin.GeometryData(self.geom)
+        self.box = coal.Box(*PLATE)
+        self.tf = coal.Transform3s(placement.rotation, placement.translation)
+
+    def distances(self, q):
+        """Per link, the smallest signed distance of its elements to the box at `q`."""
+        pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, np.asarray(q))
+        out = {}
+        for i, obj in enumerate(self.geom.geometryObjects):
+            M = self.gdata.oMg[i]
+            tf = coal.Transform3s(M.rotation, M.translation)
+            req, res = coal.DistanceRequest(), coal.DistanceResult()
+            req.enable_signed_distance = True
+            d = coal.distance(obj.geometry, tf, self.box, self.tf, req, res)
+            link = self.model.frames[obj.parentFrame].name
+            out[link] = min(out.get(link, np.inf), d)
+        return out
+
+
+def test_thin_plate_between_samples_is_caught(tmp_path):
+    free = rank(tmp_path, scene([]), "free")
+    g = free["grasps"][0]
+    assert g["feasible"], g["reason"]
+    q = np.array(g["trajectory"]["q"])
+    assert len(q) == 4
+    model, _ = reduced_panda()
+    data = model.createData()
+    tcp = model.getFrameId(TCP)
+
+    def tcp_at(qq):
+        pin.framesForwardKinematics(model, data, np.asarray(qq))
+        return data.oMf[tcp].translation.copy()
+
+    # Across the hand's path at the middle of interval 1 (samples 1 and 2), the joints
+    # interpolated linearly.
+    mid = 0.5 * (q[1] + q[2])
+    normal = tcp_at(q[2]) - tcp_at(q[1])
+    plate, placement = plate_obstacle(tcp_at(mid), normal)
+    geo = Geometry(placement)
+    for k, row in enumerate(q):
+        d = geo.distances(row)
+        assert min(d.values()) > 0.005, f"sample {k} touches the plate: {d}"
+    d = geo.distances(mid)
+    assert min(d.values()) < -0.001, f"the hand should be deep in the plate at mid-interval: {d}"
+
+    res = rank(tmp_path, scene([plate]), "plate")
+    g = res["grasps"][0]
+    assert np.array_equal(np.array(g["trajectory"]["q"]), q)  # IK does not see obstacles
+    r = g["reason"]
+    assert not g["feasible"] and r["code"] == "collision_between", r
+    assert (r["sample"], r["obstacle"]) == (1, "plate"), r
+    assert 0.0 < r["s"] < 1.0
+    # pgsel declares contact once a distance is within 0.1 mm (docs/method.md#between-samples):
+    # coal finds the link it names at most that far from the plate at the point it names.
+    d = geo.distances(q[1] + r["s"] * (q[2] - q[1]))
+    assert d[r["link"]] <= 1e-4 + 1e-9, (r, d)
+
+    # Without the check the samples alone pass it.
+    off = rank(tmp_path, scene([plate], between=False), "off")
+    assert off["grasps"][0]["feasible"], off["grasps"][0]["reason"]
+
+    # The same plate 0.25 m higher: clear along the whole interpolated path (coal at 200
+    # points of every interval), and the grasp is feasible.
+    lifted, placement = plate_obstacle(tcp_at(mid) + [0.0, 0.0, 0.25], normal)
+    geo = Geometry(placement)
+    for k in range(len(q) - 1):
+        for s in np.linspace(0.0, 1.0, 200):
+            d = geo.distances(q[k] + s * (q[k + 1] - q[k]))
+            assert min(d.values()) > 0, (k, s, d)
+    res = rank(tmp_path, scene([lifted]), "lifted")
+    g = res["grasps"][0]
+    assert g["feasible"], g["reason"]
