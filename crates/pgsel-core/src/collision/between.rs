@@ -99,6 +99,16 @@ pub struct PathHit {
     pub stats: PathStats,
 }
 
+/// Whether an interval with end bounds `da`, `db` and travel `t` is clear from its ends:
+/// `da + db > t` (with the slack), or not a number (no obstacle, a non-finite row: then
+/// nothing is certified here).
+#[inline]
+fn clears(da: Real, db: Real, t: Real) -> bool {
+    let margin = da + db - 2.0 * SLACK;
+    margin.partial_cmp(&t) != Some(std::cmp::Ordering::Less)
+        && margin.partial_cmp(&t) != Some(std::cmp::Ordering::Equal)
+}
+
 /// Moving body `j`'s lower bound on its distance to the nearest obstacle at the placement
 /// in `data.omi`, and that obstacle: exact where below `need` (a pair known to be at least
 /// `need` away gives that bound only). `(inf, usize::MAX)` when every obstacle is allowed.
@@ -365,7 +375,7 @@ impl CollisionWorld {
             for j in 0..nb {
                 let (da, db) = (bs.end_a[j], bs.end_b[j]);
                 let t = self.travel.travel(j, 0, &bs.dq, &bs.qmax);
-                if !(da + db - 2.0 * SLACK <= t) {
+                if clears(da, db, t) {
                     continue; // clear from both ends (or no obstacle, or non-finite)
                 }
                 stats.subdivided += 1;
@@ -452,7 +462,7 @@ impl CollisionWorld {
                 let Some(_) = model_body(upper) else { continue }; // both on the base
                 let first = lower.map_or(0, |b| b + 1);
                 let t = self.travel.travel(upper, first, &bs.dq, &bs.qmax);
-                let clear = |bs: &BetweenScratch| !(bs.end_a[p] + bs.end_b[p] - 2.0 * SLACK <= t);
+                let clear = |bs: &BetweenScratch| clears(bs.end_a[p], bs.end_b[p], t);
                 if clear(bs) {
                     continue;
                 }

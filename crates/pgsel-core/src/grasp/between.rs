@@ -1,6 +1,8 @@
 //! The collision reasons (`docs/method.md#feasibility`): at a sample, and between two
 //! samples with the certifier of `docs/method.md#between-samples`
 //! ([`CollisionWorld::certify_path`]).
+// `Reason` is the checks' error; with `s` it is 136 bytes, above clippy's 128.
+#![allow(clippy::result_large_err)]
 use std::time::{Duration, Instant};
 
 use super::feasibility::{Reason, ReasonCode};

@@ -2,6 +2,8 @@
 //! sample (`docs/method.md#ik-branches`), and per branch the trajectory IK, finite
 //! differences, the feasibility checks and the four objectives. [`Prepared`] is shared by
 //! the grasps of a scene, a [`Worker`] is one thread's scratch.
+// `Reason` is the checks' error; with `s` (issue 20) it is 136 bytes, above clippy's 128.
+#![allow(clippy::result_large_err)]
 use std::time::Instant;
 
 use super::between::{self, collision_reason, object_reason, self_reason};
