@@ -26,6 +26,8 @@ REPO = Path(__file__).resolve().parents[3]
 URDF = REPO / "assets/robots/panda/panda.urdf"
 TCP = "panda_hand_tcp"
 PLATE = [0.002, 0.03, 0.03]
+SEED = [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
+SIDE_A180 = [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]
 
 
 def pgsel_bin() -> Path:
@@ -40,23 +42,27 @@ def pgsel_bin() -> Path:
 
 
 def scene(obstacles, between=True):
-    # A side grasp from the robot's side (approach along +x), the object carried 0.6 m
-    # across in three steps of 0.2 m.
-    R = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
-    q = pin.Quaternion(R)
+    # Scene (a)'s side grasp side-h2-a180 (approach along +x), the object carried 0.5 m
+    # across in three steps (4 samples).
     return {
-        "robot": {"urdf": "builtin:panda", "tcp": TCP},
+        "robot": {"urdf": "builtin:panda", "tcp": TCP, "seed": SEED},
         "object": {"mass": 0.2, "inertia": {"ixx": 1e-4, "iyy": 1e-4, "izz": 1e-4}},
         "trajectory": {
             "dt": 1.0,
             "keyframes": [
-                {"t": 0.0, "position": [0.45, -0.3, 0.35]},
-                {"t": 3.0, "position": [0.45, 0.3, 0.35]},
+                {"t": 0.0, "position": [0.5, -0.25, 0.25]},
+                {"t": 3.0, "position": [0.5, 0.25, 0.25]},
             ],
         },
-        "grasps": [{"id": "g", "position": [-0.03, 0.0, 0.0], "quaternion": [q.x, q.y, q.z, q.w]}],
+        "grasps": [{"id": "g", "position": [-0.035, 0.0, 0.0], "quaternion": SIDE_A180}],
         "obstacles": obstacles,
-        "params": {"ik": {"max_joint_step": 1.0}, "checks": {"between_samples": between}},
+        "params": {
+            "ik": {"max_joint_step": 1.0},
+            # As in the bundled scenes: the capsule model's links 5 and 7 overlap in
+            # reachable poses.
+            "allowed_self_contacts": [["panda_link5", "panda_link7"]],
+            "checks": {"between_samples": between},
+        },
     }
 
 
