@@ -35,7 +35,7 @@ for scene in "${scenes[@]}"; do
       f=$scene
       [ "$mode" = off ] && f=$off
       rm -f "$out/r.jsonl"
-      "$cli" rank-many "$f" --out "$out/r.jsonl" --threads 1 >/dev/null
+      "$cli" rank-many "$f" --out "$out/r.jsonl" --threads 1 >/dev/null 2>&1
       "$python" -c 'import json,sys; d=json.loads(open(sys.argv[2]).readline()); print(sys.argv[1], d["seconds"]["rank"], sum(not g["feasible"] for g in d["grasps"]))' "$mode" "$out/r.jsonl"
     done
   done | "$python" -c '

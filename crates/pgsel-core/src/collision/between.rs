@@ -34,7 +34,7 @@ use super::travel::BetweenScratch;
 use super::warm::WarmStart;
 use super::world::{CollisionScratch, CollisionWorld, SelfCollisionFilter};
 use crate::algorithm::forward_kinematics;
-use crate::math::Real;
+use crate::math::{Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
 
@@ -404,6 +404,28 @@ impl CollisionWorld {
         Ok(())
     }
 
+    /// The bounding-sphere centres of every body and rigid group at the placement in
+    /// `data.omi` (false: not finite).
+    fn place_centers(
+        &self,
+        model: &Model,
+        data: &Data,
+        bodies: &mut [Vec3],
+        groups: &mut [Vec3],
+    ) -> bool {
+        if !data.omi.iter().all(Se3::is_finite) {
+            return false;
+        }
+        let frame = |b: Option<usize>| b.and_then(|i| data.omi.get(i)).unwrap_or(&model.base);
+        for (c, b) in bodies.iter_mut().zip(&self.bodies) {
+            *c = frame(b.body).act_point(&b.center);
+        }
+        for (c, g) in groups.iter_mut().zip(&self.groups) {
+            *c = frame(g.body).act_point(&g.center);
+        }
+        true
+    }
+
     fn certify_self(
         &self,
         model: &Model,
@@ -414,7 +436,6 @@ impl CollisionWorld {
         stats: &mut PathStats,
     ) -> Result<(), Box<PathHit>> {
         let bs = &mut scratch.between;
-        let np = self.self_pairs.len();
         let model_body = |j: usize| {
             if j < self.num_moving {
                 self.bodies[j].body
@@ -422,69 +443,98 @@ impl CollisionWorld {
                 None
             }
         };
+        let radius = |j: usize| self.bodies[j].shape.bound_radius;
+        let mut placed_a = false;
         for k in 0..path.len().saturating_sub(1) {
-            // Bounding-sphere bounds at both rows (row k's carried over from the last
-            // interval); pair queries only where they do not clear.
-            if k > 0 {
+            // Bounding spheres of the bodies and groups at both rows (row k's carried over
+            // from the last interval, with its pair queries); pair queries only where the
+            // spheres do not clear.
+            if k == 0 {
+                placed_a = forward_kinematics(model, data, &path[0]).is_ok()
+                    && self.place_centers(model, data, &mut bs.centers_a, &mut bs.groups_a);
+                bs.exact_a.iter_mut().for_each(|e| *e = false);
+            } else {
+                std::mem::swap(&mut bs.centers_a, &mut bs.centers_b);
+                std::mem::swap(&mut bs.groups_a, &mut bs.groups_b);
                 std::mem::swap(&mut bs.end_a, &mut bs.end_b);
                 std::mem::swap(&mut bs.exact_a, &mut bs.exact_b);
             }
-            for (row, at_b) in [(k, false), (k + 1, true)] {
-                if row == k && k > 0 {
+            let placed_b = forward_kinematics(model, data, &path[k + 1]).is_ok()
+                && self.place_centers(model, data, &mut bs.centers_b, &mut bs.groups_b);
+            bs.exact_b.iter_mut().for_each(|e| *e = false);
+            let placed = placed_a && placed_b;
+            placed_a = placed_b;
+            if !placed || !Self::interval_motion(bs, &path[k], &path[k + 1]) {
+                continue;
+            }
+            bs.pending.clear();
+            for (ga, gb, runs) in &self.group_pairs {
+                let (ba, bb) = (self.groups[*ga].body, self.groups[*gb].body);
+                let (lower, upper) = if ba <= bb { (ba, *gb) } else { (bb, *ga) };
+                let first = lower.map_or(0, |b| b + 1);
+                let t = self.group_travel.travel(upper, first, &bs.dq, &bs.qmax);
+                let gap = self.groups[*ga].radius + self.groups[*gb].radius;
+                let da = (bs.groups_a[*ga] - bs.groups_a[*gb]).norm() - gap;
+                let db = (bs.groups_b[*ga] - bs.groups_b[*gb]).norm() - gap;
+                if clears(da, db, t) {
                     continue;
                 }
-                let placed = forward_kinematics(model, data, &path[row]).is_ok();
+                for (_, _, range) in &self.self_runs[runs.clone()] {
+                    for p in range.clone() {
+                        if filter.allowed.get(p).copied().unwrap_or(false) {
+                            continue;
+                        }
+                        let (x, y) = self.self_pairs[p];
+                        let (bx, by) = (model_body(x), model_body(y));
+                        let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
+                        if model_body(upper).is_none() {
+                            continue; // both on the base
+                        }
+                        let first = lower.map_or(0, |b| b + 1);
+                        let t = self.travel.travel(upper, first, &bs.dq, &bs.qmax);
+                        let r = radius(x) + radius(y);
+                        if !bs.exact_a[p] {
+                            bs.end_a[p] = (bs.centers_a[x] - bs.centers_a[y]).norm() - r;
+                        }
+                        bs.end_b[p] = (bs.centers_b[x] - bs.centers_b[y]).norm() - r;
+                        if !clears(bs.end_a[p], bs.end_b[p], t) {
+                            bs.pending.push((p, t));
+                        }
+                    }
+                }
+            }
+            if bs.pending.is_empty() {
+                continue;
+            }
+            // The pair query at the ends (two placements for all the pending pairs), then
+            // subdivision of the pairs still not clear.
+            for at_b in [false, true] {
+                let q = if at_b { &path[k + 1] } else { &path[k] };
+                if forward_kinematics(model, data, q).is_err() {
+                    continue;
+                }
                 let (ends, exact) = if at_b {
                     (&mut bs.end_b, &mut bs.exact_b)
                 } else {
                     (&mut bs.end_a, &mut bs.exact_a)
                 };
-                for p in 0..np {
-                    ends[p] = if placed {
-                        pair_distance(self, model, data, self.self_pairs[p], 0.0, false)
-                    } else {
-                        Real::NAN
-                    };
-                    exact[p] = false;
-                }
-            }
-            if !Self::interval_motion(bs, &path[k], &path[k + 1]) {
-                continue;
-            }
-            for p in 0..np {
-                if filter.allowed.get(p).copied().unwrap_or(false) {
-                    continue;
-                }
-                let (x, y) = self.self_pairs[p];
-                // The pair's relative travel: the joints after the lower model body.
-                let (bx, by) = (model_body(x), model_body(y));
-                let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
-                let Some(_) = model_body(upper) else { continue }; // both on the base
-                let first = lower.map_or(0, |b| b + 1);
-                let t = self.travel.travel(upper, first, &bs.dq, &bs.qmax);
-                let clear = |bs: &BetweenScratch| clears(bs.end_a[p], bs.end_b[p], t);
-                if clear(bs) {
-                    continue;
-                }
-                // The pair query at the ends, then subdivision.
-                for at_b in [false, true] {
-                    let (ends, exact, q) = if at_b {
-                        (&mut bs.end_b, &mut bs.exact_b, &path[k + 1])
-                    } else {
-                        (&mut bs.end_a, &mut bs.exact_a, &path[k])
-                    };
-                    if !exact[p] && forward_kinematics(model, data, q).is_ok() {
+                for &(p, t) in &bs.pending {
+                    if !exact[p] {
                         stats.self_queries += 1;
-                        ends[p] = pair_distance(self, model, data, (x, y), t, true);
+                        ends[p] = pair_distance(self, model, data, self.self_pairs[p], t, true);
                         exact[p] = true;
                     }
                 }
-                if clear(bs) {
+            }
+            for i in 0..bs.pending.len() {
+                let (p, t) = bs.pending[i];
+                let (da, db) = (bs.end_a[p], bs.end_b[p]);
+                if clears(da, db, t) {
                     continue;
                 }
                 stats.subdivided += 1;
+                let (x, y) = self.self_pairs[p];
                 let queries = &mut stats.self_queries;
-                let (da, db) = (bs.end_a[p], bs.end_b[p]);
                 let hit = refine(
                     model,
                     data,

@@ -5,14 +5,15 @@ use super::bodies::Body;
 use crate::math::{Real, Vec3};
 use crate::model::{JointKind, Model};
 
-/// Per moving body `j` and joint `i`: `r_ij` (module docs), and which joints are prismatic.
+/// Per moving body (or rigid group) `j` and joint `i`: `r_ij` (`between.rs`), and which
+/// joints are prismatic.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct TravelBounds {
     pub(super) nq: usize,
     /// `num_moving × nq`, row `j`: `r_ij` with the prismatic joints at `q = 0`; 0 for the
     /// joints after body `j`'s model body.
     pub(super) r: Vec<Real>,
-    /// Per moving body: its model body.
+    /// Per row: its model body (`usize::MAX`: the base).
     pub(super) body: Vec<usize>,
     pub(super) prismatic: Vec<bool>,
     pub(super) any_prismatic: bool,
@@ -25,19 +26,37 @@ fn perp(t: &Vec3, a: &Vec3) -> Real {
 
 impl TravelBounds {
     pub(crate) fn new(model: &Model, bodies: &[Body]) -> Self {
+        Self::of_spheres(
+            model,
+            bodies
+                .iter()
+                .map(|b| (b.body, b.center, b.shape.bound_radius)),
+        )
+    }
+
+    /// Per sphere `(model body, centre in its frame, radius)`; `None`: fixed to the base
+    /// (never travels).
+    pub(crate) fn of_spheres(
+        model: &Model,
+        spheres: impl Iterator<Item = (Option<usize>, Vec3, Real)>,
+    ) -> Self {
         let nq = model.nq();
         let prismatic: Vec<bool> = model
             .joints
             .iter()
             .map(|j| j.kind == JointKind::Prismatic)
             .collect();
-        let mut r = Vec::with_capacity(bodies.len() * nq);
-        let mut body = Vec::with_capacity(bodies.len());
-        for b in bodies {
-            let mb = b.body.unwrap_or(0).min(nq.saturating_sub(1));
+        let mut r = Vec::new();
+        let mut body = Vec::new();
+        for (b, center, radius) in spheres {
+            let Some(mb) = b.filter(|&b| b < nq) else {
+                body.push(usize::MAX);
+                r.extend(std::iter::repeat_n(0.0, nq));
+                continue;
+            };
             body.push(mb);
-            // The distance of the body's points from its own frame's origin.
-            let reach = b.center.norm() + b.shape.bound_radius;
+            // The distance of the sphere's points from its own frame's origin.
+            let reach = center.norm() + radius;
             for i in 0..nq {
                 let joint = &model.joints[i];
                 let v = if i > mb {
@@ -45,7 +64,7 @@ impl TravelBounds {
                 } else if prismatic[i] {
                     1.0
                 } else if i == mb {
-                    perp(&b.center, &joint.axis) + b.shape.bound_radius
+                    perp(&center, &joint.axis) + radius
                 } else {
                     let next = perp(&model.joints[i + 1].placement.trans, &joint.axis);
                     let chain: Real = model.joints[i + 2..=mb]
@@ -70,10 +89,10 @@ impl TravelBounds {
     /// within `|q_m| ≤ qmax_m`.
     #[inline]
     pub(super) fn travel(&self, j: usize, first: usize, dq: &[Real], qmax: &[Real]) -> Real {
-        if self.nq == 0 {
+        let mb = self.body[j];
+        if self.nq == 0 || mb == usize::MAX {
             return 0.0;
         }
-        let mb = self.body[j];
         let row = &self.r[j * self.nq..(j + 1) * self.nq];
         let mut t = 0.0;
         for i in first..=mb.min(self.nq.saturating_sub(1)) {
@@ -110,10 +129,21 @@ pub(crate) struct BetweenScratch {
     pub(super) exact_a: Vec<bool>,
     pub(super) exact_b: Vec<bool>,
     pub(super) stack: Vec<[Real; 4]>,
+    /// Per body and per rigid group: the bounding-sphere centres at the two ends.
+    pub(super) centers_a: Vec<Vec3>,
+    pub(super) centers_b: Vec<Vec3>,
+    pub(super) groups_a: Vec<Vec3>,
+    pub(super) groups_b: Vec<Vec3>,
+    /// Self pairs whose spheres do not clear an interval.
+    pub(super) pending: Vec<(usize, Real)>,
 }
 
 impl BetweenScratch {
-    pub(crate) fn new(num_moving: usize, num_self_pairs: usize, nq: usize) -> Self {
+    pub(crate) fn new(
+        (num_moving, num_bodies, num_groups): (usize, usize, usize),
+        num_self_pairs: usize,
+        nq: usize,
+    ) -> Self {
         let units = num_moving.max(num_self_pairs);
         Self {
             q: vec![0.0; nq],
@@ -124,6 +154,11 @@ impl BetweenScratch {
             exact_a: vec![false; units],
             exact_b: vec![false; units],
             stack: Vec::with_capacity(64),
+            centers_a: vec![Vec3::zeros(); num_bodies],
+            centers_b: vec![Vec3::zeros(); num_bodies],
+            groups_a: vec![Vec3::zeros(); num_groups],
+            groups_b: vec![Vec3::zeros(); num_groups],
+            pending: Vec::with_capacity(num_self_pairs),
             ..Self::default()
         }
     }

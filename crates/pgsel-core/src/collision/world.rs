@@ -47,8 +47,10 @@ pub struct CollisionWorld {
     pub(super) field_rows: FieldRows,
     /// Per candidate pair (as `self_pairs`): what its test in the run loop reads.
     pub(super) self_rows: Vec<SelfPairRow>,
-    /// The moving bodies' travel bounds between samples (`between.rs`).
+    /// The moving bodies' travel bounds between samples (`between.rs`), and the rigid
+    /// groups'.
     pub(super) travel: TravelBounds,
+    pub(super) group_travel: TravelBounds,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -184,6 +186,11 @@ fn rigid_groups(bodies: &[Body]) -> (Vec<Group>, Vec<usize>) {
             .fold(0.0, Real::max);
     }
     (groups, group_of)
+}
+
+/// The rigid groups' travel bounds (their bounding spheres).
+fn group_travel(model: &Model, groups: &[Group]) -> TravelBounds {
+    TravelBounds::of_spheres(model, groups.iter().map(|g| (g.body, g.center, g.radius)))
 }
 
 fn unknown(what: String, message: String) -> crate::Error {
@@ -345,6 +352,7 @@ impl CollisionWorld {
             .collect();
 
         let travel = TravelBounds::new(model, &bodies[..num_moving]);
+        let group_travel = group_travel(model, &groups);
         Ok(Self {
             bodies,
             num_moving,
@@ -361,6 +369,7 @@ impl CollisionWorld {
             field_rows,
             self_rows,
             travel,
+            group_travel,
         })
     }
 
@@ -413,6 +422,7 @@ impl CollisionWorld {
         w.group_of = group_of;
         w.field_rows = field_rows(&w.bodies[..w.num_moving], &w.obstacles, &w.skip);
         w.travel = TravelBounds::new(moved, &w.bodies[..w.num_moving]);
+        w.group_travel = group_travel(moved, &w.groups);
         w
     }
 
@@ -439,7 +449,7 @@ impl CollisionWorld {
                 warm: vec![WarmStart::cold(); self.self_pairs.len()],
             },
             between: BetweenScratch::new(
-                self.num_moving,
+                (self.num_moving, self.bodies.len(), self.groups.len()),
                 self.self_pairs.len(),
                 self.num_model_bodies,
             ),
