@@ -24,8 +24,9 @@
 //!
 //! Self-collision: two bodies' distance changes only through the joints that move one
 //! and not the other (those after the lower one's model body), so the pair's travel is
-//! `Σ_{i ∈ (b_x, b_y]} |Δq_i| r_iy`; the ends are bounded by the bounding spheres first,
-//! then by the pair query.
+//! `Σ_{i ∈ (b_x, b_y]} |Δq_i| r_iy`; pairs of rigid groups are cleared first by the
+//! groups' bounding spheres (and their own `r_ig`), the ends of a body pair by the bodies'
+//! bounding spheres next, then by the pair query.
 
 use super::distance::separation_unchecked;
 use super::field::lower_bound;
