@@ -25,8 +25,9 @@
 //! Self-collision: two bodies' distance changes only through the joints that move one
 //! and not the other (those after the lower one's model body), so the pair's travel is
 //! `Σ_{i ∈ (b_x, b_y]} |Δq_i| r_iy`; pairs of rigid groups are cleared first by the
-//! groups' bounding spheres (and their own `r_ig`), the ends of a body pair by the bodies'
-//! bounding spheres next, then by the pair query.
+//! groups' bounding spheres (and their own `r_ig`), then each body against the other
+//! group's sphere, the ends of a body pair by the bodies' bounding spheres next, then by
+//! the pair query.
 
 use super::distance::separation_unchecked;
 use super::field::lower_bound;
@@ -480,7 +481,23 @@ impl CollisionWorld {
                 if clears(da, db, t) {
                     continue;
                 }
-                for (_, _, range) in &self.self_runs[runs.clone()] {
+                for (x, gy, range) in &self.self_runs[runs.clone()] {
+                    // The run's first body against the other group's sphere (that sphere
+                    // holds each second body's, so its travel bounds theirs).
+                    let (bx, bg) = (model_body(*x), self.groups[*gy].body);
+                    let t = if bx <= bg {
+                        let first = bx.map_or(0, |b| b + 1);
+                        self.group_travel.travel(*gy, first, &bs.dq, &bs.qmax)
+                    } else {
+                        let first = bg.map_or(0, |b| b + 1);
+                        self.travel.travel(*x, first, &bs.dq, &bs.qmax)
+                    };
+                    let gap = radius(*x) + self.groups[*gy].radius;
+                    let da = (bs.centers_a[*x] - bs.groups_a[*gy]).norm() - gap;
+                    let db = (bs.centers_b[*x] - bs.groups_b[*gy]).norm() - gap;
+                    if clears(da, db, t) {
+                        continue;
+                    }
                     for p in range.clone() {
                         if filter.allowed.get(p).copied().unwrap_or(false) {
                             continue;
