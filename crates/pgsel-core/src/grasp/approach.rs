@@ -14,7 +14,9 @@ use super::reasons::ik_reason;
 use super::report::{ApproachPath, Timings};
 use super::scene::{ParamsSpec, PathSpec};
 use crate::algorithm::forward_kinematics;
-use crate::collision::{CollisionScratch, CollisionWorld, ObjectShape, SelfCollisionFilter};
+use crate::collision::{
+    CollisionScratch, CollisionWorld, ObjectShape, PathChecks, PathOther, SelfCollisionFilter,
+};
 use crate::ik::{Continuation, FreshStarts, IkSolver, Tcp, TrajectoryFailure};
 use crate::math::Real;
 use crate::model::{Data, Model};
@@ -175,7 +177,25 @@ pub(super) fn follow(
     time.collision += t0.elapsed();
     match hit {
         None => Ok(()),
-        Some((j, hit)) => Err(hit.reason(ctx.world, which, which.row(j, steps), at(j))),
+        Some((j, hit, None)) => Err(hit.reason(ctx.world, which, which.row(j, steps), at(j))),
+        Some((j, hit, Some(s))) => {
+            // Between solve rows j and j + 1: reported at the row further from the
+            // transport, the distance where the contact was found, and `s` from row j.
+            let d = at(j) + s * (at(j + 1) - at(j));
+            let mut r = hit.reason(ctx.world, which, which.row(j + 1, steps), d);
+            r.message = r.message.replacen(
+                " at ",
+                &format!(
+                    " between {} rows {} and {}, ",
+                    which.name(),
+                    which.row(j, steps),
+                    which.row(j + 1, steps)
+                ),
+                1,
+            );
+            r.s = Some(s);
+            Err(r)
+        }
     }
 }
 
@@ -243,10 +263,10 @@ impl PathHit {
 /// that order of checks (a check at every row before the next check), the nearest row
 /// first, with its row's solve index.
 ///
-/// This is the seam for the between-sample certification (issue 20 part 1): the motion
-/// is the joints interpolated linearly between consecutive rows, `rows[0]` included, and
-/// a certifier that clears those intervals replaces this body; the callers need no
-/// change.
+/// With `params.checks.between_samples` the motion between consecutive rows (the joints
+/// interpolated linearly, `rows[0]` included) is then certified against the obstacles
+/// and itself ([`CollisionWorld::certify_path`]); such a hit carries its parameter `s`
+/// from the nearer row.
 pub(super) fn check_path(
     ctx: &PathContext,
     data: &mut Data,
@@ -254,7 +274,7 @@ pub(super) fn check_path(
     rows: &[Vec<Real>],
     first: usize,
     object_pose: &Se3,
-) -> Option<(usize, PathHit)> {
+) -> Option<(usize, PathHit, Option<Real>)> {
     let (model, world, params) = (ctx.model, ctx.world, ctx.params);
     let obstacles = !params.allow_collision && world.num_obstacles() > 0;
     let mut contact = None;
@@ -268,6 +288,7 @@ pub(super) fn check_path(
         }
         if obstacles && contact.is_none() {
             let f = world.sample(model, data, coll, params.delta);
+            world.record_sample(j, q, coll);
             contact = f.contact.map(|(b, h)| (j, PathHit::Obstacle(b, h)));
         }
         // Once an earlier check has failed, the later ones cannot change the outcome.
@@ -287,8 +308,25 @@ pub(super) fn check_path(
                 .map(|(a, b)| (j, PathHit::SelfCollision(a, b)));
         }
     }
+    let mut hit = contact.or(object).or(selfc).map(|(j, h)| (j, h, None));
+    if hit.is_none() && params.checks.between_samples {
+        // Between the rows, rows[0] (the transport's configuration) included: the
+        // certifier of `docs/method.md#between-samples` against the obstacles and itself
+        // (the object between rows is not certified; its rows are checked above).
+        let checks = PathChecks {
+            obstacles,
+            self_collision: params.checks.self_collision.then_some(ctx.filter),
+        };
+        if let Err(h) = world.certify_path(model, data, coll, rows, checks) {
+            let what = match h.other {
+                PathOther::Obstacle(o) => PathHit::Obstacle(h.body, o),
+                PathOther::Body(b) => PathHit::SelfCollision(h.body, b),
+            };
+            hit = Some((h.interval, what, Some(h.s)));
+        }
+    }
     coll.reset();
-    contact.or(object).or(selfc)
+    hit
 }
 
 /// The reason of a path IK cannot follow: which step, how far back, and why.

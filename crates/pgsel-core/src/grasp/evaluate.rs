@@ -2,9 +2,12 @@
 //! sample (`docs/method.md#ik-branches`), and per branch the trajectory IK, finite
 //! differences, the feasibility checks and the four objectives. [`Prepared`] is shared by
 //! the grasps of a scene, a [`Worker`] is one thread's scratch.
+// `Reason` is the checks' error; with `s` (issue 20) it is 136 bytes, above clippy's 128.
+#![allow(clippy::result_large_err)]
 use std::time::Instant;
 
 use super::approach::{follow, PathArm, PathContext, PathScratch, Which};
+use super::between;
 use super::feasibility::{effort_violation, velocity_violation, Reason, ReasonCode};
 use super::objective::Costs;
 use super::objectives::{manipulability_cost, manipulability_index, safety_cost, torque_cost};
@@ -574,6 +577,7 @@ fn evaluate_motion(
             continue;
         }
         let f = world.sample(model, &w.data, &mut w.coll, params.delta);
+        world.record_sample(k, &w.q[k], &mut w.coll);
         j_c += f.cost;
         if keep_series {
             if let Some((b, h)) = f.closest {
@@ -625,6 +629,9 @@ fn evaluate_motion(
         if let Some((k, (b, h))) = contact {
             return Err(collision_reason(world, b, h, k));
         }
+        let checks = between::obstacle_checks(params);
+        let coll = (&mut w.data, &mut w.coll);
+        between::certify(model, world, coll, &w.q, checks, &mut w.time.collision)?;
     }
     if let Some((k, b)) = object_hit {
         return Err(object_reason(world, b, k));
@@ -632,6 +639,9 @@ fn evaluate_motion(
     if let Some((k, (a, b))) = self_hit {
         return Err(self_reason(world, a, b, k));
     }
+    let checks = between::self_checks(params, &p.filter);
+    let coll = (&mut w.data, &mut w.coll);
+    between::certify(model, world, coll, &w.q, checks, &mut w.time.collision)?;
 
     // Manipulability (eqs. 6-7) and safety (eqs. 4-5).
     let t0 = Instant::now();

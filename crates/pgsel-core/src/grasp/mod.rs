@@ -8,6 +8,7 @@
 //! println!("best: {:?}", report.best);
 //! ```
 mod approach;
+mod between;
 mod candidates;
 mod evaluate;
 pub mod feasibility;
