@@ -283,3 +283,41 @@ fn scene_a_changes_only_where_the_paths_say_why() {
         changed.join("\n  ")
     );
 }
+
+/// A 4 mm plate 5 cm under the grasp, with the approach in one 10 cm step (the step
+/// limit raised to allow it): both rows
+/// (the grasp, the tool sphere 18 mm above the plate; 10 cm back, 18 mm below it) are
+/// clear, the straight line between them passes through it. The between-row
+/// certification catches it (`s` where the sphere reaches the plate, z = 0.482:
+/// s = 0.18 from the grasp), and with `checks.between_samples: false` the grasp is
+/// feasible.
+#[test]
+fn a_plate_between_two_approach_rows_is_caught() {
+    let plate = "obstacles:\n  - {id: plate, box: {size: [0.2, 0.2, 0.004]}, pose: {position: [0.3, 0, 0.45]}}\n";
+    let on = run(&scene(&format!(
+        "{plate}params: {{approach: {{distance: 0.1, steps: 1}}, retreat: {{distance: 0}}, \
+         ik: {{max_prismatic_step: 0.2}}}}\n"
+    )));
+    let r = on.grasps[0]
+        .reason
+        .as_ref()
+        .expect("the plate should block the approach");
+    assert_eq!(r.code, ReasonCode::ApproachBlocked, "{}", r.message);
+    assert_eq!(
+        (r.link.as_deref(), r.obstacle.as_deref()),
+        (Some("tool"), Some("plate"))
+    );
+    assert!(
+        r.message.contains("between approach rows 1 and 0"),
+        "{}",
+        r.message
+    );
+    assert_eq!(r.sample, Some(0));
+    let s = r.s.expect("a between-row hit has its parameter");
+    assert!((0.18 - 1e-3..=0.82).contains(&s), "{s}");
+    let off = run(&scene(&format!(
+        "{plate}params: {{approach: {{distance: 0.1, steps: 1}}, retreat: {{distance: 0}}, \
+         ik: {{max_prismatic_step: 0.2}}, checks: {{between_samples: false}}}}\n"
+    )));
+    assert!(off.grasps[0].feasible, "{:?}", off.grasps[0].reason);
+}

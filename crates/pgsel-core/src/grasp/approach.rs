@@ -7,6 +7,8 @@
 //! obstacles, the object (at its first or last pose, not held: an obstacle for every arm
 //! body but the hand's) and the arm itself. A failure is `approach_blocked` or
 //! `retreat_blocked`. The paths are feasibility only: they enter none of the costs.
+// `Reason` is the checks' error; with `s` it is 136 bytes, above clippy's 128.
+#![allow(clippy::result_large_err)]
 use std::time::Instant;
 
 use super::feasibility::{Reason, ReasonCode};
