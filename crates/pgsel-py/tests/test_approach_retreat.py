@@ -24,12 +24,13 @@ coal sees overlapping at the row named.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from test_rank import cli
 
 pin = pytest.importorskip("pinocchio")
 coal = pytest.importorskip("coal")
@@ -42,15 +43,11 @@ TABLE_A = {"size": [0.6, 1.2, 0.04], "position": [0.55, 0.0, -0.02]}  # scene (a
 
 
 def pgsel_bin() -> Path:
-    for var in ("PGSEL_CLI", "PGSEL_BIN"):
-        env = os.environ.get(var)
-        if env:
-            return Path(env)
-    for p in (REPO / "target/release/pgsel", REPO / "target/debug/pgsel"):
-        if p.is_file():
-            return p
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "pgsel-cli"], cwd=REPO, check=True)
-    return REPO / "target/release/pgsel"
+    """The CLI under test, found as every CLI test finds it (``test_rank.cli``)."""
+    exe = cli()
+    if exe is None:
+        pytest.skip("the pgsel CLI binary was not found")
+    return Path(exe)
 
 
 def scene(tmp_path: Path, params: dict) -> Path:

@@ -12,12 +12,13 @@ interval) leaves the grasp feasible.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from test_rank import cli
 
 pin = pytest.importorskip("pinocchio")
 coal = pytest.importorskip("coal")
@@ -31,14 +32,11 @@ SIDE_A180 = [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]
 
 
 def pgsel_bin() -> Path:
-    env = os.environ.get("PGSEL_CLI") or os.environ.get("PGSEL_BIN")
-    if env:
-        return Path(env)
-    for p in (REPO / "target/release/pgsel", REPO / "target/debug/pgsel"):
-        if p.is_file():
-            return p
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "pgsel-cli"], cwd=REPO, check=True)
-    return REPO / "target/release/pgsel"
+    """The CLI under test, found as every CLI test finds it (``test_rank.cli``)."""
+    exe = cli()
+    if exe is None:
+        pytest.skip("the pgsel CLI binary was not found")
+    return Path(exe)
 
 
 def scene(obstacles, between=True):
@@ -62,6 +60,10 @@ def scene(obstacles, between=True):
             # reachable poses.
             "allowed_self_contacts": [["panda_link5", "panda_link7"]],
             "checks": {"between_samples": between},
+            # The transport's intervals are under test here (the paths' own
+            # certification: tests/approach_retreat.rs); off, so they do not block first.
+            "approach": {"distance": 0},
+            "retreat": {"distance": 0},
         },
     }
 

@@ -182,6 +182,10 @@ def test_infeasible_grasps_replay_up_to_their_failure(tmp_path):
             assert w["samples"] == reason["sample"]
         elif reason is not None and reason["code"] == "gripper_width":
             assert w["samples"] == 0
+        elif reason is not None and reason["code"] in ("approach_blocked", "retreat_blocked"):
+            # `sample` is a row of the path, not of the transport: the transport is
+            # replayed as far as it was solved (its first sample for a blocked approach).
+            assert w["samples"] == len(r.trajectory(g)[0])
         elif reason is not None and reason["sample"] is not None:
             assert w["samples"] == reason["sample"] + 1
         else:

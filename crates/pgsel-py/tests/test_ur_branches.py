@@ -124,14 +124,32 @@ def test_default_settings_find_every_grasp_an_analytic_branch_can_execute(ur5):
         assert res.score[g] == kept["score"]
 
 
+def in_the_table_at_the_grasp(r, steps: int = 10) -> bool:
+    """The first sample's configuration touches the table: `collision` at sample 0 with
+    the paths off, `approach_blocked` at the grasp itself (the approach's last row,
+    `steps`) with the approach on (docs/method.md#approach-and-retreat: the approach,
+    checked first, includes the grasp's own configuration)."""
+    if not r or r["obstacle"] != "table":
+        return False
+    return (r["code"] == "collision" and r["sample"] == 0) or (
+        r["code"] == "approach_blocked" and r["sample"] == steps
+    )
+
+
 def test_one_seed_from_mid_range_folds_the_arm_into_the_table(ur5):
     scene, _, erd = ur5
     d = with_changes(scene, erd, branches=1)
     d["robot"]["seed"] = [0.0] * 6
     res = ranked(d)
-    hits = [r for r in res.reasons if r and r["code"] == "collision" and r["sample"] == 0]
+    hits = [r for r in res.reasons if in_the_table_at_the_grasp(r)]
     assert len(hits) >= 6, res.reasons
-    assert all(r["obstacle"] == "table" for r in hits)
+    # With the paths off, the same grasps fail the transport's own check at sample 0.
+    d["params"]["approach"] = {"distance": 0}
+    off = ranked(d)
+    assert [in_the_table_at_the_grasp(r) for r in res.reasons] == [
+        bool(r) and r["code"] == "collision" and r["sample"] == 0 and r["obstacle"] == "table"
+        for r in off.reasons
+    ]
 
 
 def test_only_the_second_branch_is_collision_free(ur5):
@@ -148,18 +166,18 @@ def test_only_the_second_branch_is_collision_free(ur5):
         d = with_changes(scene, erd, branches=1)
         d["robot"]["seed"] = [float(x) for x in s]
         r = ranked(d).reasons[g]
-        if r and r["code"] == "collision" and r["sample"] == 0:
+        if in_the_table_at_the_grasp(r):
             colliding = s
             break
     assert colliding is not None
     d = with_changes(scene, erd, branches=1)
     d["robot"]["seed"] = [[float(x) for x in colliding], [float(x) for x in kept]]
     one = ranked(d)
-    assert not one.feasible[g] and one.reasons[g]["code"] == "collision"
+    assert not one.feasible[g] and in_the_table_at_the_grasp(one.reasons[g])
     d = with_changes(scene, erd, branches=2)
     d["robot"]["seed"] = [[float(x) for x in colliding], [float(x) for x in kept]]
     two = ranked(d)
     br = two.branches[g]
     assert two.feasible[g] and br["kept"] == 1 and br["tried"] == 2 and br["feasible"] == 1
-    assert br["list"][0]["reason"]["code"] == "collision"
+    assert in_the_table_at_the_grasp(br["list"][0]["reason"])
     assert br["list"][0]["origin"] == "seed 0" and br["list"][1]["origin"] == "seed 1"
