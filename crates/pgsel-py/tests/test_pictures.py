@@ -63,8 +63,16 @@ def test_write_mcap_reads_back_with_the_mcap_package(scene_a, tmp_path):
     topics = {c.topic for c in summary.channels.values()}
     assert topics == {"/tf", "/pgsel/robot", "/pgsel/obstacles", "/pgsel/object", "/pgsel/grasp", "/pgsel/series"}
     n = len(r.trajectory(r.best)[0])
+
+    def rows(path):  # a path's rows not shared with the transport
+        return 0 if path is None else len(path[0]) - 1
+
+    # The approach's rows before each transport and the retreat's after it: frames, no
+    # series messages (docs/visualization.md).
+    ahead = [rows(r.approach(w["grasp"])) for w in windows]
+    after = [rows(r.retreat(w["grasp"])) for w in windows]
     count = {t: sum(1 for m in msgs if m[0] == t) for t in topics}
-    assert count["/tf"] == 3 * n
+    assert count["/tf"] == 3 * n + sum(ahead) + sum(after)
     assert count["/pgsel/series"] == 3 * n
     assert count["/pgsel/robot"] == 1
     assert count["/pgsel/grasp"] == 3
@@ -74,8 +82,10 @@ def test_write_mcap_reads_back_with_the_mcap_package(scene_a, tmp_path):
         assert b["start"] == pytest.approx(a["end"] + 0.5, abs=1e-9)
     tf_times = [m[2] for m in msgs if m[0] == "/tf"]
     assert tf_times == sorted(tf_times)
-    first = np.array(tf_times[:n]) * 1e-9
-    np.testing.assert_allclose(first, t - t[0] + windows[0]["start"], atol=1e-9)
+    a = ahead[0]
+    first = np.array(tf_times[a : a + n]) * 1e-9
+    np.testing.assert_allclose(first, t - t[0] + windows[0]["start"] + a * r.dt, atol=1e-9)
+    np.testing.assert_allclose(np.diff(np.array(tf_times[: a + 1]) * 1e-9), r.dt, atol=1e-9)
     assert [a[0] for a in attachments] == ["cylinder_pick_place.yaml", "ranking.json"]
     names = [m[0] for m in metadata]
     assert names.count("pgsel.window") == 3

@@ -125,9 +125,37 @@ pub fn write_mcap<W: Write + Seek>(
             continue;
         };
         let n = replayed(gr, traj.q.len().min(traj.t.len()));
-        let times: Vec<u64> = traj.t[..n].iter().map(|&t| start + secs(t)).collect();
-        let end = *times.last().unwrap_or(&start);
-        let life = end - start + secs(GAP);
+        // The approach's rows before the transport and the retreat's after it, one `dt'`
+        // apart (`docs/visualization.md`); the approach's last row and the retreat's first
+        // are the transport's first and last samples, so they are not repeated.
+        let approach = gr
+            .approach
+            .as_ref()
+            .map_or(&[][..], |a| &a.q[..a.q.len().saturating_sub(1)]);
+        let retreat = gr
+            .retreat
+            .as_ref()
+            .map_or(&[][..], |a| a.q.get(1..).unwrap_or(&[]));
+        let ahead = secs(approach.len() as Real * report.dt);
+        let times: Vec<u64> = traj.t[..n]
+            .iter()
+            .map(|&t| start + ahead + secs(t))
+            .collect();
+        let first = *times.first().unwrap_or(&(start + ahead));
+        for (i, q) in approach.iter().enumerate() {
+            let back = secs((approach.len() - i) as Real * report.dt);
+            let at = first.saturating_sub(back);
+            row_transforms(
+                &mut w,
+                scene,
+                &model,
+                &mut data,
+                q,
+                at,
+                &object_pose(report, 0),
+            )?;
+        }
+        let mut end = *times.last().unwrap_or(&start);
         // Per obstacle, the smallest distance to any arm body over the replayed samples.
         let mut clearance = vec![Real::INFINITY; world.num_obstacles()];
         let mut tcp_path = Vec::with_capacity(n);
@@ -149,6 +177,12 @@ pub fn write_mcap<W: Write + Seek>(
             let msg = series::sample_message(gr, k, traj.t[k], times[k]);
             w.json(Topic::Series, times[k], &msg)?;
         }
+        let placed = object_pose(report, report.object_trajectory.t.len().saturating_sub(1));
+        for q in retreat {
+            end += secs(report.dt);
+            row_transforms(&mut w, scene, &model, &mut data, q, end, &placed)?;
+        }
+        let life = end - start + secs(GAP);
         let obstacles = obstacle_entities(&world, &clearance, scene.params.delta, start, life);
         w.scene_update(Topic::Obstacles, start, delete_all(start), obstacles)?;
         let object = object_entity(scene, start, life)?;
@@ -168,6 +202,23 @@ pub fn write_mcap<W: Write + Seek>(
     }
     w.finish(scene, report, options, &rec)?;
     Ok(rec)
+}
+
+/// The frames of one approach or retreat row `q` at `ns`, the object (not held) at
+/// `object`: transforms only, no series message (a row is not a transport sample).
+fn row_transforms<W: Write + Seek>(
+    w: &mut Channels<W>,
+    scene: &Scene,
+    model: &pgsel_core::Model,
+    data: &mut Data,
+    q: &[Real],
+    ns: u64,
+    object: &Se3,
+) -> Result<(), McapError> {
+    forward_kinematics(model, data, q).map_err(|e| McapError::Scene(e.to_string()))?;
+    update_frame_placements(model, data);
+    let tcp = data.omf[scene.tcp.frame].mul(&scene.tcp.offset);
+    w.transforms(ns, model, data, &tcp, object)
 }
 
 /// How many of a grasp's `solved` samples are replayed: all of a feasible grasp's; an

@@ -57,7 +57,22 @@ fn two_threads_write_the_same_bytes_as_one() {
         .find(|w| r.grasps[w.grasp].feasible)
         .unwrap();
     assert_eq!(feasible.samples, n);
-    assert_eq!(feasible.end_ns - feasible.start_ns, duration);
+    // The approach's rows before the transport and the retreat's after it, one dt' apart
+    // (the rows shared with the transport not repeated).
+    let g = &r.grasps[feasible.grasp];
+    let rows = |p: &Option<pgsel_core::grasp::report::ApproachPath>| {
+        p.as_ref().map_or(0, |p| p.q.len().saturating_sub(1))
+    };
+    let (a, b) = (rows(&g.approach), rows(&g.retreat));
+    assert!(a == 10 && b == 10, "scene (a)'s default paths: {a}, {b}");
+    let step = (r.dt * 1e9).round() as u64;
+    let paths = ((a as f64 * r.dt) * 1e9).round() as u64 + b as u64 * step;
+    let got = feasible.end_ns - feasible.start_ns;
+    assert!(
+        got.abs_diff(duration + paths) <= 2,
+        "{got} vs {}",
+        duration + paths
+    );
 }
 
 #[test]
