@@ -116,14 +116,27 @@ fn every_bundled_scene_records_plots_and_reports() {
         // infeasible one up to the sample it failed at: IK's samples before it, another
         // check's up to and including it (a grasp with no solved sample has one message,
         // for its object).
+        // The approach's and retreat's rows add one message each (those shared with the
+        // transport not repeated), read from the same ranking with --trajectories; a
+        // blocked path's `sample` is a row of the path: its transport is replayed as far
+        // as it was solved.
+        let with_paths = pgsel(&["rank", &path, "--format", "json", "--trajectories"]);
+        assert!(with_paths.status.success(), "{scene}");
+        let full: Value = serde_json::from_slice(&with_paths.stdout).unwrap();
+        let rows = |p: &Value| p["q"].as_array().map_or(0, |q| q.len().saturating_sub(1)) as u64;
         let samples = report["object_trajectory"]["t"].as_array().unwrap().len() as u64;
         let mut expected = 0;
-        for g in grasps {
+        for (g, t) in grasps.iter().zip(full["grasps"].as_array().unwrap()) {
             let at = g["reason"]["sample"].as_u64();
+            let solved = t["trajectory"]["q"]
+                .as_array()
+                .map_or(1, |q| q.len().max(1)) as u64;
+            expected += rows(&t["approach"]) + rows(&t["retreat"]);
             expected += match (&g["feasible"], g["reason"]["code"].as_str(), at) {
                 (Value::Bool(true), _, _) => samples,
                 (_, Some("ik_failed" | "joint_step"), Some(k)) => k.max(1),
                 (_, Some("gripper_width"), _) => 1,
+                (_, Some("approach_blocked" | "retreat_blocked"), _) => solved,
                 (_, _, Some(k)) => k + 1,
                 _ => samples,
             };

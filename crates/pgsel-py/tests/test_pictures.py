@@ -104,7 +104,8 @@ def test_write_mcap_reads_back_with_the_mcap_package(scene_a, tmp_path):
     pin.framesForwardKinematics(model, data, full_q)
     link = "panda_link5"
     want = data.oMf[model.getFrameId(link)]
-    tr = next(x for x in tf[k].transforms if x.child_frame_id == link)
+    # The window's first `a` messages are the approach's rows: sample k is message a + k.
+    tr = next(x for x in tf[a + k].transforms if x.child_frame_id == link)
     assert tr.parent_frame_id == "world"
     got_p = np.array([tr.translation.x, tr.translation.y, tr.translation.z])
     # pgsel places the URDF's root at the scene's base pose: world = base * Pinocchio's.
