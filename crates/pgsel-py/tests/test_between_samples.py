@@ -12,13 +12,12 @@ interval) leaves the grasp feasible.
 from __future__ import annotations
 
 import json
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from test_rank import cli
+from test_approach_retreat import rank as rank_file
 
 pin = pytest.importorskip("pinocchio")
 coal = pytest.importorskip("coal")
@@ -29,14 +28,6 @@ TCP = "panda_hand_tcp"
 PLATE = [0.002, 0.03, 0.03]
 SEED = [0, -0.785, 0, -2.356, 0, 1.571, 0.785]
 SIDE_A180 = [0.0, 0.7071067811865475, 0.0, 0.7071067811865476]
-
-
-def pgsel_bin() -> Path:
-    """The CLI under test, found as every CLI test finds it (``test_rank.cli``)."""
-    exe = cli()
-    if exe is None:
-        pytest.skip("the pgsel CLI binary was not found")
-    return Path(exe)
 
 
 def scene(obstacles, between=True):
@@ -71,13 +62,7 @@ def scene(obstacles, between=True):
 def rank(tmp_path: Path, doc, name: str):
     path = tmp_path / f"{name}.json"
     path.write_text(json.dumps(doc))
-    out = subprocess.run(
-        [str(pgsel_bin()), "rank", str(path), "--format", "json", "--trajectories"],
-        capture_output=True,
-        text=True,
-    )
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout)
+    return rank_file(path)
 
 
 def reduced_panda():
