@@ -10,8 +10,17 @@ machine disturbs least), and how many grasps each found feasible; then, for the 
 Panda with meshes, its pgsel time per grasp-sample over the bundled Panda's on the same
 scene.
 
+The peer checks what pgsel checked before issue 20: the samples of the transport. pgsel
+by default also certifies the motion between samples and checks an approach and a
+retreat path per grasp (docs/method.md#between-samples, #approach-and-retreat), work the
+peer does not do. So each round also times `pgsel rank` on a copy of the scene with
+`params.checks.between_samples: false` and `params.approach/retreat.distance: 0` (the
+peer's work, "same checks"), written beside the scene so that its relative paths hold
+and removed afterwards; the table gives both ratios. `--checks default` or `--checks
+same` times only one of the two.
+
     python benches/peer/compare.py [--pgsel target/release/pgsel] [--runs 5]
-        [--threads N] [SCENE ...]
+        [--threads N] [--checks both|default|same] [SCENE ...]
 
 The binary defaults to `$PGSEL_CLI`, else `target/release/pgsel` (build it with
 `cargo build --release -p pgsel-cli`). The ERD scenes need `ROS_PACKAGE_PATH` holding
@@ -32,6 +41,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import yaml
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -57,6 +68,24 @@ def timed(cmd: list[str], env: dict) -> tuple[float, float]:
     return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
+def same_checks_copy(scene: Path) -> Path:
+    """A copy of `scene` beside it with the checks the peer does not do turned off."""
+    doc = yaml.safe_load(scene.read_text())
+    params = doc.setdefault("params", {}) or {}
+    doc["params"] = params
+    checks = params.setdefault("checks", {}) or {}
+    params["checks"] = checks
+    checks["between_samples"] = False
+    for path in ("approach", "retreat"):
+        entry = params.get(path) or {}
+        entry["distance"] = 0.0
+        params[path] = entry
+    fd, name = tempfile.mkstemp(prefix=f".{scene.stem}-same-checks-", suffix=".yaml", dir=scene.parent)
+    with os.fdopen(fd, "w") as f:
+        yaml.safe_dump(doc, f, sort_keys=False)
+    return Path(name)
+
+
 def erd_ok(scene: Path) -> bool:
     if "erd" not in scene.parts:
         return True
@@ -75,11 +104,19 @@ def main() -> int:
     ap.add_argument("--python", default=sys.executable, help="the interpreter with pin, coal, yaml")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--threads", type=int, help="RAYON_NUM_THREADS for pgsel")
+    ap.add_argument(
+        "--checks",
+        choices=["both", "default", "same"],
+        default="both",
+        help="time pgsel with its default checks, with the peer's (no between-sample or path checks), or both",
+    )
     args = ap.parse_args()
     env = dict(os.environ)
     penv = dict(env)
     if args.threads:
         penv["RAYON_NUM_THREADS"] = str(args.threads)
+    variants = {"both": ["default", "same"], "default": ["default"], "same": ["same"]}[args.checks]
+    label = {"default": "default checks", "same": "same checks as the peer"}
     rows = []
     tmp = Path(tempfile.mkdtemp(prefix="pgsel-peer-"))
     for s in args.scenes:
@@ -87,58 +124,75 @@ def main() -> int:
         if not erd_ok(scene):
             print(f"{s}: skipped (set ROS_PACKAGE_PATH to example-robot-data's share directory)")
             continue
-        # one untimed run of each: the feasible counts, warm file caches
-        pg_out, peer_out = tmp / "pgsel.json", tmp / "peer.json"
-        subprocess.run([args.pgsel, "rank", str(scene), "--format", "json", "--out", str(pg_out)], check=True, env=penv)
-        subprocess.run([args.python, str(HERE / "peer.py"), str(scene), "--quiet", "--json", str(peer_out)], check=True, env=env)
-        pg = json.loads(pg_out.read_text())
-        pe = json.loads(peer_out.read_text())
-        work = len(pg["grasps"]) * len(pg["object_trajectory"]["t"])
-        t_pg, t_pe, c_pg, c_pe = [], [], [], []
-        for _ in range(args.runs):
-            w, c = timed([args.pgsel, "rank", str(scene), "--format", "json"], penv)
-            t_pg.append(w)
-            c_pg.append(c)
-            w, c = timed([args.python, str(HERE / "peer.py"), str(scene), "--quiet"], env)
-            t_pe.append(w)
-            c_pe.append(c)
-        rows.append(
-            {
-                "scene": str(scene.relative_to(REPO / "assets/scenes")) if scene.is_relative_to(REPO / "assets/scenes") else str(scene),
-                "work": work,
-                "grasps": len(pg["grasps"]),
-                "pgsel": statistics.median(t_pg),
-                "peer": statistics.median(t_pe),
-                "pgsel_cpu": statistics.median(c_pg),
-                "peer_cpu": statistics.median(c_pe),
-                "feasible": (sum(g["feasible"] for g in pg["grasps"]), sum(g["costs"] is not None for g in pe["grasps"])),
-            }
-        )
-        r = rows[-1]
-        print(f"{r['scene']}: pgsel {[round(x * 1e3) for x in t_pg]} ms, peer {[round(x * 1e3) for x in t_pe]} ms", flush=True)
+        copy = same_checks_copy(scene) if "same" in variants else None
+        try:
+            files = {"default": scene, "same": copy}
+            # one untimed run of each: the feasible counts, warm file caches
+            peer_out = tmp / "peer.json"
+            subprocess.run([args.python, str(HERE / "peer.py"), str(scene), "--quiet", "--json", str(peer_out)], check=True, env=env)
+            pe = json.loads(peer_out.read_text())
+            pg = {}
+            for v in variants:
+                out = tmp / f"pgsel-{v}.json"
+                subprocess.run([args.pgsel, "rank", str(files[v]), "--format", "json", "--out", str(out)], check=True, env=penv)
+                pg[v] = json.loads(out.read_text())
+            first = pg[variants[0]]
+            work = len(first["grasps"]) * len(first["object_trajectory"]["t"])
+            t_pg = {v: [] for v in variants}
+            c_pg = {v: [] for v in variants}
+            t_pe, c_pe = [], []
+            for _ in range(args.runs):
+                for v in variants:
+                    w, c = timed([args.pgsel, "rank", str(files[v]), "--format", "json"], penv)
+                    t_pg[v].append(w)
+                    c_pg[v].append(c)
+                w, c = timed([args.python, str(HERE / "peer.py"), str(scene), "--quiet"], env)
+                t_pe.append(w)
+                c_pe.append(c)
+        finally:
+            if copy is not None:
+                copy.unlink(missing_ok=True)
+        name = str(scene.relative_to(REPO / "assets/scenes")) if scene.is_relative_to(REPO / "assets/scenes") else str(scene)
+        peer_feasible = sum(g["costs"] is not None for g in pe["grasps"])
+        for v in variants:
+            rows.append(
+                {
+                    "scene": name,
+                    "variant": v,
+                    "work": work,
+                    "pgsel": statistics.median(t_pg[v]),
+                    "peer": statistics.median(t_pe),
+                    "pgsel_cpu": statistics.median(c_pg[v]),
+                    "peer_cpu": statistics.median(c_pe),
+                    "feasible": (sum(g["feasible"] for g in pg[v]["grasps"]), peer_feasible),
+                }
+            )
+            print(f"{name} ({label[v]}): pgsel {[round(x * 1e3) for x in t_pg[v]]} ms", flush=True)
+        print(f"{name}: peer {[round(x * 1e3) for x in t_pe]} ms", flush=True)
     print()
     print(f"whole process, median of {args.runs} (pgsel threads: {args.threads or 'default'})")
     print(
-        "| scene | grasps × samples | pgsel ms | peer ms | peer / pgsel | pgsel µs per grasp-sample "
+        "| scene | pgsel checks | grasps × samples | pgsel ms | peer ms | peer / pgsel | pgsel µs per grasp-sample "
         "| CPU: pgsel ms | CPU: peer ms | CPU: peer / pgsel | feasible pgsel / peer |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     by = {}
     for r in rows:
-        by[r["scene"]] = r
+        by[(r["scene"], r["variant"])] = r
         print(
-            f"| {r['scene']} | {r['work']} | {r['pgsel'] * 1e3:.1f} | {r['peer'] * 1e3:.0f} | "
+            f"| {r['scene']} | {r['variant']} | {r['work']} | {r['pgsel'] * 1e3:.1f} | {r['peer'] * 1e3:.0f} | "
             f"{r['peer'] / r['pgsel']:.0f}× | {r['pgsel'] / r['work'] * 1e6:.2f} | "
             f"{r['pgsel_cpu'] * 1e3:.1f} | {r['peer_cpu'] * 1e3:.0f} | {r['peer_cpu'] / r['pgsel_cpu']:.0f}× | "
             f"{r['feasible'][0]} / {r['feasible'][1]} |"
         )
-    for mesh, bundled in PAIRS.items():
-        if mesh in by and bundled in by:
-            a, b = by[mesh], by[bundled]
-            print(
-                f"{mesh} / {bundled}: pgsel per grasp-sample {a['pgsel'] / a['work'] / (b['pgsel'] / b['work']):.2f}× "
-                "(whole process)"
-            )
+    for v in variants:
+        for mesh, bundled in PAIRS.items():
+            if (mesh, v) in by and (bundled, v) in by:
+                a, b = by[(mesh, v)], by[(bundled, v)]
+                print(
+                    f"{mesh} / {bundled} ({label[v]}): pgsel per grasp-sample "
+                    f"{a['pgsel'] / a['work'] / (b['pgsel'] / b['work']):.2f}× (whole process)"
+                )
     return 0
 
 
