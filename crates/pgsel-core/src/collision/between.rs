@@ -22,6 +22,15 @@
 //! computed ([`CollisionWorld::record_sample`]): an interval that clears from its ends
 //! costs no distance query at all.
 //!
+//! Blocks: the path's intervals are taken [`BLOCK`] at a time first. Over a block the
+//! joints' summed `|Δq_i|` bounds the travel the same way (the bound is additive along
+//! the path), so a unit whose end bounds at the block's first and last rows satisfy
+//! `d_a + d_b > T_block + 4 ε` is clear everywhere in it by more than `2 ε`: no point
+//! inside could have been declared in contact, and the unit is skipped in the block's
+//! intervals. Only the units that do not clear a block are certified interval by
+//! interval as above (and a block where every self pair clears needs no forward
+//! kinematics inside it).
+//!
 //! Self-collision: two bodies' distance changes only through the joints that move one
 //! and not the other (those after the lower one's model body), so the pair's travel is
 //! `Σ_{i ∈ (b_x, b_y]} |Δq_i| r_iy`; pairs of rigid groups are cleared first by the
@@ -51,6 +60,14 @@ const SLACK: Real = 1e-9;
 /// A gap narrower than this (in `s`) that does not clear is declared in contact
 /// (unreachable with finite distances: see the module docs).
 const MIN_GAP: Real = 1e-12;
+
+/// Intervals per block: a unit (body or self pair) that clears a whole block from the
+/// block's end rows is not looked at inside it (module docs).
+const BLOCK: usize = 8;
+
+/// The margin a block must clear by: its points are then more than `2 ε` from contact,
+/// so the per-interval certification could not have reported one inside it.
+const BLOCK_MARGIN: Real = 4.0 * BETWEEN_EPSILON;
 
 /// What [`CollisionWorld::certify_path`] checks.
 #[derive(Clone, Copy, Debug, Default)]
@@ -111,6 +128,13 @@ fn clears(da: Real, db: Real, t: Real) -> bool {
         && margin.partial_cmp(&t) != Some(std::cmp::Ordering::Equal)
 }
 
+/// Whether a block with finite end bounds `da`, `db` and travel `t` clears by
+/// [`BLOCK_MARGIN`]. Not a number: not cleared here (left to the intervals).
+#[inline]
+fn clears_block(da: Real, db: Real, t: Real) -> bool {
+    da + db - 2.0 * SLACK - BLOCK_MARGIN > t
+}
+
 /// Moving body `j`'s lower bound on its distance to the nearest obstacle at the placement
 /// in `data.omi`, and that obstacle: exact where below `need` (a pair known to be at least
 /// `need` away gives that bound only). `(inf, usize::MAX)` when every obstacle is allowed.
@@ -158,7 +182,9 @@ fn body_distance(
 }
 
 /// A lower bound on the distance of bodies `x` and `y` at the placement in `data.omi`:
-/// the bounding spheres', or with `exact` the pair query's (stopping above `need`).
+/// the bounding spheres', or with `exact` the pair query's (stopping above `need`, warm
+/// started from `warm`: the pair's last query in this certification).
+#[allow(clippy::too_many_arguments)]
 fn pair_distance(
     w: &CollisionWorld,
     model: &Model,
@@ -166,6 +192,7 @@ fn pair_distance(
     (x, y): (usize, usize),
     need: Real,
     exact: bool,
+    warm: &mut WarmStart,
 ) -> Real {
     let place = |j: usize| -> (Se3, &ConvexShape) {
         let p = if j < w.num_moving {
@@ -182,7 +209,7 @@ fn pair_distance(
     if !exact || spheres > need {
         return spheres;
     }
-    separation_unchecked(sx, &px, sy, &py, &mut WarmStart::cold(), need)
+    separation_unchecked(sx, &px, sy, &py, warm, need)
         .distance
         .max(spheres)
 }
@@ -314,34 +341,32 @@ impl CollisionWorld {
         Ok(stats)
     }
 
-    /// Per moving body: its distance at row `k` into `ends`, recorded or queried.
+    /// Per moving body: its distance at row `k` into `bs.row_d`, recorded or queried.
     fn row_distances(
         &self,
         model: &Model,
         data: &mut Data,
         bs: &mut BetweenScratch,
-        path: &[Vec<Real>],
+        q: &[Real],
         k: usize,
-        into_a: bool,
         queries: &mut usize,
     ) {
         let (nb, nq) = (self.num_moving, model.nq());
-        let q = &path[k];
         let recorded = bs.rec_ok.get(k).copied().unwrap_or(false)
             && bs.rec_q[k * nq..(k + 1) * nq]
                 .iter()
                 .zip(q)
                 .all(|(a, b)| a.to_bits() == b.to_bits());
-        let ends = if into_a { &mut bs.end_a } else { &mut bs.end_b };
+        let ends = &mut bs.row_d[k * nb..(k + 1) * nb];
         if recorded {
-            ends[..nb].copy_from_slice(&bs.rec_d[k * nb..(k + 1) * nb]);
+            ends.copy_from_slice(&bs.rec_d[k * nb..(k + 1) * nb]);
             return;
         }
         if forward_kinematics(model, data, q).is_err() {
-            ends[..nb].iter_mut().for_each(|d| *d = Real::NAN);
+            ends.iter_mut().for_each(|d| *d = Real::NAN);
             return;
         }
-        for (j, d) in ends[..nb].iter_mut().enumerate() {
+        for (j, d) in ends.iter_mut().enumerate() {
             *d = body_distance(self, model, data, j, Real::INFINITY, queries).0;
         }
     }
@@ -354,6 +379,36 @@ impl CollisionWorld {
         bs.dq.iter().all(|d| d.is_finite())
     }
 
+    /// The block `rows[0] ..= rows[last]`: summed `|Δq|` and largest `|q|` into the
+    /// scratch; false when a row is not finite.
+    fn block_motion(bs: &mut BetweenScratch, rows: &[Vec<Real>]) -> bool {
+        let Some(first) = rows.first() else {
+            return false;
+        };
+        for ((d, m), a) in bs
+            .block_dq
+            .iter_mut()
+            .zip(bs.block_qmax.iter_mut())
+            .zip(first)
+        {
+            *d = 0.0;
+            *m = a.abs();
+        }
+        for w in rows.windows(2) {
+            for (((d, m), a), b) in bs
+                .block_dq
+                .iter_mut()
+                .zip(bs.block_qmax.iter_mut())
+                .zip(&w[0])
+                .zip(&w[1])
+            {
+                *d += (b - a).abs();
+                *m = m.max(b.abs());
+            }
+        }
+        bs.block_dq.iter().all(|d| d.is_finite())
+    }
+
     fn certify_obstacles(
         &self,
         model: &Model,
@@ -363,43 +418,68 @@ impl CollisionWorld {
         stats: &mut PathStats,
     ) -> Result<(), Box<PathHit>> {
         let bs = &mut scratch.between;
-        let nb = self.num_moving;
-        for k in 0..path.len().saturating_sub(1) {
-            if k == 0 {
-                self.row_distances(model, data, bs, path, 0, true, &mut stats.queries);
-            } else {
-                std::mem::swap(&mut bs.end_a, &mut bs.end_b);
+        let (nb, n) = (self.num_moving, path.len());
+        if n < 2 {
+            return Ok(());
+        }
+        if bs.row_d.len() < n * nb {
+            bs.row_d.resize(n * nb, 0.0);
+        }
+        // Rows are queried (where the field did not record them) at the blocks' ends, and
+        // inside only the blocks that do not clear.
+        self.row_distances(model, data, bs, &path[0], 0, &mut stats.queries);
+        for k0 in (0..n - 1).step_by(BLOCK) {
+            let k1 = (k0 + BLOCK).min(n - 1);
+            self.row_distances(model, data, bs, &path[k1], k1, &mut stats.queries);
+            let whole = Self::block_motion(bs, &path[k0..=k1]);
+            bs.failing.clear();
+            for j in 0..nb {
+                if whole {
+                    let t = self.travel.travel(j, 0, &bs.block_dq, &bs.block_qmax);
+                    if clears_block(bs.row_d[k0 * nb + j], bs.row_d[k1 * nb + j], t) {
+                        continue;
+                    }
+                }
+                bs.failing.push(j);
             }
-            self.row_distances(model, data, bs, path, k + 1, false, &mut stats.queries);
-            if !Self::interval_motion(bs, &path[k], &path[k + 1]) {
+            if bs.failing.is_empty() {
                 continue;
             }
-            for j in 0..nb {
-                let (da, db) = (bs.end_a[j], bs.end_b[j]);
-                let t = self.travel.travel(j, 0, &bs.dq, &bs.qmax);
-                if clears(da, db, t) {
-                    continue; // clear from both ends (or no obstacle, or non-finite)
+            for (k, q) in path.iter().enumerate().take(k1).skip(k0 + 1) {
+                self.row_distances(model, data, bs, q, k, &mut stats.queries);
+            }
+            for k in k0..k1 {
+                if !Self::interval_motion(bs, &path[k], &path[k + 1]) {
+                    continue;
                 }
-                stats.subdivided += 1;
-                let queries = &mut stats.queries;
-                let hit = refine(
-                    model,
-                    data,
-                    bs,
-                    &path[k],
-                    t,
-                    (da, db),
-                    &mut stats.points,
-                    |data, need| body_distance(self, model, data, j, need, queries),
-                );
-                if let Some((s, h)) = hit {
-                    return Err(Box::new(PathHit {
-                        interval: k,
-                        s,
-                        body: j,
-                        other: PathOther::Obstacle(h),
-                        stats: *stats,
-                    }));
+                for f in 0..bs.failing.len() {
+                    let j = bs.failing[f];
+                    let (da, db) = (bs.row_d[k * nb + j], bs.row_d[(k + 1) * nb + j]);
+                    let t = self.travel.travel(j, 0, &bs.dq, &bs.qmax);
+                    if clears(da, db, t) {
+                        continue; // clear from both ends (or no obstacle, or non-finite)
+                    }
+                    stats.subdivided += 1;
+                    let queries = &mut stats.queries;
+                    let hit = refine(
+                        model,
+                        data,
+                        bs,
+                        &path[k],
+                        t,
+                        (da, db),
+                        &mut stats.points,
+                        |data, need| body_distance(self, model, data, j, need, queries),
+                    );
+                    if let Some((s, h)) = hit {
+                        return Err(Box::new(PathHit {
+                            interval: k,
+                            s,
+                            body: j,
+                            other: PathOther::Obstacle(h),
+                            stats: *stats,
+                        }));
+                    }
                 }
             }
         }
@@ -428,6 +508,123 @@ impl CollisionWorld {
         true
     }
 
+    /// The bounding-sphere centres of the moving bodies `listed` at the placement in
+    /// `data.omi` into `centers` (false: not finite).
+    fn place_listed(
+        &self,
+        model: &Model,
+        data: &Data,
+        listed: &[usize],
+        centers: &mut [Vec3],
+    ) -> bool {
+        if !data.omi.iter().all(Se3::is_finite) {
+            return false;
+        }
+        for &j in listed {
+            let b = &self.bodies[j];
+            let frame = b.body.and_then(|i| data.omi.get(i)).unwrap_or(&model.base);
+            centers[j] = frame.act_point(&b.center);
+        }
+        true
+    }
+
+    /// Model body of world body `j` (`None`: fixed or on the base).
+    fn model_body(&self, j: usize) -> Option<usize> {
+        if j < self.num_moving {
+            self.bodies[j].body
+        } else {
+            None
+        }
+    }
+
+    /// The travel bound of group pair `(ga, gb)` under the motion `(dq, qmax)`.
+    fn group_pair_travel(&self, (ga, gb): (usize, usize), dq: &[Real], qmax: &[Real]) -> Real {
+        let (ba, bb) = (self.groups[ga].body, self.groups[gb].body);
+        let (lower, upper) = if ba <= bb { (ba, gb) } else { (bb, ga) };
+        let first = lower.map_or(0, |b| b + 1);
+        self.group_travel.travel(upper, first, dq, qmax)
+    }
+
+    /// The travel bound of a run's first body `x` against group `gy` (that sphere holds
+    /// each second body's, so its travel bounds theirs).
+    fn run_travel(&self, (x, gy): (usize, usize), dq: &[Real], qmax: &[Real]) -> Real {
+        let (bx, bg) = (self.model_body(x), self.groups[gy].body);
+        if bx <= bg {
+            let first = bx.map_or(0, |b| b + 1);
+            self.group_travel.travel(gy, first, dq, qmax)
+        } else {
+            let first = bg.map_or(0, |b| b + 1);
+            self.travel.travel(x, first, dq, qmax)
+        }
+    }
+
+    /// The travel bound of self pair `p`; `None` when both bodies are on the base.
+    fn pair_travel(&self, p: usize, dq: &[Real], qmax: &[Real]) -> Option<Real> {
+        let (x, y) = self.self_pairs[p];
+        let (bx, by) = (self.model_body(x), self.model_body(y));
+        let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
+        self.model_body(upper)?;
+        let first = lower.map_or(0, |b| b + 1);
+        Some(self.travel.travel(upper, first, dq, qmax))
+    }
+
+    /// The block test of every group pair, run and self pair (spheres at the block's
+    /// ends, the block's motion): the self pairs that do not clear it into
+    /// `bs.block_pairs` (in pair order), their bodies into `bs.block_bodies`.
+    fn clear_self_block(&self, bs: &mut BetweenScratch, filter: &SelfCollisionFilter) {
+        let radius = |j: usize| self.bodies[j].shape.bound_radius;
+        let (dq, qmax) = (&bs.block_dq, &bs.block_qmax);
+        let (ca, cb, ga_, gb_) = (
+            &bs.block_centers_a,
+            &bs.block_centers_b,
+            &bs.block_groups_a,
+            &bs.block_groups_b,
+        );
+        bs.block_pairs.clear();
+        bs.block_bodies.clear();
+        bs.body_listed.iter_mut().for_each(|l| *l = false);
+        for (ga, gb, runs) in &self.group_pairs {
+            let t = self.group_pair_travel((*ga, *gb), dq, qmax);
+            let gap = self.groups[*ga].radius + self.groups[*gb].radius;
+            let da = (ga_[*ga] - ga_[*gb]).norm() - gap;
+            let db = (gb_[*ga] - gb_[*gb]).norm() - gap;
+            if clears_block(da, db, t) {
+                continue;
+            }
+            for (x, gy, range) in &self.self_runs[runs.clone()] {
+                let t = self.run_travel((*x, *gy), dq, qmax);
+                let gap = radius(*x) + self.groups[*gy].radius;
+                let da = (ca[*x] - ga_[*gy]).norm() - gap;
+                let db = (cb[*x] - gb_[*gy]).norm() - gap;
+                if clears_block(da, db, t) {
+                    continue;
+                }
+                for p in range.clone() {
+                    if filter.allowed.get(p).copied().unwrap_or(false) {
+                        continue;
+                    }
+                    let Some(t) = self.pair_travel(p, dq, qmax) else {
+                        continue; // both on the base
+                    };
+                    let (x, y) = self.self_pairs[p];
+                    let r = radius(x) + radius(y);
+                    let ea = (ca[x] - ca[y]).norm() - r;
+                    let eb = (cb[x] - cb[y]).norm() - r;
+                    if clears_block(ea, eb, t) {
+                        continue;
+                    }
+                    bs.block_pairs.push(p);
+                    for b in [x, y] {
+                        if !bs.body_listed[b] {
+                            bs.body_listed[b] = true;
+                            bs.block_bodies.push(b);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     fn certify_self(
         &self,
         model: &Model,
@@ -437,32 +634,89 @@ impl CollisionWorld {
         filter: &SelfCollisionFilter,
         stats: &mut PathStats,
     ) -> Result<(), Box<PathHit>> {
+        let n = path.len();
+        if n < 2 {
+            return Ok(());
+        }
         let bs = &mut scratch.between;
-        let model_body = |j: usize| {
-            if j < self.num_moving {
-                self.bodies[j].body
-            } else {
-                None
+        bs.body_listed.resize(self.bodies.len(), false);
+        // Cold warm starts: the result must not depend on what this thread certified before.
+        bs.warm.cool(self.self_pairs.len());
+        let mut placed_a = forward_kinematics(model, data, &path[0]).is_ok()
+            && self.place_centers(model, data, &mut bs.block_centers_a, &mut bs.block_groups_a);
+        let mut last_done = None;
+        for k0 in (0..n - 1).step_by(BLOCK) {
+            let k1 = (k0 + BLOCK).min(n - 1);
+            if k0 > 0 {
+                std::mem::swap(&mut bs.block_centers_a, &mut bs.block_centers_b);
+                std::mem::swap(&mut bs.block_groups_a, &mut bs.block_groups_b);
             }
-        };
+            let placed_b = forward_kinematics(model, data, &path[k1]).is_ok()
+                && self.place_centers(model, data, &mut bs.block_centers_b, &mut bs.block_groups_b);
+            let ends = (placed_a, placed_b);
+            placed_a = placed_b;
+            if ends.0 && ends.1 && Self::block_motion(bs, &path[k0..=k1]) {
+                self.clear_self_block(bs, filter);
+            } else {
+                // A row not finite or not placed: every pair, interval by interval.
+                bs.block_pairs.clear();
+                bs.block_pairs.extend(0..self.self_pairs.len());
+                bs.block_bodies.clear();
+                bs.block_bodies.extend(0..self.bodies.len());
+            }
+            if bs.block_pairs.is_empty() {
+                continue;
+            }
+            let carried = last_done == Some(k0);
+            let block = (k0, k1, ends);
+            self.certify_self_block(model, data, bs, path, block, carried, filter, stats)?;
+            last_done = Some(k1);
+        }
+        Ok(())
+    }
+
+    /// The intervals `k0..k1` of a block that did not clear, each as in the module docs,
+    /// for the pairs the block left (`bs.block_pairs`). `carried`: the last interval
+    /// certified was `k0 − 1`, whose pair bounds at row `k0` are in the scratch's `_b`
+    /// buffers. The centres at the block's ends are the block's (`ends`: whether they
+    /// are placed); inside, those of the listed bodies are placed.
+    #[allow(clippy::too_many_arguments)]
+    fn certify_self_block(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        bs: &mut BetweenScratch,
+        path: &[Vec<Real>],
+        (k0, k1, ends): (usize, usize, (bool, bool)),
+        carried: bool,
+        filter: &SelfCollisionFilter,
+        stats: &mut PathStats,
+    ) -> Result<(), Box<PathHit>> {
         let radius = |j: usize| self.bodies[j].shape.bound_radius;
-        let mut placed_a = false;
-        for k in 0..path.len().saturating_sub(1) {
-            // Bounding spheres of the bodies and groups at both rows (row k's carried over
-            // from the last interval, with its pair queries); pair queries only where the
-            // spheres do not clear.
-            if k == 0 {
-                placed_a = forward_kinematics(model, data, &path[0]).is_ok()
-                    && self.place_centers(model, data, &mut bs.centers_a, &mut bs.groups_a);
-                bs.exact_a.iter_mut().for_each(|e| *e = false);
+        let mut placed_a = ends.0;
+        for k in k0..k1 {
+            // Row k's centres and pair bounds carried over from the last interval (with its
+            // pair queries); pair queries only where the spheres do not clear.
+            if k == k0 {
+                bs.centers_a.copy_from_slice(&bs.block_centers_a);
+                if carried {
+                    std::mem::swap(&mut bs.end_a, &mut bs.end_b);
+                    std::mem::swap(&mut bs.exact_a, &mut bs.exact_b);
+                } else {
+                    bs.exact_a.iter_mut().for_each(|e| *e = false);
+                }
             } else {
                 std::mem::swap(&mut bs.centers_a, &mut bs.centers_b);
-                std::mem::swap(&mut bs.groups_a, &mut bs.groups_b);
                 std::mem::swap(&mut bs.end_a, &mut bs.end_b);
                 std::mem::swap(&mut bs.exact_a, &mut bs.exact_b);
             }
-            let placed_b = forward_kinematics(model, data, &path[k + 1]).is_ok()
-                && self.place_centers(model, data, &mut bs.centers_b, &mut bs.groups_b);
+            let placed_b = if k + 1 == k1 {
+                bs.centers_b.copy_from_slice(&bs.block_centers_b);
+                ends.1
+            } else {
+                forward_kinematics(model, data, &path[k + 1]).is_ok()
+                    && self.place_listed(model, data, &bs.block_bodies, &mut bs.centers_b)
+            };
             bs.exact_b.iter_mut().for_each(|e| *e = false);
             let placed = placed_a && placed_b;
             placed_a = placed_b;
@@ -470,55 +724,22 @@ impl CollisionWorld {
                 continue;
             }
             bs.pending.clear();
-            for (ga, gb, runs) in &self.group_pairs {
-                let (ba, bb) = (self.groups[*ga].body, self.groups[*gb].body);
-                let (lower, upper) = if ba <= bb { (ba, *gb) } else { (bb, *ga) };
-                let first = lower.map_or(0, |b| b + 1);
-                let t = self.group_travel.travel(upper, first, &bs.dq, &bs.qmax);
-                let gap = self.groups[*ga].radius + self.groups[*gb].radius;
-                let da = (bs.groups_a[*ga] - bs.groups_a[*gb]).norm() - gap;
-                let db = (bs.groups_b[*ga] - bs.groups_b[*gb]).norm() - gap;
-                if clears(da, db, t) {
+            for i in 0..bs.block_pairs.len() {
+                let p = bs.block_pairs[i];
+                if filter.allowed.get(p).copied().unwrap_or(false) {
                     continue;
                 }
-                for (x, gy, range) in &self.self_runs[runs.clone()] {
-                    // The run's first body against the other group's sphere (that sphere
-                    // holds each second body's, so its travel bounds theirs).
-                    let (bx, bg) = (model_body(*x), self.groups[*gy].body);
-                    let t = if bx <= bg {
-                        let first = bx.map_or(0, |b| b + 1);
-                        self.group_travel.travel(*gy, first, &bs.dq, &bs.qmax)
-                    } else {
-                        let first = bg.map_or(0, |b| b + 1);
-                        self.travel.travel(*x, first, &bs.dq, &bs.qmax)
-                    };
-                    let gap = radius(*x) + self.groups[*gy].radius;
-                    let da = (bs.centers_a[*x] - bs.groups_a[*gy]).norm() - gap;
-                    let db = (bs.centers_b[*x] - bs.groups_b[*gy]).norm() - gap;
-                    if clears(da, db, t) {
-                        continue;
-                    }
-                    for p in range.clone() {
-                        if filter.allowed.get(p).copied().unwrap_or(false) {
-                            continue;
-                        }
-                        let (x, y) = self.self_pairs[p];
-                        let (bx, by) = (model_body(x), model_body(y));
-                        let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
-                        if model_body(upper).is_none() {
-                            continue; // both on the base
-                        }
-                        let first = lower.map_or(0, |b| b + 1);
-                        let t = self.travel.travel(upper, first, &bs.dq, &bs.qmax);
-                        let r = radius(x) + radius(y);
-                        if !bs.exact_a[p] {
-                            bs.end_a[p] = (bs.centers_a[x] - bs.centers_a[y]).norm() - r;
-                        }
-                        bs.end_b[p] = (bs.centers_b[x] - bs.centers_b[y]).norm() - r;
-                        if !clears(bs.end_a[p], bs.end_b[p], t) {
-                            bs.pending.push((p, t));
-                        }
-                    }
+                let Some(t) = self.pair_travel(p, &bs.dq, &bs.qmax) else {
+                    continue; // both on the base
+                };
+                let (x, y) = self.self_pairs[p];
+                let r = radius(x) + radius(y);
+                if !bs.exact_a[p] {
+                    bs.end_a[p] = (bs.centers_a[x] - bs.centers_a[y]).norm() - r;
+                }
+                bs.end_b[p] = (bs.centers_b[x] - bs.centers_b[y]).norm() - r;
+                if !clears(bs.end_a[p], bs.end_b[p], t) {
+                    bs.pending.push((p, t));
                 }
             }
             if bs.pending.is_empty() {
@@ -539,7 +760,9 @@ impl CollisionWorld {
                 for &(p, t) in &bs.pending {
                     if !exact[p] {
                         stats.self_queries += 1;
-                        ends[p] = pair_distance(self, model, data, self.self_pairs[p], t, true);
+                        let warm = bs.warm.start(p);
+                        ends[p] =
+                            pair_distance(self, model, data, self.self_pairs[p], t, true, warm);
                         exact[p] = true;
                     }
                 }
@@ -553,6 +776,7 @@ impl CollisionWorld {
                 stats.subdivided += 1;
                 let (x, y) = self.self_pairs[p];
                 let queries = &mut stats.self_queries;
+                let mut warm = *bs.warm.start(p);
                 let hit = refine(
                     model,
                     data,
@@ -563,9 +787,11 @@ impl CollisionWorld {
                     &mut stats.points,
                     |data, need| {
                         *queries += 1;
-                        (pair_distance(self, model, data, (x, y), need, true), y)
+                        let d = pair_distance(self, model, data, (x, y), need, true, &mut warm);
+                        (d, y)
                     },
                 );
+                *bs.warm.start(p) = warm;
                 if let Some((s, _)) = hit {
                     return Err(Box::new(PathHit {
                         interval: k,

@@ -4,8 +4,8 @@
 
 use super::overlap::{narrow, overlapping};
 use super::shape::CONTACT_TOLERANCE;
-use super::warm::{turn, WarmStart, CARRY_MARGIN};
-use super::world::{CollisionScratch, CollisionWorld, SelfCollisionFilter};
+use super::warm::{turn, CARRY_MARGIN};
+use super::world::{CollisionScratch, CollisionWorld, SelfCollisionFilter, SelfState};
 use crate::math::{Real, Vec3};
 use crate::model::{Data, Model};
 use crate::spatial::Se3;
@@ -115,7 +115,7 @@ pub(crate) fn self_collision(
         s.rots[g] = frame.rot;
     }
     if fresh {
-        s.warm.iter_mut().for_each(|w| *w = WarmStart::cold());
+        s.warm.cool(w.self_pairs.len());
         s.group_bound
             .iter_mut()
             .for_each(|b| *b = Real::NEG_INFINITY);
@@ -199,14 +199,16 @@ fn run_pairs(
         self_state,
         ..
     } = scratch;
-    let (Some(rows), Some(bounds), Some(warms)) = (
+    let SelfState {
+        pair_bound, warm, ..
+    } = self_state;
+    let (Some(rows), Some(bounds)) = (
         w.self_rows.get(range.clone()),
-        self_state.pair_bound.get_mut(range.clone()),
-        self_state.warm.get_mut(range.clone()),
+        pair_bound.get_mut(range.clone()),
     ) else {
         return;
     };
-    for (i, ((row, bound), warm)) in range.zip(rows.iter().zip(bounds).zip(warms)) {
+    for (i, (row, bound)) in range.zip(rows.iter().zip(bounds)) {
         let pair = (row.x, row.y);
         if first.is_some_and(|f| pair >= f) {
             break; // sorted within the range
@@ -234,7 +236,7 @@ fn run_pairs(
         }
         let px = pose_of(w, model, data, (poses, posed), row.x);
         let py = pose_of(w, model, data, (poses, posed), row.y);
-        let (hit, lower) = narrow(bx, &px, by, &py, spheres, warm);
+        let (hit, lower) = narrow(bx, &px, by, &py, spheres, warm.start(i));
         *bound = lower + pair_travel;
         if hit {
             *first = Some(pair);

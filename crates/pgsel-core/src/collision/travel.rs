@@ -2,6 +2,7 @@
 //! (`between.rs`, `docs/method.md#between-samples`).
 
 use super::bodies::Body;
+use super::warm::PairWarmStarts;
 use crate::math::{Real, Vec3};
 use crate::model::{JointKind, Model};
 
@@ -94,8 +95,16 @@ impl TravelBounds {
             return 0.0;
         }
         let row = &self.r[j * self.nq..(j + 1) * self.nq];
+        let last = mb.min(self.nq - 1);
+        if !self.any_prismatic {
+            // The same sum in the same order, without the prismatic terms' branches.
+            let (Some(r), Some(d)) = (row.get(first..=last), dq.get(first..=last)) else {
+                return 0.0;
+            };
+            return r.iter().zip(d).fold(0.0, |t, (r, d)| t + d.abs() * r);
+        }
         let mut t = 0.0;
-        for i in first..=mb.min(self.nq.saturating_sub(1)) {
+        for i in first..=last {
             let mut r = row[i];
             if self.any_prismatic && !self.prismatic[i] {
                 // Prismatic joints between joint i and the body lengthen the chain.
@@ -132,10 +141,27 @@ pub(crate) struct BetweenScratch {
     /// Per body and per rigid group: the bounding-sphere centres at the two ends.
     pub(super) centers_a: Vec<Vec3>,
     pub(super) centers_b: Vec<Vec3>,
-    pub(super) groups_a: Vec<Vec3>,
-    pub(super) groups_b: Vec<Vec3>,
     /// Self pairs whose spheres do not clear an interval.
     pub(super) pending: Vec<(usize, Real)>,
+    /// Blocks of intervals (`between.rs`): the summed `|Δq|` and the largest `|q|` over
+    /// the block's rows.
+    pub(super) block_dq: Vec<Real>,
+    pub(super) block_qmax: Vec<Real>,
+    /// Every row's per-body distances to the obstacles (`rows × num_moving`).
+    pub(super) row_d: Vec<Real>,
+    /// The moving bodies whose block does not clear.
+    pub(super) failing: Vec<usize>,
+    /// The bounding-sphere centres at the block's two ends.
+    pub(super) block_centers_a: Vec<Vec3>,
+    pub(super) block_centers_b: Vec<Vec3>,
+    pub(super) block_groups_a: Vec<Vec3>,
+    pub(super) block_groups_b: Vec<Vec3>,
+    /// Per self pair: the warm start of its pair queries within one certification.
+    pub(super) warm: PairWarmStarts,
+    /// The self pairs that do not clear the block, and their bodies (listed once).
+    pub(super) block_pairs: Vec<usize>,
+    pub(super) block_bodies: Vec<usize>,
+    pub(super) body_listed: Vec<bool>,
 }
 
 impl BetweenScratch {
@@ -156,9 +182,17 @@ impl BetweenScratch {
             stack: Vec::with_capacity(64),
             centers_a: vec![Vec3::zeros(); num_bodies],
             centers_b: vec![Vec3::zeros(); num_bodies],
-            groups_a: vec![Vec3::zeros(); num_groups],
-            groups_b: vec![Vec3::zeros(); num_groups],
             pending: Vec::with_capacity(num_self_pairs),
+            block_dq: vec![0.0; nq],
+            block_qmax: vec![0.0; nq],
+            failing: Vec::with_capacity(num_moving),
+            block_centers_a: vec![Vec3::zeros(); num_bodies],
+            block_centers_b: vec![Vec3::zeros(); num_bodies],
+            block_groups_a: vec![Vec3::zeros(); num_groups],
+            block_groups_b: vec![Vec3::zeros(); num_groups],
+            block_pairs: Vec::with_capacity(num_self_pairs),
+            block_bodies: Vec::with_capacity(num_bodies),
+            body_listed: vec![false; num_bodies],
             ..Self::default()
         }
     }

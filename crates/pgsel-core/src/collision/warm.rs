@@ -148,3 +148,36 @@ pub(crate) const CARRY_MARGIN: Real = 1e-10;
 pub(crate) fn turn(r: &Mat3, prev: &Mat3) -> Real {
     (r - prev).norm() * (std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-12))
 }
+
+/// Warm starts per pair, made cold again in time proportional to the pairs used (a warm
+/// start is 312 bytes; the bundled Panda has 1,086 self pairs).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PairWarmStarts {
+    warm: Vec<WarmStart>,
+    used: Vec<bool>,
+    dirty: Vec<usize>,
+}
+
+impl PairWarmStarts {
+    /// Every warm start cold, for `n` pairs.
+    pub(crate) fn cool(&mut self, n: usize) {
+        for &i in &self.dirty {
+            self.warm[i] = WarmStart::cold();
+            self.used[i] = false;
+        }
+        self.dirty.clear();
+        if self.warm.len() != n {
+            self.warm = vec![WarmStart::cold(); n];
+            self.used = vec![false; n];
+        }
+    }
+
+    /// Pair `i`'s warm start, to be used (and so made cold at the next [`Self::cool`]).
+    pub(crate) fn start(&mut self, i: usize) -> &mut WarmStart {
+        if !self.used[i] {
+            self.used[i] = true;
+            self.dirty.push(i);
+        }
+        &mut self.warm[i]
+    }
+}

@@ -8,7 +8,7 @@ use super::obstacles::{shape_from_spec, Obstacle};
 use super::shape::ConvexShape;
 use super::spec::{CollisionOptions, ObstacleSpec, ShapeSpec};
 use super::travel::{BetweenScratch, TravelBounds};
-use super::warm::WarmStart;
+use super::warm::{PairWarmStarts, WarmStart};
 use crate::math::{Mat3, Real, Vec3};
 use crate::model::{Data, GeometryModel, Model};
 use crate::spatial::Se3;
@@ -113,7 +113,7 @@ pub(super) struct SelfState {
     pub(super) group_bound: Vec<Real>,
     pub(super) pair_bound: Vec<Real>,
     /// Per candidate body pair: its warm start.
-    pub(super) warm: Vec<WarmStart>,
+    pub(super) warm: PairWarmStarts,
 }
 
 impl CollisionScratch {
@@ -446,7 +446,7 @@ impl CollisionWorld {
                 moved: vec![[0.0; 2]; self.groups.len()],
                 group_bound: vec![Real::NEG_INFINITY; self.group_pairs.len()],
                 pair_bound: vec![Real::NEG_INFINITY; self.self_pairs.len()],
-                warm: vec![WarmStart::cold(); self.self_pairs.len()],
+                warm: PairWarmStarts::default(),
             },
             between: BetweenScratch::new(
                 (self.num_moving, self.bodies.len(), self.groups.len()),

@@ -21,6 +21,7 @@
 //!   each draw's winner is the smallest score, ties to the lower index as in the ranking.
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::objective::{Objective, PerObjective, Weights};
@@ -148,39 +149,65 @@ fn nearest_switch(w: &[Real; 4], d: &[Real; 4]) -> Option<[Real; 4]> {
 
 /// Each grasp's share of wins over `samples` weight vectors drawn uniformly from the
 /// simplex (ChaCha8 seeded with `seed`): `None` for infeasible grasps.
+///
+/// The draws are split in chunks counted in parallel, each chunk's generator placed at
+/// its first draw's position in the one stream (`set_word_pos`): the counts are those of
+/// drawing the samples one after the other, whatever the number of threads.
 pub fn win_shares(ranking: &Ranking, samples: usize, seed: u64) -> Vec<Option<Real>> {
-    let feasible: Vec<(usize, [Real; 4])> = ranking
+    let candidates: Vec<(usize, [Real; 4])> = ranking
         .zscores
         .iter()
         .enumerate()
         .filter_map(|(g, z)| z.map(|z| (g, to_array(&z))))
         .collect();
+    // A grasp whose standard scores are all at least those of a grasp before it never
+    // wins: with weights ≥ 0 its score is never below that one's (rounding is
+    // monotone), and ties go to the lower index.
+    let feasible: Vec<(usize, [Real; 4])> = candidates
+        .iter()
+        .enumerate()
+        .filter(|(i, (_, z))| {
+            !candidates[..*i]
+                .iter()
+                .any(|(_, y)| (0..4).all(|k| y[k] <= z[k]))
+        })
+        .map(|(_, c)| *c)
+        .collect();
     let mut wins = vec![0usize; ranking.zscores.len()];
     if !feasible.is_empty() {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        for _ in 0..samples {
-            let mut w = [0.0; 4];
-            for wi in &mut w {
-                // 1 − U ∈ (0, 1]: ln never sees 0.
-                let u: Real = rng.random();
-                *wi = -(1.0 - u).ln();
-            }
-            let total: Real = w.iter().sum();
-            for wi in &mut w {
-                *wi /= total;
-            }
-            let mut best = (Real::INFINITY, usize::MAX);
-            for &(g, z) in &feasible {
-                let s: Real = (0..4).map(|i| w[i] * z[i]).sum();
-                // Strictly smaller: equal scores keep the lower index (feasible is in
-                // index order).
-                if s < best.0 {
-                    best = (s, g);
+        let chunks: Vec<usize> = (0..samples.div_ceil(WIN_SHARE_CHUNK)).collect();
+        let counts: Vec<Vec<(usize, usize)>> = chunks
+            .par_iter()
+            .map(|&c| {
+                let (first, last) = (
+                    c * WIN_SHARE_CHUNK,
+                    ((c + 1) * WIN_SHARE_CHUNK).min(samples),
+                );
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                // Each draw takes 4 values of 64 bits, 8 words of the stream.
+                rng.set_word_pos(first as u128 * 8);
+                let mut local: Vec<(usize, usize)> =
+                    feasible.iter().map(|&(g, _)| (g, 0)).collect();
+                for _ in first..last {
+                    let w = simplex_draw(&mut rng);
+                    let mut best = (Real::INFINITY, usize::MAX);
+                    for (i, (_, z)) in feasible.iter().enumerate() {
+                        let s: Real = (0..4).map(|k| w[k] * z[k]).sum();
+                        // Strictly smaller: equal scores keep the lower index (feasible is
+                        // in index order).
+                        if s < best.0 {
+                            best = (s, i);
+                        }
+                    }
+                    if let Some(l) = local.get_mut(best.1) {
+                        l.1 += 1;
+                    }
                 }
-            }
-            if best.1 != usize::MAX {
-                wins[best.1] += 1;
-            }
+                local
+            })
+            .collect();
+        for (g, n) in counts.into_iter().flatten() {
+            wins[g] += n;
         }
     }
     ranking
@@ -189,6 +216,24 @@ pub fn win_shares(ranking: &Ranking, samples: usize, seed: u64) -> Vec<Option<Re
         .enumerate()
         .map(|(g, z)| z.map(|_| wins[g] as Real / samples.max(1) as Real))
         .collect()
+}
+
+/// Draws per chunk of [`win_shares`].
+const WIN_SHARE_CHUNK: usize = 1024;
+
+/// One weight vector uniform on the simplex: four exponential draws, normalised.
+fn simplex_draw(rng: &mut ChaCha8Rng) -> [Real; 4] {
+    let mut w = [0.0; 4];
+    for wi in &mut w {
+        // 1 − U ∈ (0, 1]: ln never sees 0.
+        let u: Real = rng.random();
+        *wi = -(1.0 - u).ln();
+    }
+    let total: Real = w.iter().sum();
+    for wi in &mut w {
+        *wi /= total;
+    }
+    w
 }
 
 /// The norm [`WeightSwitches::change`] is measured in, as the document names it.

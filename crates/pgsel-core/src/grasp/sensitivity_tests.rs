@@ -183,3 +183,74 @@ fn win_shares_match_the_flat_dirichlet() {
         vec![None]
     );
 }
+
+/// The draws one after the other from one generator, every feasible grasp compared: what
+/// [`win_shares`] computes in chunks (each placed in the stream) with the dominated
+/// grasps left out.
+fn win_shares_in_sequence(ranking: &Ranking, samples: usize, seed: u64) -> Vec<Option<Real>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut wins = vec![0usize; ranking.zscores.len()];
+    for _ in 0..samples {
+        let w: [Real; 4] = std::array::from_fn(|_| -(1.0 - rng.random::<Real>()).ln());
+        let total: Real = w.iter().sum();
+        let w = w.map(|x| x / total);
+        let mut best = (Real::INFINITY, usize::MAX);
+        for (g, z) in ranking.zscores.iter().enumerate() {
+            if let Some(z) = z {
+                let z = to_array(z);
+                let s: Real = (0..4).map(|k| w[k] * z[k]).sum();
+                if s < best.0 {
+                    best = (s, g);
+                }
+            }
+        }
+        if best.1 != usize::MAX {
+            wins[best.1] += 1;
+        }
+    }
+    let n = samples.max(1) as Real;
+    ranking
+        .zscores
+        .iter()
+        .enumerate()
+        .map(|(g, z)| z.map(|_| wins[g] as Real / n))
+        .collect()
+}
+
+#[test]
+fn win_shares_in_chunks_are_those_drawn_in_sequence() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    for case in 0..12 {
+        // Random costs, some grasps infeasible, some dominated, some tied.
+        let n = 2 + case % 9;
+        let mut costs: Vec<Option<[Real; 4]>> = (0..n)
+            .map(|_| {
+                (rng.random::<Real>() > 0.2).then(|| std::array::from_fn(|_| rng.random::<Real>()))
+            })
+            .collect();
+        if n > 3 {
+            costs[n - 1] = costs[0].map(|c| c.map(|x| x + 0.1)); // dominated by grasp 0
+            costs[n - 2] = costs[1]; // a tie with grasp 1
+        }
+        let costs: Vec<Option<Costs>> = costs
+            .iter()
+            .map(|c| {
+                c.map(|r| Costs {
+                    collision: r[0],
+                    torque: r[1],
+                    safety: r[2],
+                    manipulability: r[3],
+                })
+            })
+            .collect();
+        let r = rank_costs(&costs, &Weights::splat(1.0));
+        for samples in [1, 1023, 1024, 1025, 5000] {
+            let seed = 0x5EED + case as u64;
+            assert_eq!(
+                win_shares(&r, samples, seed),
+                win_shares_in_sequence(&r, samples, seed),
+                "case {case}, {samples} samples"
+            );
+        }
+    }
+}
