@@ -97,6 +97,40 @@ impl Worker {
     }
 }
 
+/// `f(worker, i)` for every `i < n` on the current rayon pool, in order: one item per
+/// job (with a few cores and grasps of very different cost, a thread left holding a
+/// chunk of several would keep the other idle), one [`Worker`] per pool thread, made on
+/// first use. A result never depends on which worker computed it (each evaluation
+/// starts its scratch cold).
+///
+/// # Errors
+/// The first `Err` of `f` in index order (collecting stops there).
+pub(super) fn per_item<R: Send>(
+    p: &Prepared,
+    cancel: &Cancel,
+    n: usize,
+    f: impl Fn(&mut Worker, usize) -> crate::Result<R> + Sync,
+) -> crate::Result<Vec<R>> {
+    let slots: Vec<std::sync::Mutex<Option<Worker>>> = (0..rayon::current_num_threads())
+        .map(|_| std::sync::Mutex::new(None))
+        .collect();
+    (0..n)
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|i| {
+            // The slot of this thread is free unless a job nested in `f` runs here; then
+            // (and off the pool) a worker of its own.
+            let slot = rayon::current_thread_index()
+                .and_then(|t| slots.get(t))
+                .and_then(|m| m.try_lock().ok());
+            match slot {
+                Some(mut w) => f(w.get_or_insert_with(|| Worker::new(p, cancel)), i),
+                None => f(&mut Worker::new(p, cancel), i),
+            }
+        })
+        .collect()
+}
+
 /// What the evaluation of one candidate (a grasp's branch) gives, before the ranking.
 pub(super) struct Evaluation {
     pub(super) reason: Option<Reason>,

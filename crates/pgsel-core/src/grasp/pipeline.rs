@@ -7,10 +7,8 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use super::candidates::{assemble, candidate_costs, Candidates};
-use super::evaluate::{evaluate, prepare, GraspEval, Worker};
+use super::evaluate::{evaluate, per_item, prepare, GraspEval};
 use super::objective::Weights;
 use super::pose_sensitivity::{self, Frozen};
 use super::ranking::moments;
@@ -63,22 +61,14 @@ pub fn rank_with_progress(
     let done = AtomicUsize::new(0);
     // A cancelled grasp's evaluation is thrown away: collecting into `Result` stops at
     // the first `Err`, and every worker sees the flag at its next iteration or sample.
-    let results: Vec<(GraspEval, Timings)> = scene
-        .grasps
-        .par_iter()
-        .enumerate()
-        .map_init(
-            || Worker::new(&p, cancel),
-            |w, (g, _)| {
-                cancel.check()?;
-                w.time = Timings::default();
-                let r = evaluate(&p, w, g, options.trajectories);
-                cancel.check()?;
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1);
-                Ok((r, w.time))
-            },
-        )
-        .collect::<crate::Result<_>>()?;
+    let results: Vec<(GraspEval, Timings)> = per_item(&p, cancel, scene.grasps.len(), |w, g| {
+        cancel.check()?;
+        w.time = Timings::default();
+        let r = evaluate(&p, w, g, options.trajectories);
+        cancel.check()?;
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+        Ok((r, w.time))
+    })?;
     let mut timings = Timings::default();
     let mut evaluations = Vec::with_capacity(results.len());
     for (r, t) in results {

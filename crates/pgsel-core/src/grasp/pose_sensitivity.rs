@@ -14,11 +14,10 @@ use std::collections::BTreeMap;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::candidates::{best_frozen, reason_of, Candidates};
-use super::evaluate::{evaluate_at, GraspEval, Prepared, Worker};
+use super::evaluate::{evaluate_at, per_item, GraspEval, Prepared};
 use super::objective::{Costs, PerObjective, Weights};
 use super::scene::PoseSensitivitySpec;
 use crate::cancel::Cancel;
@@ -177,20 +176,14 @@ pub(super) fn pose_sensitivity(
     let best: Vec<usize> = candidates.grasps_by_rank().take(spec.grasps).collect();
     let m = offsets.len();
     let jobs = best.len() * m;
-    let evals: Vec<PerturbedCopy> = (0..jobs)
-        .into_par_iter()
-        .map_init(
-            || Worker::new(p, cancel),
-            |w, job| {
-                cancel.check()?;
-                let g = best[job / m];
-                let t_cg = p.scene.grasps[g].t_cg.mul(&offsets[job % m].se3());
-                let e = evaluate_at(p, w, g, &t_cg, false);
-                cancel.check()?;
-                Ok(copy_of(&e, frozen))
-            },
-        )
-        .collect::<crate::Result<_>>()?;
+    let evals: Vec<PerturbedCopy> = per_item(p, cancel, jobs, |w, job| {
+        cancel.check()?;
+        let g = best[job / m];
+        let t_cg = p.scene.grasps[g].t_cg.mul(&offsets[job % m].se3());
+        let e = evaluate_at(p, w, g, &t_cg, false);
+        cancel.check()?;
+        Ok(copy_of(&e, frozen))
+    })?;
     let mut chunks = evals.chunks(m.max(1));
     let grasps = best
         .iter()

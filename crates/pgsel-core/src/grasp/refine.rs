@@ -5,11 +5,10 @@
 //! (an infeasible pose scores `+∞`), by a bounded Nelder–Mead search ([`nelder_mead`]).
 //! Deterministic: no random draws anywhere; the evaluations are made one after the
 //! other on one worker, each exactly as the ranking evaluates a grasp at that pose.
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::candidates::{best_frozen, candidate_costs, reason_of, Candidates};
-use super::evaluate::{evaluate, evaluate_at, prepare, GraspEval, Prepared, Worker};
+use super::evaluate::{evaluate, evaluate_at, per_item, prepare, GraspEval, Prepared, Worker};
 use super::feasibility::Reason;
 use super::objective::{Costs, PerObjective, Weights};
 use super::ranking::moments;
@@ -288,20 +287,12 @@ pub fn refine(scene: &Scene, options: &RefineOptions) -> crate::Result<RefineRep
     let p = prepare(scene)?;
     cancel.check()?;
     // Every grasp as the ranking evaluates it: the candidate set, μ and σ.
-    let evals: Vec<GraspEval> = scene
-        .grasps
-        .par_iter()
-        .enumerate()
-        .map_init(
-            || Worker::new(&p, cancel),
-            |w, (g, _)| {
-                cancel.check()?;
-                let r = evaluate(&p, w, g, false);
-                cancel.check()?;
-                Ok(r)
-            },
-        )
-        .collect::<crate::Result<_>>()?;
+    let evals: Vec<GraspEval> = per_item(&p, cancel, scene.grasps.len(), |w, g| {
+        cancel.check()?;
+        let r = evaluate(&p, w, g, false);
+        cancel.check()?;
+        Ok(r)
+    })?;
     let ranked = Candidates::rank(&evals, &weights);
     let costs = candidate_costs(&evals);
     let (mu, sigma) = moments(&costs);

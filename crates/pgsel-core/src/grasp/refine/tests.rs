@@ -11,6 +11,7 @@ use crate::collision::ShapeSpec;
 use crate::grasp::sample::{sample, SampleSpec};
 use crate::grasp::{load_scene, rank, RankOptions};
 use crate::spatial::Se3;
+use rayon::prelude::*;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
