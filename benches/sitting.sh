@@ -60,6 +60,6 @@ if want 4; then
 fi
 if want 5; then
   echo "== 5. whole processes vs the Python peer ($(stamp))"
-  "$py" benches/peer/compare.py --pgsel "$root/target/release/pgsel" --python "$py" 2>&1 | tee "$out/5-peer.log"
+  "$py" benches/peer/compare.py --pgsel "${CARGO_TARGET_DIR:-$root/target}/release/pgsel" --python "$py" 2>&1 | tee "$out/5-peer.log"
 fi
 echo "sitting done ($(stamp)), load $(cut -d' ' -f1-3 /proc/loadavg); logs in $out"
