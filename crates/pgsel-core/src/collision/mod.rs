@@ -37,6 +37,7 @@
 //! only take part in self-collision.
 
 mod between;
+mod between_bounds;
 #[cfg(test)]
 mod between_tests;
 mod bodies;
