@@ -1,8 +1,6 @@
 //! The robot's collision bodies: one per URDF collision element (meshes as convex hulls),
 //! or one per body point (a sphere) for the links that have them.
 
-use rayon::prelude::*;
-
 use super::mesh::load_mesh_hull;
 use super::shape::ConvexShape;
 use crate::math::{Real, Vec3};
@@ -86,25 +84,6 @@ pub(crate) fn build_bodies(
             });
         }
     }
-    // The mesh hulls first, in parallel (loading and hulling a link mesh takes longer
-    // than anything else in building the world); their errors are reported below, in
-    // the order of the elements.
-    let meshes: Vec<(&str, Vec3)> = model
-        .links
-        .iter()
-        .enumerate()
-        .filter(|(_, link)| !body_points.contains_key(&link.name))
-        .flat_map(|(k, _)| geometry.link_collisions(k))
-        .filter_map(|g| match &g.shape {
-            Shape::Mesh { filename, scale } => Some((filename.as_str(), *scale)),
-            _ => None,
-        })
-        .collect();
-    let mut hulls = meshes
-        .par_iter()
-        .map(|(filename, scale)| load_mesh_hull(&geometry.resolve_uri(filename)?, scale))
-        .collect::<Vec<_>>()
-        .into_iter();
     let mut bodies = Vec::new();
     for (k, link) in model.links.iter().enumerate() {
         if let Some(points) = body_points.get(&link.name) {
@@ -147,16 +126,10 @@ pub(crate) fn build_bodies(
                     ConvexShape::capsule(*radius, *length).map_err(urdf_err)?
                 }
                 Shape::Sphere { radius } => ConvexShape::sphere(*radius).map_err(urdf_err)?,
-                Shape::Mesh { .. } => hulls
-                    .next()
-                    // One hull per mesh element, in this order: never short.
-                    .unwrap_or_else(|| {
-                        Err(crate::Error::InvalidArgument {
-                            what: "geometry".into(),
-                            message: "a mesh element was not loaded".into(),
-                        })
-                    })
-                    .map_err(urdf_err)?,
+                Shape::Mesh { filename, scale } => {
+                    let path = geometry.resolve_uri(filename).map_err(urdf_err)?;
+                    load_mesh_hull(&path, scale).map_err(urdf_err)?
+                }
             };
             bodies.push(Body::new(model, k, g.origin, shape));
         }
