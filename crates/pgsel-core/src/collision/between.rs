@@ -9,7 +9,11 @@
 //! plus the lengths of the joint offsets down to body `j`'s frame, plus the distance of
 //! body `j`'s points from its frame's origin (prismatic joints in between add their
 //! largest `|q|` over the interval). So over `[a, b] ⊂ [0, 1]` no point of body `j`
-//! travels more than `(b − a) T_j`, `T_j = Σ_i |Δq_i| r_ij`.
+//! travels more than `(b − a) T_j`, `T_j = Σ_i |Δq_i| r_ij`. Only the body's distance
+//! matters, so `r_ij` is at most the rate of the body as a set (a sphere's centre, a
+//! capsule's segment, `travel.rs`): zero for a joint whose axis the body is symmetric
+//! about, and for a self pair the joint after the lower body is capped by the lower
+//! body's own rate about its axis.
 //!
 //! Conservative advancement with both ends: when lower bounds `d_a`, `d_b` on the
 //! distance at `a` and `b` satisfy `d_a + d_b > (b − a) T_j`, the body is clear of every
@@ -284,8 +288,9 @@ impl CollisionWorld {
         bs.rec_ok[k] = true;
     }
 
-    /// An upper bound on how far any point of moving body `j` travels when the joints
-    /// move linearly from `qa` to `qb` (`Σ_i |Δq_i| r_ij`, `docs/method.md#between-samples`).
+    /// An upper bound on how far moving body `j` travels as a set (so how much its
+    /// distance to anything can change) when the joints move linearly from `qa` to `qb`
+    /// (`Σ_i |Δq_i| r_ij`, `docs/method.md#between-samples`).
     ///
     /// # Panics
     /// When `j >= num_bodies()` or `qa`, `qb` are shorter than the model's `nq`.
@@ -522,6 +527,11 @@ impl CollisionWorld {
         bs.body_listed.resize(self.bodies.len(), false);
         // Cold warm starts: the result must not depend on what this thread certified before.
         bs.warm.cool(self.self_pairs.len());
+        bs.block_warm.cool(self.self_pairs.len());
+        bs.block_row.clear();
+        bs.block_row.resize(self.self_pairs.len(), usize::MAX);
+        bs.block_d.resize(self.self_pairs.len(), 0.0);
+        bs.block_d_b.resize(self.self_pairs.len(), 0.0);
         let mut placed_a = forward_kinematics(model, data, &path[0]).is_ok()
             && self.place_centers(model, data, &mut bs.block_centers_a, &mut bs.block_groups_a);
         let mut last_done = None;
@@ -537,6 +547,8 @@ impl CollisionWorld {
             placed_a = placed_b;
             if ends.0 && ends.1 && Self::block_motion(bs, &path[k0..=k1]) {
                 self.clear_self_block(bs, filter);
+                // `data` is still at row k1 (placed above).
+                self.clear_self_block_exact(model, data, bs, path, (k0, k1), stats);
             } else {
                 // A row not finite or not placed: every pair, interval by interval.
                 bs.block_pairs.clear();
@@ -560,6 +572,79 @@ impl CollisionWorld {
     /// certified was `k0 − 1`, whose pair bounds at row `k0` are in the scratch's `_b`
     /// buffers. The centres at the block's ends are the block's (`ends`: whether they
     /// are placed); inside, those of the listed bodies are placed.
+    /// The pairs the block's spheres left (`bs.block_pairs`), by their pair queries at the
+    /// block's two end rows: those that clear the block from these are dropped (and
+    /// `bs.block_bodies` rebuilt). A pair's query at a block's last row serves as the next
+    /// block's first. `data` is at row `k1` on entry. These queries have warm starts of
+    /// their own (`bs.block_warm`): the interval-by-interval queries of a pair that does
+    /// not clear see the same sequence of warm starts as without this pass.
+    fn clear_self_block_exact(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        bs: &mut BetweenScratch,
+        path: &[Vec<Real>],
+        (k0, k1): (usize, usize),
+        stats: &mut PathStats,
+    ) {
+        if bs.block_pairs.is_empty() {
+            return;
+        }
+        // Enough to clear the block from one end alone: a query may stop above it.
+        let margin = BLOCK_MARGIN + 2.0 * SLACK;
+        let mut need_k0 = false;
+        for &p in &bs.block_pairs {
+            let Some(t) = self.pair_travel(p, &bs.block_dq, &bs.block_qmax) else {
+                continue;
+            };
+            stats.self_queries += 1;
+            let warm = bs.block_warm.start(p);
+            let pair = self.self_pairs[p];
+            bs.block_d_b[p] = pair_distance(self, model, data, pair, t + margin, true, warm);
+            need_k0 |= bs.block_row[p] != k0;
+        }
+        let placed_k0 = need_k0 && forward_kinematics(model, data, &path[k0]).is_ok();
+        let mut kept = 0;
+        for i in 0..bs.block_pairs.len() {
+            let p = bs.block_pairs[i];
+            let Some(t) = self.pair_travel(p, &bs.block_dq, &bs.block_qmax) else {
+                continue;
+            };
+            let da = if bs.block_row[p] == k0 {
+                bs.block_d[p]
+            } else if placed_k0 {
+                stats.self_queries += 1;
+                let warm = bs.block_warm.start(p);
+                let pair = self.self_pairs[p];
+                pair_distance(self, model, data, pair, t + margin, true, warm)
+            } else {
+                Real::NAN
+            };
+            let db = bs.block_d_b[p];
+            bs.block_d[p] = db;
+            bs.block_row[p] = k1;
+            if clears_block(da, db, t) {
+                continue;
+            }
+            bs.block_pairs[kept] = p;
+            kept += 1;
+        }
+        bs.block_pairs.truncate(kept);
+        for &b in &bs.block_bodies {
+            bs.body_listed[b] = false;
+        }
+        bs.block_bodies.clear();
+        for &p in &bs.block_pairs {
+            let (x, y) = self.self_pairs[p];
+            for b in [x, y] {
+                if !bs.body_listed[b] {
+                    bs.body_listed[b] = true;
+                    bs.block_bodies.push(b);
+                }
+            }
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn certify_self_block(
         &self,

@@ -130,9 +130,11 @@ impl CollisionWorld {
     pub(super) fn pair_travel(&self, p: usize, dq: &[Real], qmax: &[Real]) -> Option<Real> {
         let (x, y) = self.self_pairs[p];
         let (bx, by) = (self.model_body(x), self.model_body(y));
-        let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
+        let ((lower, low), upper) = if bx <= by { ((bx, x), y) } else { ((by, y), x) };
         self.model_body(upper)?;
         let first = lower.map_or(0, |b| b + 1);
-        Some(self.travel.travel(upper, first, dq, qmax))
+        // A body on the base (or fixed) caps nothing.
+        let low = if lower.is_some() { low } else { usize::MAX };
+        Some(self.travel.pair((low, upper), first, dq, qmax))
     }
 }

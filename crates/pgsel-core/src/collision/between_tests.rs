@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used)]
 
 use super::between::{PathChecks, PathOther, BETWEEN_EPSILON};
+use super::distance::separation_unchecked;
 use super::spec::{CollisionOptions, ObstacleSpec, ShapeSpec};
 use super::world::CollisionWorld;
 use crate::algorithm::forward_kinematics;
@@ -22,10 +23,54 @@ fn lerp(qa: &[Real], qb: &[Real], s: Real) -> Vec<Real> {
     qa.iter().zip(qb).map(|(a, b)| a + s * (b - a)).collect()
 }
 
+/// The total variation of the distance from each of `probes` to body `j` of `world`
+/// along the straight joint path `q0 → q1` (400 steps: at least its change over any
+/// part), the largest over the probes.
+fn probe_variation(
+    model: &Model,
+    world: &CollisionWorld,
+    j: usize,
+    (q0, q1): (&[Real], &[Real]),
+    probes: &[Vec3],
+) -> Real {
+    let point = super::shape::ConvexShape::sphere(0.0).unwrap();
+    let mut data = Data::new(model);
+    let mut total = vec![0.0; probes.len()];
+    let mut last: Option<Vec<Real>> = None;
+    for t in 0..=400 {
+        forward_kinematics(model, &mut data, &lerp(q0, q1, t as Real / 400.0)).unwrap();
+        let pose = world.body_pose(model, &data, j);
+        let d: Vec<Real> = probes
+            .iter()
+            .map(|p| {
+                let at = Se3::new(Mat3::identity(), *p);
+                let mut warm = super::warm::WarmStart::cold();
+                separation_unchecked(
+                    world.body_shape(j),
+                    &pose,
+                    &point,
+                    &at,
+                    &mut warm,
+                    Real::INFINITY,
+                )
+                .distance
+            })
+            .collect();
+        if let Some(prev) = &last {
+            for (v, (a, b)) in total.iter_mut().zip(d.iter().zip(prev)) {
+                *v += (a - b).abs();
+            }
+        }
+        last = Some(d);
+    }
+    total.into_iter().fold(0.0, Real::max)
+}
+
 /// For random arms (random axes and origins, some prismatic joints) with random body
-/// spheres, and random `q_a`, `q_b`: the length of the path that points on each sphere
-/// travel (summed over 400 steps, so at least their displacement over any part) never
-/// exceeds the bound of that part of the interval.
+/// spheres, a third of them centred on their own joint's axis (whose turning then leaves
+/// them in place), and random `q_a`, `q_b`: the distance from random fixed points to each
+/// sphere changes along any part of the interval by no more than that part's bound (the
+/// bound is on how far the body as a set moves, `docs/method.md#between-samples`).
 #[test]
 fn travel_bound_holds_on_random_arms() {
     let mut rng = 0x5eed_2020u64;
@@ -39,12 +84,16 @@ fn travel_bound_holds_on_random_arms() {
         let mut options = CollisionOptions::default();
         for l in 1..=n {
             let mut u = |a: Real, b: Real| a + (b - a) * lcg(&mut rng);
-            let pts = vec![[u(-0.2, 0.2), u(-0.2, 0.2), u(-0.2, 0.2), u(0.0, 0.08)]];
-            options.body_points.insert(format!("l{l}"), pts);
+            let mut c = [u(-0.2, 0.2), u(-0.2, 0.2), u(-0.2, 0.2), u(0.0, 0.08)];
+            if l % 3 == 0 {
+                // On the axis of the link's own joint (through its frame's origin).
+                let axis = model.joints[l - 1].axis * u(-0.2, 0.2);
+                (c[0], c[1], c[2]) = (axis.x, axis.y, axis.z);
+            }
+            options.body_points.insert(format!("l{l}"), vec![c]);
         }
         let world = CollisionWorld::new(&model, &geometry, &[], &options).unwrap();
         assert_eq!(world.num_bodies(), n);
-        let mut data = Data::new(&model);
         for _ in 0..20 {
             let qa: Vec<Real> = (0..n).map(|_| -2.0 + 4.0 * lcg(&mut rng)).collect();
             let step = 0.05 + lcg(&mut rng);
@@ -60,46 +109,111 @@ fn travel_bound_holds_on_random_arms() {
                 (a.min(b), a.max(b))
             };
             let (q0, q1) = (lerp(&qa, &qb, s0), lerp(&qa, &qb, s1));
+            let mut data = Data::new(&model);
+            forward_kinematics(&model, &mut data, &q0).unwrap();
             for j in 0..n {
                 let bound = world.travel_bound(j, &q0, &q1);
-                let shape = world.body_shape(j);
-                let r = shape.bound_radius;
-                let dirs: Vec<Vec3> = (0..6)
+                let c = world.body_pose(&model, &data, j).trans;
+                let probes: Vec<Vec3> = (0..6)
                     .map(|_| {
-                        let v = Vec3::new(
-                            2.0 * lcg(&mut rng) - 1.0,
-                            2.0 * lcg(&mut rng) - 1.0,
-                            2.0 * lcg(&mut rng) - 1.0,
-                        );
-                        v / v.norm() * r
+                        c + Vec3::new(lcg(&mut rng), lcg(&mut rng), lcg(&mut rng)) * 0.6
+                            - Vec3::repeat(0.3)
                     })
                     .collect();
-                let mut length = vec![0.0; dirs.len()];
-                let mut last: Option<Vec<Vec3>> = None;
-                for t in 0..=400 {
-                    let q = lerp(&q0, &q1, t as Real / 400.0);
-                    forward_kinematics(&model, &mut data, &q).unwrap();
-                    let pose = world.body_pose(&model, &data, j);
-                    let c = pose.act_point(&shape.bound_center);
-                    let pts: Vec<Vec3> = dirs.iter().map(|d| c + d).collect();
-                    if let Some(prev) = &last {
-                        for (l, (p, o)) in length.iter_mut().zip(pts.iter().zip(prev)) {
-                            *l += (p - o).norm();
-                        }
-                    }
-                    last = Some(pts);
-                }
-                for l in &length {
-                    assert!(
-                        *l <= bound * (1.0 + 1e-12) + 1e-12,
-                        "arm {seed}, body {j}: a point travels {l} > bound {bound}"
-                    );
-                }
+                let v = probe_variation(&model, &world, j, (&q0, &q1), &probes);
+                assert!(
+                    v <= bound * (1.0 + 1e-9) + 1e-12,
+                    "arm {seed}, body {j}: a distance changes by {v} > bound {bound}"
+                );
                 checked += 1;
             }
         }
     }
     assert!(checked > 500, "{checked}");
+}
+
+/// The bundled Panda (cylinders and spheres, many of them on joint axes, the hand a
+/// box): for random joint intervals, every moving body's distance to random points and
+/// every candidate self pair's distance change by no more than the bounds, the pairs'
+/// with the joint after the lower body capped by that body's own turning about its axis.
+#[test]
+fn travel_bounds_hold_on_the_panda() {
+    let (model, geometry) = panda();
+    let world = CollisionWorld::new(&model, &geometry, &[], &CollisionOptions::default()).unwrap();
+    let mut rng = 0x7a11_2026u64;
+    let nq = model.nq();
+    let nb = world.num_moving;
+    let mut data = Data::new(&model);
+    let mut capped = 0;
+    for round in 0..6 {
+        let qa: Vec<Real> = (0..nq)
+            .map(|i| SEED[i] + 0.8 * (2.0 * lcg(&mut rng) - 1.0))
+            .collect();
+        let qb: Vec<Real> = qa
+            .iter()
+            .map(|a| a + 0.4 * (2.0 * lcg(&mut rng) - 1.0))
+            .collect();
+        forward_kinematics(&model, &mut data, &qa).unwrap();
+        for j in (round % 2..nb).step_by(2) {
+            let bound = world.travel_bound(j, &qa, &qb);
+            let c = world.body_pose(&model, &data, j).trans;
+            let probes: Vec<Vec3> = (0..4)
+                .map(|_| {
+                    c + Vec3::new(lcg(&mut rng), lcg(&mut rng), lcg(&mut rng)) * 0.5
+                        - Vec3::repeat(0.25)
+                })
+                .collect();
+            let v = probe_variation(&model, &world, j, (&qa, &qb), &probes);
+            assert!(v <= bound * (1.0 + 1e-9) + 1e-12, "body {j}: {v} > {bound}");
+        }
+        let dq: Vec<Real> = qa.iter().zip(&qb).map(|(a, b)| (b - a).abs()).collect();
+        let qmax: Vec<Real> = qa
+            .iter()
+            .zip(&qb)
+            .map(|(a, b)| a.abs().max(b.abs()))
+            .collect();
+        for p in (round..world.self_pairs.len()).step_by(23) {
+            let Some(bound) = world.pair_travel(p, &dq, &qmax) else {
+                continue;
+            };
+            let (x, y) = world.self_pairs[p];
+            let mut total = 0.0;
+            let mut last = None;
+            for t in 0..=200 {
+                forward_kinematics(&model, &mut data, &lerp(&qa, &qb, t as Real / 200.0)).unwrap();
+                let (px, py) = (
+                    world.body_pose(&model, &data, x),
+                    world.body_pose(&model, &data, y),
+                );
+                let mut warm = super::warm::WarmStart::cold();
+                let d = separation_unchecked(
+                    world.body_shape(x),
+                    &px,
+                    world.body_shape(y),
+                    &py,
+                    &mut warm,
+                    Real::INFINITY,
+                )
+                .distance;
+                if let Some(prev) = last {
+                    total += (d - prev as Real).abs();
+                }
+                last = Some(d);
+            }
+            let (bx, by) = (world.model_body(x), world.model_body(y));
+            let (lower, upper) = if bx <= by { (bx, y) } else { (by, x) };
+            let first = lower.map_or(0, |b| b + 1);
+            if bound < 0.5 * world.travel.travel(upper, first, &dq, &qmax) {
+                capped += 1;
+            }
+            assert!(
+                total <= bound * (1.0 + 1e-9) + 1e-9,
+                "pair ({x}, {y}): {total} > {bound}"
+            );
+        }
+    }
+    // Pairs whose bound the symmetry made much tighter were among those checked.
+    assert!(capped > 5, "{capped}");
 }
 
 fn panda() -> (Model, crate::model::GeometryModel) {

@@ -188,9 +188,11 @@ fn rigid_groups(bodies: &[Body]) -> (Vec<Group>, Vec<usize>) {
     (groups, group_of)
 }
 
-/// The rigid groups' travel bounds (their bounding spheres).
+/// The rigid groups' travel bounds: those of their bounding spheres' centres. The
+/// certifier tests groups only by the distance between their spheres (or a sphere and a
+/// body's), and a sphere's distance to anything changes no faster than its centre moves.
 fn group_travel(model: &Model, groups: &[Group]) -> TravelBounds {
-    TravelBounds::of_spheres(model, groups.iter().map(|g| (g.body, g.center, g.radius)))
+    TravelBounds::of_spheres(model, groups.iter().map(|g| (g.body, g.center, 0.0)))
 }
 
 fn unknown(what: String, message: String) -> crate::Error {
