@@ -532,3 +532,68 @@ fn mesh_scenes_give_identical_output_on_any_thread_count() {
         );
     }
 }
+
+/// `text` (a scene) without its `obstacles:` block, with `checks.between_samples` set.
+fn without_obstacles(text: &str, between: bool) -> String {
+    let mut out = String::new();
+    let mut skipping = false;
+    let mut params = false;
+    for line in text.lines() {
+        if line == "obstacles:" {
+            skipping = true;
+            continue;
+        }
+        if skipping && (line.starts_with("  ") || line.starts_with('#')) {
+            continue;
+        }
+        skipping = false;
+        out.push_str(line);
+        out.push('\n');
+        if line == "params:" {
+            params = true;
+            out.push_str(&format!("  checks: {{between_samples: {between}}}\n"));
+        }
+    }
+    if !params {
+        out.push_str(&format!(
+            "params: {{checks: {{between_samples: {between}}}}}\n"
+        ));
+    }
+    out
+}
+
+/// The per-sample and per-row self-collision checks wait for the certification between
+/// samples, which implies them when it passes (`docs/method.md#between-samples`), and run
+/// only when it fails. Without obstacles (so no earlier check intervenes), every grasp
+/// whose first failure with `checks.between_samples: false` is a self overlap at a
+/// transport sample or at an approach or retreat row has the same reason, field for
+/// field, with it on; and a grasp feasible both ways has the same costs.
+#[test]
+fn self_overlaps_at_samples_are_reported_first_with_between_samples_on() {
+    let mut overlaps = 0;
+    for file in ["cylinder_pick_place.yaml", "mug_line_obstacle.yaml"] {
+        let path = root().join("assets/scenes").join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let load = |between: bool| {
+            let t = without_obstacles(&text, between);
+            let dir = path.parent().unwrap();
+            let s = scene_from_text(&t, Format::Yaml, &path, dir).unwrap();
+            assert!(s.obstacles.is_empty(), "{file}: obstacles left");
+            rank(&s, &RankOptions::default()).unwrap()
+        };
+        let (off, on) = (load(false), load(true));
+        for (a, b) in off.grasps.iter().zip(&on.grasps) {
+            match (&a.reason, &b.reason) {
+                (Some(r), _)
+                    if r.code == ReasonCode::SelfCollision || r.message.contains("overlap at") =>
+                {
+                    overlaps += 1;
+                    assert_eq!(Some(r), b.reason.as_ref(), "{file}: grasp {}", a.id);
+                }
+                (None, None) => assert_eq!(a.costs, b.costs, "{file}: grasp {}", a.id),
+                _ => {}
+            }
+        }
+    }
+    assert!(overlaps >= 5, "{overlaps} self overlaps exercised");
+}

@@ -282,6 +282,9 @@ pub(super) fn check_path(
     let mut contact = None;
     let mut object = None;
     let mut selfc = None;
+    // The per-row self check waits for the certification between the rows, which implies
+    // it when it passes (`between::self_implied`).
+    let defer = super::between::self_implied(params);
     // Cold warm starts: the result must not depend on what this thread checked before.
     coll.reset();
     for (j, q) in rows.iter().enumerate().skip(first) {
@@ -304,7 +307,7 @@ pub(super) fn check_path(
                     .map(|b| (j, PathHit::Object(b)));
             }
         }
-        if object.is_none() && selfc.is_none() && params.checks.self_collision {
+        if object.is_none() && selfc.is_none() && params.checks.self_collision && !defer {
             selfc = world
                 .self_collision(model, data, coll, ctx.filter)
                 .map(|(a, b)| (j, PathHit::SelfCollision(a, b)));
@@ -325,6 +328,19 @@ pub(super) fn check_path(
                 PathOther::Body(b) => PathHit::SelfCollision(h.body, b),
             };
             hit = Some((h.interval, what, Some(h.s)));
+            if defer {
+                // A row's overlap comes first in the check order: the per-row check now.
+                coll.reset();
+                for (j, q) in rows.iter().enumerate().skip(first) {
+                    if forward_kinematics(model, data, q).is_err() {
+                        continue;
+                    }
+                    if let Some((a, b)) = world.self_collision(model, data, coll, ctx.filter) {
+                        hit = Some((j, PathHit::SelfCollision(a, b), None));
+                        break;
+                    }
+                }
+            }
         }
     }
     coll.reset();

@@ -34,6 +34,17 @@ pub(super) fn self_checks<'a>(
     }
 }
 
+/// Whether the self pairs are certified between samples (`checks.between_samples` and
+/// `checks.self_collision`), which implies the per-sample self-collision check when it
+/// passes: a pair touching at a row leaves the intervals next to it uncleared (its
+/// distance there is 0, and it cannot open by more than the interval's travel bound), so
+/// they subdivide until a point inside is within the resolution, and the certification
+/// fails. The callers then run the per-sample check only when it fails, to report a
+/// sample's overlap first, as the check order wants; the outcome is the same.
+pub(super) fn self_implied(params: &ParamsSpec) -> bool {
+    params.checks.between_samples && params.checks.self_collision
+}
+
 /// Certify the tracked joint path `q` (its samples' field recorded in `coll`) against
 /// `checks`; the first contact as a `collision_between` or `self_collision_between`
 /// reason. The time goes to `time`.

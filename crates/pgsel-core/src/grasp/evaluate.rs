@@ -602,6 +602,9 @@ fn evaluate_motion(
     let mut self_hit = None;
     // The fingers at this grasp's width, where they are set from it.
     let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
+    // With the self pairs certified between samples, the per-sample check waits for that
+    // certification: when it passes, no sample overlaps (`self_implied`).
+    let defer = between::self_implied(params);
     // Cold warm starts for every grasp: the result must not depend on which grasp this
     // thread scored before.
     w.coll.reset();
@@ -647,7 +650,7 @@ fn evaluate_motion(
                     .map(|b| (k, b));
             }
         }
-        if self_hit.is_none() && object_hit.is_none() && params.checks.self_collision {
+        if self_hit.is_none() && object_hit.is_none() && params.checks.self_collision && !defer {
             self_hit = world
                 .self_collision(model, &w.data, &mut w.coll, &p.filter)
                 .map(|c| (k, c));
@@ -675,7 +678,24 @@ fn evaluate_motion(
     }
     let checks = between::self_checks(params, &p.filter);
     let coll = (&mut w.data, &mut w.coll);
-    between::certify(model, world, coll, &w.q, checks, &mut w.time.collision)?;
+    let certified = between::certify(model, world, coll, &w.q, checks, &mut w.time.collision);
+    if let (Err(_), true) = (&certified, defer) {
+        // A sample's overlap comes first in the check order: the per-sample check now.
+        let t0 = Instant::now();
+        w.coll.reset();
+        for k in 0..n {
+            stop_if_cancelled(w, k)?;
+            if forward_kinematics(model, &mut w.data, &w.q[k]).is_err() {
+                continue;
+            }
+            if let Some((a, b)) = world.self_collision(model, &w.data, &mut w.coll, &p.filter) {
+                w.time.collision += t0.elapsed();
+                return Err(self_reason(world, a, b, k));
+            }
+        }
+        w.time.collision += t0.elapsed();
+    }
+    certified?;
 
     // Manipulability (eqs. 6-7) and safety (eqs. 4-5).
     let t0 = Instant::now();
