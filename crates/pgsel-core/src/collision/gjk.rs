@@ -143,8 +143,11 @@ fn replace_simplex(
 
 /// The closest points of the simplex's (or the previous simplex's) projection, and the
 /// simplex's points kept for the next query (hull vertex indices; for the other cores,
-/// points in the shapes' frames).
+/// points in the shapes' frames). Inlined at each return of the loop: returned through
+/// memory, the two points were written in pieces that the caller's wide loads straddle
+/// (a store-forwarding stall; hull–hull warm 118 → 108 ns).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn result(
     simplex: &VoronoiSimplex,
     prev: bool,
