@@ -103,7 +103,8 @@ impl LocalCylinder {
     /// coordinate `k` along that coordinate (each piece of `P` is an affine map or the
     /// radial normalisation, differentiated in closed form).
     #[inline]
-    fn project_with_slope(&self, p: &Vec3, k: usize) -> (Vec3, Real) {
+    fn project_with_slope<const K: usize>(&self, p: &Vec3) -> (Vec3, Real) {
+        let k = K;
         let w = p - self.centre;
         let z = w.dot(&self.axis);
         let radial = w - self.axis * z;
@@ -285,7 +286,14 @@ pub(crate) fn distance_cylinder_cuboid_local(
         let (s, k, sign, x) = best;
         face_pair(half_box, k, sign, (s, x)).map(|p| (p, k, sign))
     };
-    let edge = |k: usize, y: &Vec3, warm: bool| along_edge(cyl, half_box, y, k, warm, certified);
+    // One copy per edge axis: with `k` a constant, the coordinate the search moves is
+    // read and written in registers (a variable index went through memory, and the
+    // vector reads after its scalar write stalled on store forwarding).
+    let edge = |k: usize, y: &Vec3, warm: bool| match k {
+        0 => along_edge::<0, _>(cyl, half_box, y, warm, certified),
+        1 => along_edge::<1, _>(cyl, half_box, y, warm, certified),
+        _ => along_edge::<2, _>(cyl, half_box, y, warm, certified),
+    };
     // Projections from `y` until certified, or until the iterate reaches a box edge (it
     // slides over a face toward one when the rim faces that edge), then the search along
     // that edge (`warm`: Newton steps from the iterate first); with the hint it ends on.
@@ -389,17 +397,17 @@ fn free_axis(half_box: &Vec3, y: &Vec3) -> Option<usize> {
 /// variant of regula falsi, stopping as soon as the pair is certified. `warm`: first try
 /// Newton steps from `y` (the last sample's root) with the exact second derivative
 /// `2 (1 − ∂P_k/∂e_k)`, which end in two or three when the pair moved little.
-fn along_edge<F>(
+fn along_edge<const K: usize, F>(
     cyl: &LocalCylinder,
     half_box: &Vec3,
     y: &Vec3,
-    k: usize,
     warm: bool,
     certify: F,
 ) -> Option<(LocalPair, Vec3)>
 where
     F: Fn(&Vec3, &Vec3) -> Option<LocalPair>,
 {
+    let k = K;
     let at = |s: Real| {
         let mut e = *y;
         e[k] = s;
@@ -418,7 +426,7 @@ where
         for _ in 0..NEWTON_STEPS {
             let mut e = *y;
             e[k] = s;
-            let (x, dp) = cyl.project_with_slope(&e, k);
+            let (x, dp) = cyl.project_with_slope::<K>(&e);
             let f = e[k] - x[k];
             let at_end = (s == -h && f >= 0.0) || (s == h && f <= 0.0);
             if f.abs() <= SLOPE_CHECK || at_end {
