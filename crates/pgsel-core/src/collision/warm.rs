@@ -149,35 +149,44 @@ pub(crate) fn turn(r: &Mat3, prev: &Mat3) -> Real {
     (r - prev).norm() * (std::f64::consts::FRAC_1_SQRT_2 * (1.0 + 1e-12))
 }
 
-/// Warm starts per pair, made cold again in time proportional to the pairs used (a warm
-/// start is 312 bytes; the bundled Panda has 1,086 self pairs).
+/// Warm starts per pair, made cold again in time proportional to the pairs used: only
+/// the pairs used since the last [`Self::cool`] have one (a warm start is 312 bytes; the
+/// bundled Panda has 1,086 self pairs, of which a certification uses a few dozen, and a
+/// dense table per worker and use cost a third of a megabyte of fresh pages each).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct PairWarmStarts {
-    warm: Vec<WarmStart>,
-    used: Vec<bool>,
+    /// Per pair: its index in `pool` ([`NO_SLOT`]: cold).
+    slot: Vec<u32>,
+    pool: Vec<WarmStart>,
+    /// The pairs with a slot.
     dirty: Vec<usize>,
 }
+
+/// A pair without a warm start of its own.
+const NO_SLOT: u32 = u32::MAX;
 
 impl PairWarmStarts {
     /// Every warm start cold, for `n` pairs.
     pub(crate) fn cool(&mut self, n: usize) {
         for &i in &self.dirty {
-            self.warm[i] = WarmStart::cold();
-            self.used[i] = false;
+            self.slot[i] = NO_SLOT;
         }
         self.dirty.clear();
-        if self.warm.len() != n {
-            self.warm = vec![WarmStart::cold(); n];
-            self.used = vec![false; n];
+        self.pool.clear();
+        if self.slot.len() != n {
+            self.slot = vec![NO_SLOT; n];
         }
     }
 
     /// Pair `i`'s warm start, to be used (and so made cold at the next [`Self::cool`]).
     pub(crate) fn start(&mut self, i: usize) -> &mut WarmStart {
-        if !self.used[i] {
-            self.used[i] = true;
+        let mut k = self.slot[i];
+        if k == NO_SLOT {
+            k = self.pool.len() as u32;
+            self.pool.push(WarmStart::cold());
+            self.slot[i] = k;
             self.dirty.push(i);
         }
-        &mut self.warm[i]
+        &mut self.pool[k as usize]
     }
 }
