@@ -597,3 +597,71 @@ fn self_overlaps_at_samples_are_reported_first_with_between_samples_on() {
     }
     assert!(overlaps >= 5, "{overlaps} self overlaps exercised");
 }
+
+/// The per-sample self-collision check runs only when the self pairs' certification
+/// fails (`docs/method.md#between-samples`). Checked against the per-sample check itself,
+/// run directly on every transport row: the gantry's tool lowered onto its x-carriage
+/// box (closed-form geometry), from clear rows into overlapping ones, and the same line
+/// stopped short of the box, with `between_samples` off and on. A grasp reported
+/// `self_collision` first overlaps at the reported sample with those links; a feasible
+/// one's rows are all clear.
+#[test]
+fn self_collision_reasons_match_the_per_sample_check() {
+    let (mut hits, mut clear) = (0, 0);
+    for end in ["-0.3", "0.15"] {
+        let down = format!(
+            "  dt: 0.02
+  keyframes:
+    - {{t: 0.0, position: [0.5, 0, 0.2]}}
+    - {{t: 1.0, position: [0.5, 0, {end}]}}"
+        );
+        for between in [false, true] {
+            let extra = format!("params: {{checks: {{between_samples: {between}}}}}\n");
+            let s = load(&gantry_scene("gantry.urdf", 0.5, &extra, &down));
+            let opts = RankOptions {
+                trajectories: true,
+                ..RankOptions::default()
+            };
+            let r = rank(&s, &opts).unwrap();
+            let model = s.placed_model();
+            let world = s.collision_world().unwrap();
+            let mut data = pgsel_core::Data::new(&model);
+            pgsel_core::algorithm::forward_kinematics(&model, &mut data, &s.seed).unwrap();
+            let filter = world.self_collision_filter(&model, &data);
+            let mut scratch = world.scratch();
+            let g = &r.grasps[0];
+            let traj = g
+                .trajectory
+                .clone()
+                .flatten()
+                .expect("the transport was tracked");
+            let first = traj.q.iter().enumerate().find_map(|(k, q)| {
+                pgsel_core::algorithm::forward_kinematics(&model, &mut data, q).unwrap();
+                world
+                    .self_collision(&model, &data, &mut scratch, &filter)
+                    .map(|(a, b)| {
+                        (
+                            k,
+                            world.body_link(a).to_string(),
+                            world.body_link(b).to_string(),
+                        )
+                    })
+            });
+            match &g.reason {
+                Some(why) => {
+                    assert_eq!(why.code, ReasonCode::SelfCollision, "to {end}: {why:?}");
+                    let (k, a, b) = first.unwrap_or_else(|| panic!("to {end}: no overlap"));
+                    assert!(k > 0, "to {end}: overlapping at the seed");
+                    let got = (why.sample, why.link.clone(), why.obstacle.clone());
+                    assert_eq!(got, (Some(k), Some(a), Some(b)), "to {end}");
+                    hits += 1;
+                }
+                None => {
+                    assert_eq!(first, None, "to {end}: feasible, but a row overlaps");
+                    clear += 1;
+                }
+            }
+        }
+    }
+    assert_eq!((hits, clear), (2, 2));
+}

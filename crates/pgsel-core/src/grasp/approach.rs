@@ -282,8 +282,8 @@ pub(super) fn check_path(
     let mut contact = None;
     let mut object = None;
     let mut selfc = None;
-    // The per-row self check waits for the certification between the rows, which implies
-    // it when it passes (`between::self_implied`).
+    // The per-row self check waits for the certification of the self pairs between the
+    // rows, which implies it when it passes (`between::self_implied`).
     let defer = super::between::self_implied(params);
     // Cold warm starts: the result must not depend on what this thread checked before.
     coll.reset();
@@ -314,12 +314,14 @@ pub(super) fn check_path(
         }
     }
     let mut hit = contact.or(object).or(selfc).map(|(j, h)| (j, h, None));
-    if hit.is_none() && params.checks.between_samples {
+    let between = params.checks.between_samples;
+    if hit.is_none() && (between || defer) {
         // Between the rows, rows[0] (the transport's configuration) included: the
         // certifier of `docs/method.md#between-samples` against the obstacles and itself
-        // (the object between rows is not certified; its rows are checked above).
+        // (the object between rows is not certified; its rows are checked above). With
+        // `between_samples` off, the self pairs only, for the per-row check it implies.
         let checks = PathChecks {
-            obstacles,
+            obstacles: obstacles && between,
             self_collision: params.checks.self_collision.then_some(ctx.filter),
         };
         if let Err(h) = world.certify_path(model, data, coll, rows, checks) {
@@ -327,7 +329,9 @@ pub(super) fn check_path(
                 PathOther::Obstacle(o) => PathHit::Obstacle(h.body, o),
                 PathOther::Body(b) => PathHit::SelfCollision(h.body, b),
             };
-            hit = Some((h.interval, what, Some(h.s)));
+            if between {
+                hit = Some((h.interval, what, Some(h.s)));
+            }
             if defer {
                 // A row's overlap comes first in the check order: the per-row check now.
                 coll.reset();

@@ -34,15 +34,30 @@ pub(super) fn self_checks<'a>(
     }
 }
 
-/// Whether the self pairs are certified between samples (`checks.between_samples` and
-/// `checks.self_collision`), which implies the per-sample self-collision check when it
-/// passes: a pair touching at a row leaves the intervals next to it uncleared (its
+/// Whether the per-sample self-collision check is done through the certification of the
+/// self pairs between samples (whenever `checks.self_collision` is on, with
+/// `between_samples` or without): that certification implies the per-sample check when
+/// it passes. A pair touching at a row leaves the intervals next to it uncleared (its
 /// distance there is 0, and it cannot open by more than the interval's travel bound), so
 /// they subdivide until a point inside is within the resolution, and the certification
-/// fails. The callers then run the per-sample check only when it fails, to report a
-/// sample's overlap first, as the check order wants; the outcome is the same.
+/// fails. The callers run the per-sample check only when it fails, to report a sample's
+/// overlap first, as the check order wants (and with `between_samples` off, the
+/// certifier's own hit is then dropped): the outcome is the same, and clearing a whole
+/// path of intervals costs less than testing every sample.
 pub(super) fn self_implied(params: &ParamsSpec) -> bool {
-    params.checks.between_samples && params.checks.self_collision
+    params.checks.self_collision
+}
+
+/// The self pairs' certification that [`self_implied`] stands on: `self_checks`, also
+/// with `between_samples` off.
+pub(super) fn self_pairs_certified<'a>(
+    params: &ParamsSpec,
+    filter: &'a SelfCollisionFilter,
+) -> PathChecks<'a> {
+    PathChecks {
+        obstacles: false,
+        self_collision: params.checks.self_collision.then_some(filter),
+    }
 }
 
 /// Certify the tracked joint path `q` (its samples' field recorded in `coll`) against

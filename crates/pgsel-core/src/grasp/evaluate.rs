@@ -602,8 +602,8 @@ fn evaluate_motion(
     let mut self_hit = None;
     // The fingers at this grasp's width, where they are set from it.
     let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
-    // With the self pairs certified between samples, the per-sample check waits for that
-    // certification: when it passes, no sample overlaps (`self_implied`).
+    // The per-sample self check waits for the certification of the self pairs between
+    // samples: when it passes, no sample overlaps (`self_implied`).
     let defer = between::self_implied(params);
     // Cold warm starts for every grasp: the result must not depend on which grasp this
     // thread scored before.
@@ -676,7 +676,13 @@ fn evaluate_motion(
     if let Some((k, (a, b))) = self_hit {
         return Err(self_reason(world, a, b, k));
     }
-    let checks = between::self_checks(params, &p.filter);
+    // (`self_checks` when `between_samples` is on; with it off, the same pairs for the
+    // per-sample check, their own hit dropped below.)
+    let checks = if defer {
+        between::self_pairs_certified(params, &p.filter)
+    } else {
+        between::self_checks(params, &p.filter)
+    };
     let coll = (&mut w.data, &mut w.coll);
     let certified = between::certify(model, world, coll, &w.q, checks, &mut w.time.collision);
     if let (Err(_), true) = (&certified, defer) {
@@ -695,7 +701,9 @@ fn evaluate_motion(
         }
         w.time.collision += t0.elapsed();
     }
-    certified?;
+    if params.checks.between_samples {
+        certified?;
+    }
 
     // Manipulability (eqs. 6-7) and safety (eqs. 4-5).
     let t0 = Instant::now();
