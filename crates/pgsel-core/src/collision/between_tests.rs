@@ -23,6 +23,13 @@ fn lerp(qa: &[Real], qb: &[Real], s: Real) -> Vec<Real> {
     qa.iter().zip(qb).map(|(a, b)| a + s * (b - a)).collect()
 }
 
+/// `count` random points in the cube of edge `side` centred on `c`.
+fn probes_around(c: &Vec3, count: usize, side: Real, rng: &mut u64) -> Vec<Vec3> {
+    (0..count)
+        .map(|_| c + Vec3::new(lcg(rng), lcg(rng), lcg(rng)) * side - Vec3::repeat(side / 2.0))
+        .collect()
+}
+
 /// The total variation of the distance from each of `probes` to body `j` of `world`
 /// along the straight joint path `q0 → q1` (400 steps: at least its change over any
 /// part), the largest over the probes.
@@ -114,12 +121,7 @@ fn travel_bound_holds_on_random_arms() {
             for j in 0..n {
                 let bound = world.travel_bound(j, &q0, &q1);
                 let c = world.body_pose(&model, &data, j).trans;
-                let probes: Vec<Vec3> = (0..6)
-                    .map(|_| {
-                        c + Vec3::new(lcg(&mut rng), lcg(&mut rng), lcg(&mut rng)) * 0.6
-                            - Vec3::repeat(0.3)
-                    })
-                    .collect();
+                let probes = probes_around(&c, 6, 0.6, &mut rng);
                 let v = probe_variation(&model, &world, j, (&q0, &q1), &probes);
                 assert!(
                     v <= bound * (1.0 + 1e-9) + 1e-12,
@@ -157,12 +159,7 @@ fn travel_bounds_hold_on_the_panda() {
         for j in (round % 2..nb).step_by(2) {
             let bound = world.travel_bound(j, &qa, &qb);
             let c = world.body_pose(&model, &data, j).trans;
-            let probes: Vec<Vec3> = (0..4)
-                .map(|_| {
-                    c + Vec3::new(lcg(&mut rng), lcg(&mut rng), lcg(&mut rng)) * 0.5
-                        - Vec3::repeat(0.25)
-                })
-                .collect();
+            let probes = probes_around(&c, 4, 0.5, &mut rng);
             let v = probe_variation(&model, &world, j, (&qa, &qb), &probes);
             assert!(v <= bound * (1.0 + 1e-9) + 1e-12, "body {j}: {v} > {bound}");
         }
