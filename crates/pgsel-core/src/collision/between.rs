@@ -532,6 +532,7 @@ impl CollisionWorld {
         bs.block_row.resize(self.self_pairs.len(), usize::MAX);
         bs.block_d.resize(self.self_pairs.len(), 0.0);
         bs.block_d_b.resize(self.self_pairs.len(), 0.0);
+        bs.block_travel.resize(self.self_pairs.len(), 0.0);
         let mut placed_a = forward_kinematics(model, data, &path[0]).is_ok()
             && self.place_centers(model, data, &mut bs.block_centers_a, &mut bs.block_groups_a);
         let mut last_done = None;
@@ -594,7 +595,10 @@ impl CollisionWorld {
         let margin = BLOCK_MARGIN + 2.0 * SLACK;
         let mut need_k0 = false;
         for &p in &bs.block_pairs {
-            let Some(t) = self.pair_travel(p, &bs.block_dq, &bs.block_qmax) else {
+            let travel = self.pair_travel(p, &bs.block_dq, &bs.block_qmax);
+            // (NaN: both on the base, dropped below.)
+            bs.block_travel[p] = travel.unwrap_or(Real::NAN);
+            let Some(t) = travel else {
                 continue;
             };
             stats.self_queries += 1;
@@ -607,9 +611,10 @@ impl CollisionWorld {
         let mut kept = 0;
         for i in 0..bs.block_pairs.len() {
             let p = bs.block_pairs[i];
-            let Some(t) = self.pair_travel(p, &bs.block_dq, &bs.block_qmax) else {
+            let t = bs.block_travel[p];
+            if t.is_nan() {
                 continue;
-            };
+            }
             let da = if bs.block_row[p] == k0 {
                 bs.block_d[p]
             } else if placed_k0 {

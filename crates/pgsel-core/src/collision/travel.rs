@@ -312,6 +312,8 @@ pub(crate) struct BetweenScratch {
     /// block's last row (`block_d_b`), and those queries' warm starts.
     pub(super) block_d: Vec<Real>,
     pub(super) block_d_b: Vec<Real>,
+    /// Per self pair: its travel over the current block (`NaN`: both on the base).
+    pub(super) block_travel: Vec<Real>,
     pub(super) block_row: Vec<usize>,
     pub(super) block_warm: PairWarmStarts,
     pub(super) block_bodies: Vec<usize>,
