@@ -68,7 +68,11 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
     check_outputs(a, &[])?;
     let cancel = Cancel::new();
     stop_on_signals(&cancel);
-    let scene = load_scene(&a.scene).map_err(from_core)?;
+    let threads = a.threads.map(usize::from);
+    // On the ranking's pool: the load hulls the meshes in parallel.
+    let scene = pgsel_core::grasp::with_threads(threads, || load_scene(&a.scene))
+        .map_err(from_core)?
+        .map_err(from_core)?;
     crate::diagnostics::warn_scene(&scene);
     check_outputs(a, &scene.inputs)?;
     let options = RankOptions {
@@ -93,7 +97,6 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
             b.set_position(done as u64);
         }
     };
-    let threads = a.threads.map(usize::from);
     let report = pgsel_core::grasp::with_threads(threads, || {
         rank_with_progress(&scene, &options, &progress)
     })

@@ -1,7 +1,11 @@
 //! The robot's collision bodies: one per URDF collision element (meshes as convex hulls),
 //! or one per body point (a sphere) for the links that have them.
 
-use super::mesh::load_mesh_hull;
+use std::path::PathBuf;
+
+use rayon::prelude::*;
+
+use super::mesh::hull_from_bytes;
 use super::shape::ConvexShape;
 use crate::math::{Real, Vec3};
 use crate::model::{GeometryModel, Model, Shape};
@@ -53,9 +57,23 @@ impl Body {
     }
 }
 
+/// A collision mesh file the bodies were built from: its URI as the URDF gives it, the
+/// file it resolved to and the SHA-256 of the bytes read (a report's `inputs`).
+#[derive(Clone, Debug)]
+pub(crate) struct MeshFile {
+    pub uri: String,
+    pub path: PathBuf,
+    pub sha256: String,
+}
+
 /// Every collision body of the model, in link order then element order (the elements of
-/// `geometry`, whose mesh URIs are resolved and loaded here). Body points replace the
-/// URDF elements of the links they name.
+/// `geometry`, whose mesh URIs are resolved and loaded here), and the mesh files read.
+/// Body points replace the URDF elements of the links they name.
+///
+/// The mesh files are resolved and read on this thread, in order (so that an overlay
+/// recording, [`crate::io::overlay::record`], sees them), then parsed and hulled on the
+/// current rayon pool, one mesh per job; the first failing element in link and element
+/// order is the error, as if they were built one after another.
 ///
 /// # Errors
 /// A geometry model of another model (not one entry per link); a body point on an
@@ -65,7 +83,7 @@ pub(crate) fn build_bodies(
     model: &Model,
     geometry: &GeometryModel,
     body_points: &std::collections::BTreeMap<String, Vec<[Real; 4]>>,
-) -> crate::Result<Vec<Body>> {
+) -> crate::Result<(Vec<Body>, Vec<MeshFile>)> {
     if geometry.collisions.len() != model.links.len() {
         return Err(crate::Error::InvalidArgument {
             what: "geometry".into(),
@@ -84,6 +102,41 @@ pub(crate) fn build_bodies(
             });
         }
     }
+    // The meshes, read here in element order, hulled in parallel.
+    let mut reads = Vec::new();
+    for (k, link) in model.links.iter().enumerate() {
+        if body_points.contains_key(&link.name) {
+            continue;
+        }
+        for g in geometry.link_collisions(k) {
+            if let Shape::Mesh { filename, scale } = &g.shape {
+                let read = geometry.resolve_uri(filename).and_then(|path| {
+                    let bytes = crate::io::read_bounded(&path, crate::io::FileKind::Mesh)?;
+                    Ok((path, bytes))
+                });
+                reads.push((filename.as_str(), *scale, read));
+            }
+        }
+    }
+    let hulls: Vec<crate::Result<(ConvexShape, MeshFile)>> = reads
+        .into_par_iter()
+        .with_max_len(1)
+        .map(|(uri, scale, read)| {
+            let (path, bytes) = read?;
+            let shape = hull_from_bytes(&path, &bytes, &scale)?;
+            let sha256 = crate::io::sha256_hex(&bytes);
+            Ok((
+                shape,
+                MeshFile {
+                    uri: uri.to_string(),
+                    path,
+                    sha256,
+                },
+            ))
+        })
+        .collect();
+    let mut hulls = hulls.into_iter();
+    let mut meshes = Vec::new();
     let mut bodies = Vec::new();
     for (k, link) in model.links.iter().enumerate() {
         if let Some(points) = body_points.get(&link.name) {
@@ -126,13 +179,131 @@ pub(crate) fn build_bodies(
                     ConvexShape::capsule(*radius, *length).map_err(urdf_err)?
                 }
                 Shape::Sphere { radius } => ConvexShape::sphere(*radius).map_err(urdf_err)?,
-                Shape::Mesh { filename, scale } => {
-                    let path = geometry.resolve_uri(filename).map_err(urdf_err)?;
-                    load_mesh_hull(&path, scale).map_err(urdf_err)?
+                Shape::Mesh { .. } => {
+                    let hull = hulls.next().ok_or_else(|| crate::Error::InvalidArgument {
+                        what: element(),
+                        message: "internal error: a mesh was not read".into(),
+                    })?;
+                    let (shape, file) = hull.map_err(urdf_err)?;
+                    meshes.push(file);
+                    shape
                 }
             };
             bodies.push(Body::new(model, k, g.origin, shape));
         }
     }
-    Ok(bodies)
+    Ok((bodies, meshes))
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::io::{urdf, ModelOptions};
+
+    /// A tetrahedron as an ASCII STL, scaled by `s`.
+    fn tetrahedron(s: Real) -> String {
+        let v = |x: Real, y: Real, z: Real| format!("vertex {} {} {}\n", x * s, y * s, z * s);
+        let facet = |a: String, b: String, c: String| {
+            format!("facet normal 0 0 1\nouter loop\n{a}{b}{c}endloop\nendfacet\n")
+        };
+        let (o, x, y, z) = (
+            v(0.0, 0.0, 0.0),
+            v(1.0, 0.0, 0.0),
+            v(0.0, 1.0, 0.0),
+            v(0.0, 0.0, 1.0),
+        );
+        format!(
+            "solid t\n{}{}endsolid t\n",
+            facet(o.clone(), x.clone(), y),
+            facet(o, x, z)
+        )
+    }
+
+    /// A chain of `files.len()` links, link `i` with the collision mesh `files[i]`.
+    fn chain(files: &[&str]) -> String {
+        let mut t = String::from("<robot name=\"m\"><link name=\"base\"/>");
+        let mut parent = "base".to_string();
+        for (i, f) in files.iter().enumerate() {
+            t += &format!(
+                "<link name=\"l{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" \
+                 izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision><geometry>\
+                 <mesh filename=\"{f}\"/></geometry></collision></link>\
+                 <joint name=\"j{i}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"l{i}\"/>\
+                 <origin xyz=\"0 0 0.1\"/><axis xyz=\"0 0 1\"/>\
+                 <limit lower=\"-1\" upper=\"1\" effort=\"100\" velocity=\"10\"/></joint>"
+            );
+            parent = format!("l{i}");
+        }
+        t + "</robot>"
+    }
+
+    fn bodies_of(dir: &Path, files: &[&str]) -> crate::Result<(Vec<Body>, Vec<MeshFile>)> {
+        let text = chain(files);
+        let last = format!("l{}", files.len() - 1);
+        let (m, g) =
+            urdf::from_str_with_geometry(&text, "m", Some(dir), &ModelOptions::with_tcp(&last))
+                .unwrap();
+        build_bodies(&m, &g, &Default::default())
+    }
+
+    use std::path::Path;
+
+    /// Meshes hulled on several threads give the bodies and files of one thread, in
+    /// element order, each file with the hash of its bytes; the first bad element in
+    /// link order is the error, whichever thread found its problem first.
+    #[test]
+    fn meshes_hulled_in_parallel_keep_the_order_and_the_first_error() {
+        let dir = std::env::temp_dir().join(format!("pgsel-bodies-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, s) in [("a.stl", 0.1), ("b.stl", 0.2), ("c.stl", 0.3)] {
+            std::fs::write(dir.join(name), tetrahedron(s)).unwrap();
+        }
+        std::fs::write(dir.join("flat.stl"), "solid t\nendsolid t\n").unwrap();
+        let files = ["a.stl", "b.stl", "c.stl", "a.stl"];
+        let one = crate::grasp::with_threads(Some(1), || bodies_of(&dir, &files))
+            .unwrap()
+            .unwrap();
+        let many = crate::grasp::with_threads(Some(4), || bodies_of(&dir, &files))
+            .unwrap()
+            .unwrap();
+        for (bodies, meshes) in [&one, &many] {
+            assert_eq!(bodies.len(), 4);
+            assert_eq!(meshes.len(), 4);
+            for (i, (b, m)) in bodies.iter().zip(meshes).enumerate() {
+                assert_eq!(b.link, format!("l{i}"));
+                assert_eq!(m.uri, files[i]);
+                let bytes = std::fs::read(dir.join(files[i])).unwrap();
+                assert_eq!(m.sha256, crate::io::sha256_hex(&bytes));
+                // The hull is the file's tetrahedron: 4 vertices, the farthest at its scale.
+                let hull = b.shape.hull_points().unwrap();
+                let far = hull.iter().map(|p| p.norm()).fold(0.0, Real::max);
+                assert_eq!(hull.len(), 4);
+                assert!((far - [0.1, 0.2, 0.3, 0.1][i]).abs() < 1e-7, "{far}");
+            }
+        }
+        for (x, y) in one.0.iter().zip(&many.0) {
+            assert_eq!(x.shape.hull_points(), y.shape.hull_points());
+            assert_eq!(x.center, y.center);
+        }
+        // Link 1's file is missing and link 3's is degenerate: link 1 is the error, on
+        // any number of threads; with link 1 mended, link 3.
+        for threads in [1, 4] {
+            let e = crate::grasp::with_threads(Some(threads), || {
+                bodies_of(&dir, &["a.stl", "gone.stl", "b.stl", "flat.stl"])
+            })
+            .unwrap()
+            .unwrap_err()
+            .to_string();
+            assert!(e.contains("link 'l1'") && e.contains("gone.stl"), "{e}");
+            let e = crate::grasp::with_threads(Some(threads), || {
+                bodies_of(&dir, &["a.stl", "b.stl", "c.stl", "flat.stl"])
+            })
+            .unwrap()
+            .unwrap_err()
+            .to_string();
+            assert!(e.contains("link 'l3'") && e.contains("flat.stl"), "{e}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -52,13 +52,17 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<mesh_loader::Scene, String> {
 /// vertex; [`crate::Error::Limit`] naming the file when it holds more bytes than the
 /// `mesh_bytes` limit or more triangles than `mesh_triangles`.
 pub fn load_mesh_vertices(path: &Path, scale: &Vec3) -> crate::Result<Vec<Vec3>> {
+    let bytes = read_bounded(path, FileKind::Mesh)?;
+    vertices_from_bytes(path, &bytes, scale)
+}
+
+/// [`load_mesh_vertices`] of a mesh file already read (`bytes`, read from `path`).
+fn vertices_from_bytes(path: &Path, bytes: &[u8], scale: &Vec3) -> crate::Result<Vec<Vec3>> {
     let fail = |message: String| crate::Error::Io {
         path: path.to_path_buf(),
         message,
     };
-    let bytes = read_bounded(path, FileKind::Mesh)?;
-    let scene = parse(path, &bytes).map_err(fail)?;
-    drop(bytes);
+    let scene = parse(path, bytes).map_err(fail)?;
     let triangles: usize = scene.meshes.iter().map(|m| m.faces.len()).sum();
     crate::limits::check(
         "mesh_triangles",
@@ -89,7 +93,22 @@ pub fn load_mesh_vertices(path: &Path, scale: &Vec3) -> crate::Result<Vec<Vec3>>
 /// degenerate (non-finite vertices, fewer than 4 non-coplanar points);
 /// [`crate::Error::Limit`] when it has more distinct vertices than `hull_vertices`.
 pub fn load_mesh_hull(path: &Path, scale: &Vec3) -> crate::Result<ConvexShape> {
-    let vertices = load_mesh_vertices(path, scale)?;
+    let bytes = read_bounded(path, FileKind::Mesh)?;
+    hull_from_bytes(path, &bytes, scale)
+}
+
+/// [`load_mesh_hull`] of a mesh file already read (`bytes`, read from `path`): the part
+/// that needs no file system, so that several meshes can be hulled on several threads
+/// while the files are read (and recorded, [`crate::io::overlay`]) on the caller's.
+///
+/// # Errors
+/// As [`load_mesh_hull`], but for reading the file.
+pub(crate) fn hull_from_bytes(
+    path: &Path,
+    bytes: &[u8],
+    scale: &Vec3,
+) -> crate::Result<ConvexShape> {
+    let vertices = vertices_from_bytes(path, bytes, scale)?;
     let (hull, triangles) = hull_mesh(&vertices).map_err(|e| {
         e.into_error(
             format!("{}: distinct vertices of the mesh", path.display()),

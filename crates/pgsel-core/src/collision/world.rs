@@ -1,7 +1,7 @@
 //! The immutable collision world built from a model and a scene, its per-thread
 //! scratch, and the results and filters its queries use.
 
-use super::bodies::{build_bodies, Body};
+use super::bodies::{build_bodies, Body, MeshFile};
 use super::distance::{distance, PairDistance};
 use super::field_state::{field_rows, BodyState, FieldRows, PairState};
 use super::obstacles::{shape_from_spec, Obstacle};
@@ -51,6 +51,8 @@ pub struct CollisionWorld {
     /// groups'.
     pub(super) travel: TravelBounds,
     pub(super) group_travel: TravelBounds,
+    /// The mesh files the bodies were built from, in element order.
+    meshes: std::sync::Arc<[MeshFile]>,
 }
 
 /// The bodies of one model body (`None`: the base) inside a sphere of that frame.
@@ -214,7 +216,7 @@ impl CollisionWorld {
         obstacles: &[ObstacleSpec],
         options: &CollisionOptions,
     ) -> crate::Result<Self> {
-        let all = build_bodies(model, geometry, &options.body_points)?;
+        let (all, meshes) = build_bodies(model, geometry, &options.body_points)?;
         let (moving, fixed): (Vec<_>, Vec<_>) = all.into_iter().partition(|b| b.body.is_some());
         let num_moving = moving.len();
         let mut bodies = moving;
@@ -372,7 +374,18 @@ impl CollisionWorld {
             self_rows,
             travel,
             group_travel,
+            meshes: meshes.into(),
         })
+    }
+
+    /// The file a collision mesh URI of the robot was read from when this world was
+    /// built, and the SHA-256 of the bytes read (`None`: no body was built from it, e.g.
+    /// its link has body points).
+    pub(crate) fn mesh_file(&self, uri: &str) -> Option<(&std::path::Path, &str)> {
+        self.meshes
+            .iter()
+            .find(|m| m.uri == uri)
+            .map(|m| (m.path.as_path(), m.sha256.as_str()))
     }
 
     /// This world with the collision bodies re-placed for `moved`, a copy of `model` (the

@@ -109,7 +109,7 @@ pub fn rank_with_progress(
         schema_version: SCHEMA_VERSION,
         version: env!("CARGO_PKG_VERSION").to_string(),
         scene_sha256: scene.sha256.clone(),
-        inputs: inputs(scene),
+        inputs: inputs(scene, &p.world),
         best: candidates.best,
         winners: candidates.winners,
         weights,
@@ -183,8 +183,10 @@ pub fn with_threads<T: Send>(
 }
 
 /// The files a ranking read: the scene's (scene, URDF, grasp files) and the collision
-/// meshes the world loaded, each once, in that order.
-fn inputs(scene: &Scene) -> Vec<InputFile> {
+/// meshes the world loaded, each once, in that order. A mesh the world read is reported
+/// with the hash of the bytes it read then; any other (a link with body points) is read
+/// now.
+fn inputs(scene: &Scene, world: &crate::collision::CollisionWorld) -> Vec<InputFile> {
     let mut out = scene.inputs.clone();
     let mut seen = std::collections::BTreeSet::new();
     for link in &scene.geometry.collisions {
@@ -192,6 +194,16 @@ fn inputs(scene: &Scene) -> Vec<InputFile> {
             let crate::model::Shape::Mesh { filename, .. } = &g.shape else {
                 continue;
             };
+            if let Some((path, sha256)) = world.mesh_file(filename) {
+                if seen.insert(path.to_path_buf()) {
+                    out.push(InputFile {
+                        role: "mesh".into(),
+                        path: path.display().to_string(),
+                        sha256: sha256.to_string(),
+                    });
+                }
+                continue;
+            }
             let Ok(path) = scene.geometry.resolve_uri(filename) else {
                 continue;
             };
