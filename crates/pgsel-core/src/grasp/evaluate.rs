@@ -4,6 +4,7 @@
 //! the grasps of a scene, a [`Worker`] is one thread's scratch.
 // `Reason` is the checks' error; with `s` (issue 20) it is 136 bytes, above clippy's 128.
 #![allow(clippy::result_large_err)]
+use std::sync::Arc;
 use std::time::Instant;
 
 use super::approach::{follow, PathArm, PathContext, PathScratch, Which};
@@ -36,9 +37,10 @@ pub(super) struct Prepared<'s> {
     pub(super) pd: Vec<Vec3>,
     /// The scene's world (built at validation, [`Scene::collision_world`]).
     pub(super) world: std::sync::Arc<CollisionWorld>,
-    /// Collision worlds with the fingers set to a grasp's width, one per distinct width
-    /// (`gripper.finger_joints`), and which one each grasp uses (`None`: `world`).
-    pub(super) finger_worlds: Vec<CollisionWorld>,
+    /// The finger joint values of each distinct grasp width (`gripper.finger_joints`),
+    /// and which one each grasp uses (`None`: `world`). Each worker builds the collision
+    /// world with the fingers at a width when a grasp needs it ([`grasp_world`]).
+    pub(super) finger_values: Vec<Vec<(String, Real)>>,
     pub(super) world_of: Vec<Option<usize>>,
     pub(super) filter: SelfCollisionFilter,
     pub(super) object_shape: Option<ObjectShape>,
@@ -66,6 +68,8 @@ pub(super) struct Worker {
     pub(super) solved: usize,
     /// The approach's and retreat's buffers.
     pub(super) paths: PathScratch,
+    /// The finger world last built here: its width's index in `finger_values`.
+    pub(super) finger: Option<(usize, Arc<CollisionWorld>)>,
 }
 
 impl Worker {
@@ -93,6 +97,7 @@ impl Worker {
             branches: Vec::with_capacity(p.scene.params.ik.branches_for(p.model.nq())),
             solved: 0,
             paths: PathScratch::default(),
+            finger: None,
         }
     }
 }
@@ -269,6 +274,15 @@ pub(super) fn evaluate_at(
             return failed(p, w, r);
         }
     }
+    // The fingers at this grasp's width, where they are set from it (checked when
+    // the ranking was prepared: cannot fail).
+    let world = match grasp_world(p, w, g) {
+        Ok(world) => world,
+        Err(e) => {
+            let r = Reason::new(ReasonCode::NonFinite, format!("the fingers: {e}"), None);
+            return failed(p, w, r);
+        }
+    };
     // Eq. (1) and the first sample's branches.
     let t0 = Instant::now();
     hand_targets(&p.object, t_cg, &mut w.targets);
@@ -320,7 +334,7 @@ pub(super) fn evaluate_at(
                 row.copy_from_slice(&branch.q0);
                 w.solved = 1;
             }
-            let ctx = path_context(p, g, &starts);
+            let ctx = path_context(p, &world, &starts);
             let (end, pose) = (w.targets[0], p.object.poses[0]);
             let spec = &scene.params.approach;
             follow(
@@ -335,7 +349,7 @@ pub(super) fn evaluate_at(
                 &mut out.approach,
             )?;
             if wanted > 1 {
-                screen(p, w, g, &branch.q0, out)?;
+                screen(p, w, &world, &branch.q0, out)?;
             }
             let t0 = Instant::now();
             let tracked = w.ik.track_checked(
@@ -354,7 +368,7 @@ pub(super) fn evaluate_at(
             };
             recovered = w.ik.recovered;
             tracked.map_err(|f| ik_reason(model, &scene.params.ik, f))?;
-            let costs = evaluate_motion(p, w, g, t_cg, keep_trajectory, out)?;
+            let costs = evaluate_motion(p, w, &world, t_cg, keep_trajectory, out)?;
             let (end, pose, q) = (w.targets[n - 1], p.object.poses[n - 1], w.q[n - 1].clone());
             let spec = &scene.params.retreat;
             follow(
@@ -384,11 +398,15 @@ pub(super) fn evaluate_at(
 }
 
 /// The approach's and retreat's view of grasp `g` (its finger world).
-fn path_context<'a>(p: &'a Prepared, g: usize, starts: &'a FreshStarts<'a>) -> PathContext<'a> {
+fn path_context<'a>(
+    p: &'a Prepared,
+    world: &'a CollisionWorld,
+    starts: &'a FreshStarts<'a>,
+) -> PathContext<'a> {
     PathContext {
         model: &p.model,
         tcp: &p.scene.tcp,
-        world: p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]),
+        world,
         object_shape: p.object_shape.as_ref(),
         filter: &p.filter,
         params: &p.scene.params,
@@ -414,13 +432,12 @@ impl Worker {
 fn screen(
     p: &Prepared,
     w: &mut Worker,
-    g: usize,
+    world: &CollisionWorld,
     q0: &[Real],
     out: &mut Evaluation,
 ) -> Result<(), Reason> {
     let params = &p.scene.params;
     let t0 = Instant::now();
-    let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
     w.coll.reset();
     let mut hit = None;
     if forward_kinematics(&p.model, &mut w.data, q0).is_ok() {
@@ -468,30 +485,31 @@ pub(super) fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
         (Some(s), true) => Some(ObjectShape::new(s)?),
         _ => None,
     };
-    let (finger_worlds, world_of) = finger_worlds(scene, &model, &world)?;
+    let (finger_values, world_of) = finger_values(scene, &model)?;
     Ok(Prepared {
         scene,
         model,
         object,
         pd,
         world,
-        finger_worlds,
+        finger_values,
         world_of,
         filter,
         object_shape,
     })
 }
 
-/// The collision worlds of the grasps whose width sets the fingers: one per distinct
-/// width, `base` with its bodies re-placed for the model with the finger joints moved
-/// (`docs/grasp-sources.md#the-gripper`).
-fn finger_worlds(
+/// The finger joint values of the grasps whose width sets the fingers, one set per
+/// distinct width, and which one each grasp uses (`docs/grasp-sources.md#the-gripper`).
+/// Every set is checked here as [`Model::with_locked_values`] checks it (the joints
+/// exist, the values are finite), so that building a grasp's world cannot fail.
+fn finger_values(
     scene: &Scene,
     model: &Model,
-    base: &CollisionWorld,
-) -> crate::Result<(Vec<CollisionWorld>, Vec<Option<usize>>)> {
+) -> crate::Result<(Vec<Vec<(String, Real)>>, Vec<Option<usize>>)> {
     let fingers = &scene.gripper.finger_joints;
-    let mut widths: Vec<Real> = Vec::new();
+    let mut sets: Vec<Vec<(String, Real)>> = Vec::new();
+    let mut index: std::collections::HashMap<u64, usize> = std::collections::HashMap::new();
     let mut world_of = vec![None; scene.grasps.len()];
     if !fingers.is_empty() {
         for (i, g) in scene.grasps.iter().enumerate() {
@@ -500,26 +518,40 @@ fn finger_worlds(
             if scene.gripper.max_width.is_some_and(|max| w > max) {
                 continue;
             }
-            let k = match widths.iter().position(|x| x.to_bits() == w.to_bits()) {
-                Some(k) => k,
-                None => {
-                    widths.push(w);
-                    widths.len() - 1
-                }
-            };
+            let k = *index.entry(w.to_bits()).or_insert_with(|| {
+                sets.push(fingers.iter().map(|(j, k)| (j.clone(), k * w)).collect());
+                sets.len() - 1
+            });
             world_of[i] = Some(k);
         }
     }
-    let worlds = widths
-        .par_iter()
-        .map(|&w| {
-            let values: Vec<(String, Real)> =
-                fingers.iter().map(|(j, k)| (j.clone(), k * w)).collect();
-            let moved = model.with_locked_values(&values)?;
-            Ok(base.with_moved_frames(model, &moved))
-        })
-        .collect::<crate::Result<Vec<_>>>()?;
-    Ok((worlds, world_of))
+    // The joints are the same in every set: the first is checked whole, the others'
+    // values for finiteness (a set with a non-finite value gives its error).
+    for (k, values) in sets.iter().enumerate() {
+        if k == 0 || values.iter().any(|(_, v)| !v.is_finite()) {
+            model.with_locked_values(values)?;
+        }
+    }
+    Ok((sets, world_of))
+}
+
+/// The collision world grasp `g` is checked in: the scene's, or the one with the fingers
+/// at its width, built on this worker when the last one it built was another width's
+/// (that one freed first, so that its memory is reused).
+fn grasp_world(p: &Prepared, w: &mut Worker, g: usize) -> crate::Result<Arc<CollisionWorld>> {
+    let Some(k) = p.world_of[g] else {
+        return Ok(Arc::clone(&p.world));
+    };
+    if let Some((built, world)) = &w.finger {
+        if *built == k {
+            return Ok(Arc::clone(world));
+        }
+    }
+    w.finger = None;
+    let moved = p.model.with_locked_values(&p.finger_values[k])?;
+    let world = Arc::new(p.world.with_moved_frames(&p.model, &moved));
+    w.finger = Some((k, Arc::clone(&world)));
+    Ok(world)
 }
 
 /// Stop a grasp's per-sample work once the ranking is cancelled. The reason is never
@@ -541,7 +573,7 @@ fn stop_if_cancelled(w: &Worker, k: usize) -> Result<(), Reason> {
 fn evaluate_motion(
     p: &Prepared,
     w: &mut Worker,
-    g: usize,
+    world: &CollisionWorld,
     t_cg: &Se3,
     keep_series: bool,
     out: &mut Evaluation,
@@ -600,8 +632,6 @@ fn evaluate_motion(
     let mut contact = None;
     let mut object_hit = None;
     let mut self_hit = None;
-    // The fingers at this grasp's width, where they are set from it.
-    let world = p.world_of[g].map_or(&*p.world, |k| &p.finger_worlds[k]);
     // The per-sample self check waits for the certification of the self pairs between
     // samples: when it passes, no sample overlaps (`self_implied`).
     let defer = between::self_implied(params);
