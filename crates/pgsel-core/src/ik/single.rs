@@ -360,13 +360,27 @@ impl IkSolver {
                 out.best_pos = pe;
                 out.best_ori = oe;
                 self.best_q.copy_from_slice(&self.q);
+                // `data` holds this iterate's evaluation: kept for an undone step.
+                let b = &mut self.best_eval;
+                b.omi.clear();
+                b.omi.extend_from_slice(&data.omi);
+                b.axis_rot.clear();
+                b.axis_rot.extend_from_slice(&data.axis_rot);
+                b.tcp_point = self.tcp_point;
+                b.e = e;
                 nu = (nu * NU_DOWN).max(1.0);
             } else {
                 if it == 0 || nu >= NU_MAX {
                     break;
                 }
+                // Back to the best iterate: its evaluation restored, as evaluating it
+                // again would give it (forward kinematics is a function of q).
                 self.q.copy_from_slice(&self.best_q);
-                e = self.evaluate(model, data, tcp, target).0;
+                let b = &self.best_eval;
+                data.omi.copy_from_slice(&b.omi);
+                data.axis_rot.copy_from_slice(&b.axis_rot);
+                self.tcp_point = b.tcp_point;
+                e = b.e;
                 nu *= NU_UP;
             }
             if it >= goal.max_iterations {

@@ -38,6 +38,10 @@ pub struct IkSolver {
     pub(super) seed: Vec<Real>,
     /// World position of the TCP at the last evaluation (the Jacobian's point).
     pub(super) tcp_point: Vec3,
+    /// What the evaluation of `best_q` left (forward kinematics' body placements and
+    /// axis rotations, the TCP point, the pose error), restored when a step is undone
+    /// instead of evaluating `best_q` again.
+    pub(super) best_eval: BestEval,
     /// The configuration of the `seed` preference: where the current attempt started
     /// (first sample), the branch's first-sample solution (tracking).
     pub(super) reference: Vec<Real>,
@@ -72,6 +76,7 @@ impl IkSolver {
             best_all: vec![0.0; n],
             seed: vec![0.0; n],
             tcp_point: Vec3::zeros(),
+            best_eval: BestEval::default(),
             reference: vec![0.0; n],
             recovered: 0,
             seed_store: Vec::new(),
@@ -114,4 +119,13 @@ impl IkSolver {
 
 fn budget(s: &IkSettings) -> (usize, usize, usize) {
     (s.restarts, s.max_iterations, s.refine_iterations)
+}
+
+/// The state an evaluation of the best iterate left in [`crate::Data`] and the solver.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BestEval {
+    pub(super) omi: Vec<crate::spatial::Se3>,
+    pub(super) axis_rot: Vec<crate::model::AxisRot>,
+    pub(super) tcp_point: Vec3,
+    pub(super) e: crate::math::Vector6,
 }
