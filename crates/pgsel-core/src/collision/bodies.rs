@@ -102,39 +102,88 @@ pub(crate) fn build_bodies(
             });
         }
     }
-    // The meshes, read here in element order, hulled in parallel.
-    let mut reads = Vec::new();
+    // The meshes, read here in element order (a file at a scale already read is not
+    // read again: its element shares the first one's hull), hulled in parallel.
+    type Read = crate::Result<(PathBuf, Vec<u8>)>;
+    let mut reads: Vec<(&str, Vec3, Result<Read, usize>)> = Vec::new();
+    let mut first: std::collections::HashMap<(PathBuf, [u64; 3]), usize> =
+        std::collections::HashMap::new();
     for (k, link) in model.links.iter().enumerate() {
         if body_points.contains_key(&link.name) {
             continue;
         }
         for g in geometry.link_collisions(k) {
             if let Shape::Mesh { filename, scale } = &g.shape {
-                let read = geometry.resolve_uri(filename).and_then(|path| {
-                    let bytes = crate::io::read_bounded(&path, crate::io::FileKind::Mesh)?;
-                    Ok((path, bytes))
-                });
+                let read = match geometry.resolve_uri(filename) {
+                    Err(e) => Ok(Err(e)),
+                    Ok(path) => {
+                        let key = (path, [scale.x, scale.y, scale.z].map(Real::to_bits));
+                        match first.get(&key) {
+                            Some(&i) => Err(i),
+                            None => {
+                                first.insert(key.clone(), reads.len());
+                                let path = key.0;
+                                Ok(crate::io::read_bounded(&path, crate::io::FileKind::Mesh)
+                                    .map(|bytes| (path, bytes)))
+                            }
+                        }
+                    }
+                };
                 reads.push((filename.as_str(), *scale, read));
             }
         }
     }
-    let hulls: Vec<crate::Result<(ConvexShape, MeshFile)>> = reads
+    let same: Vec<(&str, Option<usize>)> = reads
+        .iter()
+        .map(|(uri, _, read)| (*uri, read.as_ref().err().copied()))
+        .collect();
+    let own: Vec<Option<crate::Result<(ConvexShape, MeshFile)>>> = reads
         .into_par_iter()
         .with_max_len(1)
         .map(|(uri, scale, read)| {
-            let (path, bytes) = read?;
-            let shape = hull_from_bytes(&path, &bytes, &scale)?;
-            let sha256 = crate::io::sha256_hex(&bytes);
-            Ok((
-                shape,
-                MeshFile {
-                    uri: uri.to_string(),
-                    path,
-                    sha256,
-                },
-            ))
+            let read = read.ok()?;
+            Some(read.and_then(|(path, bytes)| {
+                let shape = hull_from_bytes(&path, &bytes, &scale)?;
+                let sha256 = crate::io::sha256_hex(&bytes);
+                Ok((
+                    shape,
+                    MeshFile {
+                        uri: uri.to_string(),
+                        path,
+                        sha256,
+                    },
+                ))
+            }))
         })
         .collect();
+    // A repeated file takes its first element's hull (that one, earlier in element
+    // order, reports any error first).
+    let mut done: Vec<Option<(ConvexShape, MeshFile)>> = Vec::with_capacity(own.len());
+    let mut hulls: Vec<crate::Result<(ConvexShape, MeshFile)>> = Vec::with_capacity(own.len());
+    for (hull, (uri, first)) in own.into_iter().zip(&same) {
+        let hull = match (hull, first) {
+            (Some(h), _) => h,
+            (None, Some(i)) => match done.get(*i).and_then(Option::as_ref) {
+                Some((shape, file)) => Ok((
+                    shape.clone(),
+                    MeshFile {
+                        uri: (*uri).to_string(),
+                        ..file.clone()
+                    },
+                )),
+                None => Err(crate::Error::InvalidArgument {
+                    what: (*uri).to_string(),
+                    message: "the same mesh failed at an earlier element".into(),
+                }),
+            },
+            (None, None) => Err(crate::Error::InvalidArgument {
+                what: (*uri).to_string(),
+                message: "internal error: a mesh was not read".into(),
+            }),
+        };
+        done.push(hull.as_ref().ok().cloned());
+        hulls.push(hull);
+    }
     let mut hulls = hulls.into_iter();
     let mut meshes = Vec::new();
     let mut bodies = Vec::new();
@@ -282,6 +331,10 @@ mod tests {
                 assert!((far - [0.1, 0.2, 0.3, 0.1][i]).abs() < 1e-7, "{far}");
             }
         }
+        // Link 3 repeats link 0's file at its scale: read once, one hull for both.
+        let hull = |b: &Body| b.shape.hull_points().unwrap().as_ptr();
+        assert_eq!(hull(&one.0[0]), hull(&one.0[3]));
+        assert_ne!(hull(&one.0[0]), hull(&one.0[1]));
         for (x, y) in one.0.iter().zip(&many.0) {
             assert_eq!(x.shape.hull_points(), y.shape.hull_points());
             assert_eq!(x.center, y.center);

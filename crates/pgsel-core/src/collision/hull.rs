@@ -74,7 +74,13 @@ pub(crate) fn hull_mesh(points: &[Vec3]) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), H
         return Err(degenerate(format!("vertex {i} is not finite")));
     }
     let max = crate::limits::current().hull_vertices;
-    let mut seen = std::collections::HashSet::with_capacity(points.len().min(1 << 20));
+    // foldhash, randomly seeded (a hostile mesh cannot choose colliding coordinates),
+    // several times faster than SipHash on these keys; `distinct` keeps the input order
+    // whatever the hash.
+    let mut seen = std::collections::HashSet::with_capacity_and_hasher(
+        points.len().min(1 << 20),
+        foldhash::fast::RandomState::default(),
+    );
     let mut distinct: Vec<Vec3> = Vec::new();
     for p in points {
         // +0.0 for -0.0, so that both are one point.
@@ -129,7 +135,10 @@ pub(crate) fn hull_mesh(points: &[Vec3]) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), H
 }
 
 /// How many distinct points `points` holds (`seen` already has a prefix's).
-fn points_distinct_total(points: &[Vec3], mut seen: std::collections::HashSet<[u64; 3]>) -> u64 {
+fn points_distinct_total(
+    points: &[Vec3],
+    mut seen: std::collections::HashSet<[u64; 3], foldhash::fast::RandomState>,
+) -> u64 {
     for p in points {
         seen.insert([p.x + 0.0, p.y + 0.0, p.z + 0.0].map(Real::to_bits));
     }
