@@ -40,7 +40,7 @@ pub(super) struct Prepared<'s> {
     /// The finger joint values of each distinct grasp width (`gripper.finger_joints`),
     /// and which one each grasp uses (`None`: `world`). Each worker builds the collision
     /// world with the fingers at a width when a grasp needs it ([`grasp_world`]).
-    pub(super) finger_values: Vec<Vec<(String, Real)>>,
+    pub(super) finger_values: Vec<FingerValues>,
     pub(super) world_of: Vec<Option<usize>>,
     pub(super) filter: SelfCollisionFilter,
     pub(super) object_shape: Option<ObjectShape>,
@@ -499,6 +499,9 @@ pub(super) fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
     })
 }
 
+/// Values of the finger joints, by name.
+type FingerValues = Vec<(String, Real)>;
+
 /// The finger joint values of the grasps whose width sets the fingers, one set per
 /// distinct width, and which one each grasp uses (`docs/grasp-sources.md#the-gripper`).
 /// Every set is checked here as [`Model::with_locked_values`] checks it (the joints
@@ -506,9 +509,9 @@ pub(super) fn prepare(scene: &Scene) -> crate::Result<Prepared<'_>> {
 fn finger_values(
     scene: &Scene,
     model: &Model,
-) -> crate::Result<(Vec<Vec<(String, Real)>>, Vec<Option<usize>>)> {
+) -> crate::Result<(Vec<FingerValues>, Vec<Option<usize>>)> {
     let fingers = &scene.gripper.finger_joints;
-    let mut sets: Vec<Vec<(String, Real)>> = Vec::new();
+    let mut sets: Vec<FingerValues> = Vec::new();
     let mut index: std::collections::HashMap<u64, usize> = std::collections::HashMap::new();
     let mut world_of = vec![None; scene.grasps.len()];
     if !fingers.is_empty() {
