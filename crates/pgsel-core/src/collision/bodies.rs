@@ -342,19 +342,15 @@ mod tests {
         // Link 1's file is missing and link 3's is degenerate: link 1 is the error, on
         // any number of threads; with link 1 mended, link 3.
         for threads in [1, 4] {
-            let e = crate::grasp::with_threads(Some(threads), || {
-                bodies_of(&dir, &["a.stl", "gone.stl", "b.stl", "flat.stl"])
-            })
-            .unwrap()
-            .unwrap_err()
-            .to_string();
+            let error = |files: &[&str]| {
+                crate::grasp::with_threads(Some(threads), || bodies_of(&dir, files))
+                    .unwrap()
+                    .unwrap_err()
+                    .to_string()
+            };
+            let e = error(&["a.stl", "gone.stl", "b.stl", "flat.stl"]);
             assert!(e.contains("link 'l1'") && e.contains("gone.stl"), "{e}");
-            let e = crate::grasp::with_threads(Some(threads), || {
-                bodies_of(&dir, &["a.stl", "b.stl", "c.stl", "flat.stl"])
-            })
-            .unwrap()
-            .unwrap_err()
-            .to_string();
+            let e = error(&["a.stl", "b.stl", "c.stl", "flat.stl"]);
             assert!(e.contains("link 'l3'") && e.contains("flat.stl"), "{e}");
         }
         std::fs::remove_dir_all(&dir).unwrap();
