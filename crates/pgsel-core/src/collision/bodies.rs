@@ -3,8 +3,6 @@
 
 use std::path::PathBuf;
 
-use rayon::prelude::*;
-
 use super::mesh::hull_from_bytes;
 use super::shape::ConvexShape;
 use crate::math::{Real, Vec3};
@@ -66,14 +64,29 @@ pub(crate) struct MeshFile {
     pub sha256: String,
 }
 
+/// Threads the load may use: the rayon pool's when it runs in one (`--threads`), else
+/// the default pool's size (`RAYON_NUM_THREADS`, else one per core), without starting
+/// that pool.
+fn load_threads() -> usize {
+    if rayon::current_thread_index().is_some() {
+        return rayon::current_num_threads();
+    }
+    std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+}
+
 /// Every collision body of the model, in link order then element order (the elements of
 /// `geometry`, whose mesh URIs are resolved and loaded here), and the mesh files read.
 /// Body points replace the URDF elements of the links they name.
 ///
 /// The mesh files are resolved and read on this thread, in order (so that an overlay
-/// recording, [`crate::io::overlay::record`], sees them), then parsed and hulled on the
-/// current rayon pool, one mesh per job; the first failing element in link and element
-/// order is the error, as if they were built one after another.
+/// recording, [`crate::io::overlay::record`], sees them), then parsed and hulled by this
+/// thread and one helper when two threads are allowed ([`load_threads`]); the first
+/// failing element in link and element order is the error, as if they were built one
+/// after another.
 ///
 /// # Errors
 /// A geometry model of another model (not one entry per link); a body point on an
@@ -137,23 +150,61 @@ pub(crate) fn build_bodies(
         .iter()
         .map(|(uri, _, read)| (*uri, read.as_ref().err().copied()))
         .collect();
+    let jobs: Vec<usize> = (0..reads.len())
+        .filter(|&i| matches!(reads[i].2, Ok(Ok(_))))
+        .collect();
+    let work = |i: usize| -> crate::Result<(ConvexShape, MeshFile)> {
+        let (uri, scale, read) = &reads[i];
+        let Ok(Ok((path, bytes))) = read else {
+            return Err(crate::Error::InvalidArgument {
+                what: (*uri).to_string(),
+                message: "internal error: a mesh was not read".into(),
+            });
+        };
+        let shape = hull_from_bytes(path, bytes, scale)?;
+        Ok((
+            shape,
+            MeshFile {
+                uri: (*uri).to_string(),
+                path: path.clone(),
+                sha256: crate::io::sha256_hex(bytes),
+            },
+        ))
+    };
+    let mut done_by: Vec<Option<crate::Result<(ConvexShape, MeshFile)>>> =
+        (0..reads.len()).map(|_| None).collect();
+    if jobs.len() >= 2 && load_threads() >= 2 {
+        // This thread and one helper take the meshes in turn (a rayon pool would start
+        // all its threads now, and they would contend with the rest of the load).
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let run = &|| {
+            let mut out = Vec::new();
+            while let Some(&i) = jobs.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                out.push((i, work(i)));
+            }
+            out
+        };
+        let (mine, theirs) = std::thread::scope(|s| {
+            let helper = s.spawn(run);
+            (run(), helper.join())
+        });
+        for (i, r) in mine.into_iter().chain(theirs.unwrap_or_default()) {
+            done_by[i] = Some(r);
+        }
+    }
+    // Any mesh not hulled above (one thread, or a helper that failed) is hulled here.
+    for &i in &jobs {
+        if done_by[i].is_none() {
+            done_by[i] = Some(work(i));
+        }
+    }
     let own: Vec<Option<crate::Result<(ConvexShape, MeshFile)>>> = reads
-        .into_par_iter()
-        .with_max_len(1)
-        .map(|(uri, scale, read)| {
-            let read = read.ok()?;
-            Some(read.and_then(|(path, bytes)| {
-                let shape = hull_from_bytes(&path, &bytes, &scale)?;
-                let sha256 = crate::io::sha256_hex(&bytes);
-                Ok((
-                    shape,
-                    MeshFile {
-                        uri: uri.to_string(),
-                        path,
-                        sha256,
-                    },
-                ))
-            }))
+        .into_iter()
+        .zip(done_by)
+        .map(|((_, _, read), hull)| match read {
+            Ok(Err(e)) => Some(Err(e)),
+            Ok(Ok(_)) => hull,
+            Err(_) => None,
         })
         .collect();
     // A repeated file takes its first element's hull (that one, earlier in element
