@@ -69,7 +69,7 @@ pub fn run(a: &RankArgs) -> Result<(), Failure> {
     let cancel = Cancel::new();
     stop_on_signals(&cancel);
     let threads = a.threads.map(usize::from);
-    // On the ranking's pool: the load hulls the meshes in parallel.
+    // On the ranking's pool: its size bounds the threads that hull the meshes.
     let scene = pgsel_core::grasp::with_threads(threads, || load_scene(&a.scene))
         .map_err(from_core)?
         .map_err(from_core)?;
