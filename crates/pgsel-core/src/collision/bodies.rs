@@ -78,45 +78,15 @@ fn load_threads() -> usize {
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
 }
 
-/// Every collision body of the model, in link order then element order (the elements of
-/// `geometry`, whose mesh URIs are resolved and loaded here), and the mesh files read.
-/// Body points replace the URDF elements of the links they name.
-///
-/// The mesh files are resolved and read on this thread, in order (so that an overlay
-/// recording, [`crate::io::overlay::record`], sees them), then parsed and hulled by this
-/// thread and one helper when two threads are allowed ([`load_threads`]); the first
-/// failing element in link and element order is the error, as if they were built one
-/// after another.
-///
-/// # Errors
-/// A geometry model of another model (not one entry per link); a body point on an
-/// unknown link or with a bad radius; a mesh that does not resolve or load (the error
-/// names the link and the file).
-pub(crate) fn build_bodies(
+/// The hull and file of each mesh element of `geometry` (links with body points left
+/// out), in element order: read here in that order (a file at a scale already read is
+/// not read again: its element shares the first one's hull), hulled by this thread and
+/// one helper when two threads are allowed ([`load_threads`]).
+fn load_meshes(
     model: &Model,
     geometry: &GeometryModel,
     body_points: &std::collections::BTreeMap<String, Vec<[Real; 4]>>,
-) -> crate::Result<(Vec<Body>, Vec<MeshFile>)> {
-    if geometry.collisions.len() != model.links.len() {
-        return Err(crate::Error::InvalidArgument {
-            what: "geometry".into(),
-            message: format!(
-                "{} links' collision elements for a model of {} links",
-                geometry.collisions.len(),
-                model.links.len()
-            ),
-        });
-    }
-    for name in body_points.keys() {
-        if !model.links.iter().any(|l| &l.name == name) {
-            return Err(crate::Error::InvalidArgument {
-                what: format!("body_points.{name}"),
-                message: format!("the robot has no link '{name}'"),
-            });
-        }
-    }
-    // The meshes, read here in element order (a file at a scale already read is not
-    // read again: its element shares the first one's hull), hulled in parallel.
+) -> Vec<crate::Result<(ConvexShape, MeshFile)>> {
     type Read = crate::Result<(PathBuf, Vec<u8>)>;
     let mut reads: Vec<(&str, Vec3, Result<Read, usize>)> = Vec::new();
     let mut first: std::collections::HashMap<(PathBuf, [u64; 3]), usize> =
@@ -235,7 +205,47 @@ pub(crate) fn build_bodies(
         done.push(hull.as_ref().ok().cloned());
         hulls.push(hull);
     }
-    let mut hulls = hulls.into_iter();
+    hulls
+}
+
+/// Every collision body of the model, in link order then element order (the elements of
+/// `geometry`, whose mesh URIs are resolved and loaded here), and the mesh files read.
+/// Body points replace the URDF elements of the links they name.
+///
+/// The mesh files are resolved and read on this thread, in order (so that an overlay
+/// recording, [`crate::io::overlay::record`], sees them), then parsed and hulled by this
+/// thread and one helper when two threads are allowed ([`load_threads`]); the first
+/// failing element in link and element order is the error, as if they were built one
+/// after another.
+///
+/// # Errors
+/// A geometry model of another model (not one entry per link); a body point on an
+/// unknown link or with a bad radius; a mesh that does not resolve or load (the error
+/// names the link and the file).
+pub(crate) fn build_bodies(
+    model: &Model,
+    geometry: &GeometryModel,
+    body_points: &std::collections::BTreeMap<String, Vec<[Real; 4]>>,
+) -> crate::Result<(Vec<Body>, Vec<MeshFile>)> {
+    if geometry.collisions.len() != model.links.len() {
+        return Err(crate::Error::InvalidArgument {
+            what: "geometry".into(),
+            message: format!(
+                "{} links' collision elements for a model of {} links",
+                geometry.collisions.len(),
+                model.links.len()
+            ),
+        });
+    }
+    for name in body_points.keys() {
+        if !model.links.iter().any(|l| &l.name == name) {
+            return Err(crate::Error::InvalidArgument {
+                what: format!("body_points.{name}"),
+                message: format!("the robot has no link '{name}'"),
+            });
+        }
+    }
+    let mut hulls = load_meshes(model, geometry, body_points).into_iter();
     let mut meshes = Vec::new();
     let mut bodies = Vec::new();
     for (k, link) in model.links.iter().enumerate() {
