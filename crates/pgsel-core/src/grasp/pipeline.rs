@@ -194,29 +194,29 @@ fn inputs(scene: &Scene, world: &crate::collision::CollisionWorld) -> Vec<InputF
             let crate::model::Shape::Mesh { filename, .. } = &g.shape else {
                 continue;
             };
-            if let Some((path, sha256)) = world.mesh_file(filename) {
-                if seen.insert(path.to_path_buf()) {
-                    out.push(InputFile {
-                        role: "mesh".into(),
-                        path: path.display().to_string(),
-                        sha256: sha256.to_string(),
-                    });
-                }
-                continue;
-            }
-            let Ok(path) = scene.geometry.resolve_uri(filename) else {
-                continue;
+            // The hash of the bytes the world read; a mesh it did not read, read now.
+            let (path, sha256) = match world.mesh_file(filename) {
+                Some((path, sha256)) => (path.to_path_buf(), Some(sha256.to_string())),
+                None => match scene.geometry.resolve_uri(filename) {
+                    Ok(path) => (path, None),
+                    Err(_) => continue,
+                },
             };
             if !seen.insert(path.clone()) {
                 continue;
             }
-            if let Ok(bytes) = crate::io::read_bounded(&path, crate::io::FileKind::Mesh) {
-                out.push(InputFile {
-                    role: "mesh".into(),
-                    path: path.display().to_string(),
-                    sha256: crate::io::sha256_hex(&bytes),
-                });
-            }
+            let sha256 = match sha256 {
+                Some(h) => h,
+                None => match crate::io::read_bounded(&path, crate::io::FileKind::Mesh) {
+                    Ok(bytes) => crate::io::sha256_hex(&bytes),
+                    Err(_) => continue,
+                },
+            };
+            out.push(InputFile {
+                role: "mesh".into(),
+                path: path.display().to_string(),
+                sha256,
+            });
         }
     }
     out
